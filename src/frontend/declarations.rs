@@ -1,0 +1,577 @@
+//! The first pass over a parsed shader: what it declares at global scope.
+//!
+//! Everything the rewrite needs to know before it edits a single byte is gathered here:
+//! the version line, loose uniforms, combined samplers, uniform blocks, `in`/`out`
+//! variables and interface blocks, geometry-shader layouts and the user's functions.
+
+use std::collections::BTreeSet;
+use std::ops::Range;
+
+use glsl_lang::ast::{self, DeclarationData, ExternalDeclarationData, NodeSpan};
+
+use super::types::GlslType;
+
+/// The byte range of an AST node in the original text.
+pub fn span_of(span: &Option<NodeSpan>) -> Range<usize> {
+    span.map_or(0..0, |s| usize::from(s.start().offset)..usize::from(s.end().offset))
+}
+
+/// `#version N [profile]`, found in the text since glsl-lang keeps directives apart.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct VersionLine {
+    /// Range of everything after `#version` on that line (number and profile).
+    pub range: Range<usize>,
+    pub number: Option<u32>,
+    pub profile: Option<String>,
+}
+
+/// Finds the first `#version` directive, skipping comments and blank lines.
+pub fn find_version(text: &str) -> Option<VersionLine> {
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        let indent = line.len() - trimmed.len();
+        if let Some(rest) = trimmed.strip_prefix('#') {
+            let after_hash = rest.trim_start();
+            if let Some(arguments) = after_hash.strip_prefix("version") {
+                let start = offset + indent + 1 + (rest.len() - after_hash.len()) + "version".len();
+                let body = arguments.split("//").next().unwrap_or("").trim_end();
+                let mut words = body.split_whitespace();
+                let number = words.next().and_then(|w| w.parse().ok());
+                let profile = words.next().map(str::to_owned);
+                return Some(VersionLine {
+                    range: start..start + body.len(),
+                    number,
+                    profile,
+                });
+            }
+            return None.or_else(|| find_version_after(text, offset + line.len()));
+        }
+        offset += line.len();
+        if !trimmed.trim().is_empty() && !trimmed.starts_with("//") {
+            return None;
+        }
+    }
+    None
+}
+
+/// `#version` must come first; a directive before it (e.g. `#extension`) is an error the
+/// caller reports, so looking further is only for a better message.
+fn find_version_after(_text: &str, _offset: usize) -> Option<VersionLine> {
+    None
+}
+
+/// The names of every `#extension NAME : behaviour` directive in the text.
+pub fn find_extensions(text: &str) -> Vec<String> {
+    text.lines()
+        .filter_map(|line| {
+            let rest = line.trim_start().strip_prefix('#')?.trim_start().strip_prefix("extension")?;
+            let name = rest.split(':').next()?.trim();
+            (!name.is_empty()).then(|| name.to_owned())
+        })
+        .collect()
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    In,
+    Out,
+}
+
+/// The layout qualifiers of one declaration, as name = value pairs.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Layout {
+    pub entries: Vec<(String, Option<i64>, Range<usize>)>,
+}
+
+impl Layout {
+    pub fn get(&self, name: &str) -> Option<Option<i64>> {
+        self.entries
+            .iter()
+            .find(|(n, _, _)| n.eq_ignore_ascii_case(name))
+            .map(|(_, v, _)| *v)
+    }
+
+    pub fn value(&self, name: &str) -> Option<i64> {
+        self.get(name).flatten()
+    }
+
+    pub fn range(&self, name: &str) -> Option<Range<usize>> {
+        self.entries
+            .iter()
+            .find(|(n, _, _)| n.eq_ignore_ascii_case(name))
+            .map(|(_, _, r)| r.clone())
+    }
+}
+
+/// The qualifiers of a declaration that the rewrite cares about.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Qualifiers {
+    pub uniform: bool,
+    pub buffer: bool,
+    pub direction: Option<Direction>,
+    pub patch: bool,
+    pub constant: bool,
+    pub shared: bool,
+    /// Interpolation and auxiliary qualifiers carried over verbatim (`flat`, `centroid`...).
+    pub interpolation: Vec<&'static str>,
+    pub layout: Layout,
+}
+
+fn const_int(expr: &ast::Expr) -> Option<i64> {
+    match &expr.content {
+        ast::ExprData::IntConst(v) => Some(i64::from(*v)),
+        ast::ExprData::UIntConst(v) => Some(i64::from(*v)),
+        ast::ExprData::Unary(op, inner) if matches!(op.content, ast::UnaryOpData::Minus) => {
+            const_int(inner).map(|v| -v)
+        }
+        _ => None,
+    }
+}
+
+pub fn qualifiers(qualifier: &Option<ast::TypeQualifier>) -> Qualifiers {
+    use ast::StorageQualifierData as S;
+    use ast::TypeQualifierSpecData as Q;
+    let mut result = Qualifiers::default();
+    let Some(qualifier) = qualifier else {
+        return result;
+    };
+    for spec in &qualifier.qualifiers {
+        match &spec.content {
+            Q::Storage(storage) => match &storage.content {
+                S::Uniform => result.uniform = true,
+                S::Buffer => result.buffer = true,
+                S::In | S::Attribute => result.direction = Some(Direction::In),
+                S::Out => result.direction = Some(Direction::Out),
+                S::Varying => result.direction = Some(Direction::Out),
+                S::Patch => result.patch = true,
+                S::Const => result.constant = true,
+                S::Shared => result.shared = true,
+                S::Centroid => result.interpolation.push("centroid"),
+                S::Sample => result.interpolation.push("sample"),
+                _ => {}
+            },
+            Q::Layout(layout) => {
+                for id in &layout.ids {
+                    match &id.content {
+                        ast::LayoutQualifierSpecData::Identifier(name, value) => {
+                            result.layout.entries.push((
+                                name.as_str().to_owned(),
+                                value.as_deref().and_then(const_int),
+                                span_of(&id.span),
+                            ));
+                        }
+                        ast::LayoutQualifierSpecData::Shared => {
+                            result.layout.entries.push(("shared".to_owned(), None, span_of(&id.span)))
+                        }
+                    }
+                }
+            }
+            Q::Interpolation(interpolation) => result.interpolation.push(match interpolation.content {
+                ast::InterpolationQualifierData::Flat => "flat",
+                ast::InterpolationQualifierData::Smooth => "smooth",
+                ast::InterpolationQualifierData::NoPerspective => "noperspective",
+            }),
+            Q::Invariant | Q::Precise | Q::Precision(_) => {}
+        }
+    }
+    result
+}
+
+/// A uniform declared outside any block, as the lab's GL code does.
+#[derive(Clone, Debug)]
+pub struct LooseUniform {
+    pub name: String,
+    pub ty: GlslType,
+    /// The type as written, e.g. `vec3`, with any array part written after the name.
+    pub type_text: String,
+    pub array_text: String,
+    pub declaration: Range<usize>,
+    pub name_range: Range<usize>,
+    pub initializer: Option<String>,
+}
+
+/// A combined sampler uniform (`uniform samplerCube env;`), split into texture + sampler.
+#[derive(Clone, Debug)]
+pub struct SamplerUniform {
+    pub name: String,
+    pub ty: super::types::SamplerType,
+    pub unit: Option<u32>,
+    pub declaration: Range<usize>,
+    pub name_range: Range<usize>,
+    pub array_text: String,
+}
+
+#[derive(Clone, Debug)]
+pub struct UniformBlock {
+    pub name: String,
+    pub instance: Option<String>,
+    pub binding: Option<u32>,
+    pub declaration: Range<usize>,
+    /// Where `binding = N` can be added when the block has none: just after `layout(`,
+    /// or the start of the declaration when it has no layout at all.
+    pub binding_insert: BindingInsert,
+    pub storage_buffer: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum BindingInsert {
+    AfterLayoutParen(usize),
+    AtStart(usize),
+}
+
+/// One `in` or `out` variable, or one member of an interface block.
+#[derive(Clone, Debug)]
+pub struct Varying {
+    pub direction: Direction,
+    /// The name GL links by: the variable's name, or `Block.member` for a block member.
+    pub key: String,
+    /// The name the generated code gives the variable.
+    pub variable: String,
+    pub ty: GlslType,
+    pub type_text: String,
+    /// The array part after the name, e.g. `[]` for a geometry-shader input.
+    pub array_text: String,
+    pub interpolation: Vec<&'static str>,
+    pub location: Option<u32>,
+    /// The range this varying stands for in the original (the declarator or block member).
+    pub range: Range<usize>,
+    pub block: Option<usize>,
+}
+
+/// An `in`/`out` interface block; its members are in [`Declarations::varyings`].
+#[derive(Clone, Debug)]
+pub struct InterfaceBlock {
+    pub direction: Direction,
+    pub name: String,
+    pub instance: Option<String>,
+    pub instance_is_array: bool,
+    pub declaration: Range<usize>,
+    pub members: Vec<usize>,
+}
+
+/// A global declaration of ordinary `in`/`out` variables (possibly several declarators).
+#[derive(Clone, Debug)]
+pub struct VaryingDeclaration {
+    pub declaration: Range<usize>,
+    pub members: Vec<usize>,
+}
+
+/// `layout(...) in;` or `layout(...) out;` with no variable: geometry and compute layouts.
+#[derive(Clone, Debug)]
+pub struct LayoutDeclaration {
+    pub direction: Option<Direction>,
+    pub layout: Layout,
+    pub declaration: Range<usize>,
+}
+
+/// Something the front end cannot express, with where it was written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Refusal {
+    pub range: Range<usize>,
+    pub message: String,
+    pub note: Option<String>,
+}
+
+/// Everything declared at global scope that the rewrite needs.
+#[derive(Clone, Debug, Default)]
+pub struct Declarations {
+    pub loose_uniforms: Vec<LooseUniform>,
+    pub samplers: Vec<SamplerUniform>,
+    pub uniform_blocks: Vec<UniformBlock>,
+    pub varyings: Vec<Varying>,
+    pub varying_declarations: Vec<VaryingDeclaration>,
+    pub interface_blocks: Vec<InterfaceBlock>,
+    pub per_vertex_redeclarations: Vec<Range<usize>>,
+    pub layouts: Vec<LayoutDeclaration>,
+    pub functions: BTreeSet<String>,
+    pub has_main: bool,
+    /// Where the first global declaration starts: generated declarations go just before it.
+    pub first_declaration: Option<usize>,
+    pub refusals: Vec<Refusal>,
+}
+
+impl Declarations {
+    pub fn collect(unit: &ast::TranslationUnit, text: &str) -> Declarations {
+        let mut declarations = Declarations::default();
+        for external in &unit.0 {
+            let range = span_of(&external.span);
+            match &external.content {
+                ExternalDeclarationData::Preprocessor(_) => continue,
+                ExternalDeclarationData::FunctionDefinition(definition) => {
+                    let name = definition.prototype.name.as_str().to_owned();
+                    declarations.has_main |= name == "main";
+                    declarations.functions.insert(name);
+                }
+                ExternalDeclarationData::Declaration(declaration) => {
+                    declarations.collect_declaration(declaration, range.clone(), text);
+                }
+            }
+            if declarations.first_declaration.is_none() {
+                declarations.first_declaration = Some(range.start);
+            }
+        }
+        declarations
+    }
+
+    fn refuse(&mut self, range: Range<usize>, message: impl Into<String>, note: Option<&str>) {
+        self.refusals.push(Refusal {
+            range,
+            message: message.into(),
+            note: note.map(str::to_owned),
+        });
+    }
+
+    fn collect_declaration(&mut self, declaration: &ast::Declaration, range: Range<usize>, text: &str) {
+        match &declaration.content {
+            DeclarationData::FunctionPrototype(prototype) => {
+                self.functions.insert(prototype.name.as_str().to_owned());
+            }
+            DeclarationData::InitDeclaratorList(list) => self.collect_variables(list, range, text),
+            DeclarationData::Block(block) => self.collect_block(block, range, text),
+            DeclarationData::TypeOnly(qualifier) => {
+                let q = qualifiers(&Some(qualifier.clone()));
+                self.check_layout(&q.layout, &range);
+                self.layouts.push(LayoutDeclaration {
+                    direction: q.direction,
+                    layout: q.layout,
+                    declaration: range,
+                });
+            }
+            DeclarationData::Precision(..) | DeclarationData::Invariant(_) => {}
+        }
+    }
+
+    /// Refuses layout qualifiers that ask for something WebGPU cannot do at all.
+    fn check_layout(&mut self, layout: &Layout, range: &Range<usize>) {
+        for (name, _, entry_range) in &layout.entries {
+            let lower = name.to_ascii_lowercase();
+            let message = match lower.as_str() {
+                "stream" => Some((
+                    "several geometry-shader output streams are not supported",
+                    "only stream 0 exists without transform feedback; remove `stream`",
+                )),
+                "xfb_buffer" | "xfb_offset" | "xfb_stride" => Some((
+                    "transform feedback is not supported",
+                    "the grader renders images; it never captures vertices into buffers",
+                )),
+                "lines_adjacency" | "triangles_adjacency" => Some((
+                    "adjacency input primitives are not supported",
+                    "the lab's scenes draw plain triangles; use `layout(triangles) in;`",
+                )),
+                "vertices" => Some((
+                    "tessellation shaders are not supported",
+                    "the lab has no tessellation stage",
+                )),
+                _ => None,
+            };
+            if let Some((message, note)) = message {
+                let at = if entry_range.is_empty() { range.clone() } else { entry_range.clone() };
+                self.refuse(at, message, Some(note));
+            }
+        }
+    }
+
+    fn collect_variables(&mut self, list: &ast::InitDeclaratorList, range: Range<usize>, text: &str) {
+        let head = &list.head;
+        let q = qualifiers(&head.ty.qualifier);
+        self.check_layout(&q.layout, &range);
+        let type_specifier = &head.ty.ty;
+        let ty = GlslType::from_ast(&type_specifier.ty.content);
+        let type_text = text[span_of(&type_specifier.ty.span)].to_owned();
+        // An array part written on the type (`vec3[4] lights`) applies to every declarator.
+        let type_array = type_specifier
+            .array_specifier
+            .as_ref()
+            .map(|a| text[span_of(&a.span)].to_owned())
+            .unwrap_or_default();
+        if q.patch {
+            self.refuse(range.clone(), "`patch` variables belong to tessellation, which is not supported", None);
+            return;
+        }
+        if matches!(ty, GlslType::OtherOpaque("atomic_uint")) {
+            self.refuse(
+                span_of(&type_specifier.span),
+                "atomic counters are not supported",
+                Some("the grader's emulated stages keep GL's order without atomics; shaders may not use them"),
+            );
+            return;
+        }
+        let mut declarators: Vec<(String, Range<usize>, String, Option<String>)> = Vec::new();
+        if let Some(name) = &head.name {
+            let array = head
+                .array_specifier
+                .as_ref()
+                .map(|a| text[span_of(&a.span)].to_owned())
+                .unwrap_or_default();
+            let initializer = head.initializer.as_ref().map(|i| text[span_of(&i.span)].to_owned());
+            declarators.push((name.as_str().to_owned(), span_of(&name.span), format!("{type_array}{array}"), initializer));
+        }
+        for tail in &list.tail {
+            let array = tail
+                .ident
+                .array_spec
+                .as_ref()
+                .map(|a| text[span_of(&a.span)].to_owned())
+                .unwrap_or_default();
+            let initializer = tail.initializer.as_ref().map(|i| text[span_of(&i.span)].to_owned());
+            declarators.push((
+                tail.ident.ident.as_str().to_owned(),
+                span_of(&tail.ident.ident.span),
+                format!("{type_array}{array}"),
+                initializer,
+            ));
+        }
+
+        if q.uniform {
+            for (name, name_range, array_text, initializer) in declarators {
+                match &ty {
+                    GlslType::Sampler(sampler) => self.samplers.push(SamplerUniform {
+                        name,
+                        ty: *sampler,
+                        unit: q.layout.value("binding").and_then(|v| u32::try_from(v).ok()),
+                        declaration: range.clone(),
+                        name_range,
+                        array_text,
+                    }),
+                    GlslType::OtherOpaque(what) => {
+                        self.refuse(span_of(&type_specifier.span), format!("`{what}` uniforms are not supported"), None)
+                    }
+                    _ => self.loose_uniforms.push(LooseUniform {
+                        name,
+                        ty: ty.clone(),
+                        type_text: type_text.clone(),
+                        array_text,
+                        declaration: range.clone(),
+                        name_range,
+                        initializer,
+                    }),
+                }
+            }
+            return;
+        }
+        if let Some(direction) = q.direction {
+            if declarators.iter().any(|(name, ..)| name.starts_with("gl_")) {
+                // Redeclaring a built-in (e.g. `out vec4 gl_FragColor;`) needs no location.
+                self.per_vertex_redeclarations.push(range);
+                return;
+            }
+            let mut members = Vec::new();
+            for (name, name_range, array_text, _) in declarators {
+                members.push(self.varyings.len());
+                self.varyings.push(Varying {
+                    direction,
+                    key: name.clone(),
+                    variable: name,
+                    ty: ty.clone(),
+                    type_text: type_text.clone(),
+                    array_text,
+                    interpolation: q.interpolation.clone(),
+                    location: q.layout.value("location").and_then(|v| u32::try_from(v).ok()),
+                    range: name_range,
+                    block: None,
+                });
+            }
+            self.varying_declarations.push(VaryingDeclaration {
+                declaration: range,
+                members,
+            });
+        }
+    }
+
+    fn collect_block(&mut self, block: &ast::Block, range: Range<usize>, text: &str) {
+        let q = qualifiers(&Some(block.qualifier.clone()));
+        self.check_layout(&q.layout, &range);
+        let name = block.name.as_str().to_owned();
+        if name == "gl_PerVertex" {
+            self.per_vertex_redeclarations.push(range);
+            return;
+        }
+        if q.uniform || q.buffer {
+            let layout_paren = block.qualifier.qualifiers.iter().find_map(|spec| match &spec.content {
+                ast::TypeQualifierSpecData::Layout(layout) => {
+                    let start = span_of(&layout.span).start;
+                    text[start..].find('(').map(|p| start + p + 1)
+                }
+                _ => None,
+            });
+            self.uniform_blocks.push(UniformBlock {
+                name,
+                instance: block.identifier.as_ref().map(|i| i.ident.as_str().to_owned()),
+                binding: q.layout.value("binding").and_then(|v| u32::try_from(v).ok()),
+                declaration: range.clone(),
+                binding_insert: match layout_paren {
+                    Some(at) => BindingInsert::AfterLayoutParen(at),
+                    None => BindingInsert::AtStart(range.start),
+                },
+                storage_buffer: q.buffer,
+            });
+            return;
+        }
+        let Some(direction) = q.direction else {
+            return;
+        };
+        if q.patch {
+            self.refuse(range, "`patch` blocks belong to tessellation, which is not supported", None);
+            return;
+        }
+        let instance = block.identifier.as_ref().map(|i| i.ident.as_str().to_owned());
+        let instance_is_array = block.identifier.as_ref().is_some_and(|i| i.array_spec.is_some());
+        // An arrayed block (`out Corners { vec2 corner; } corners[2];`) flattens into arrayed
+        // members (`corner[2]`); a geometry shader's input arrays are sized later instead.
+        let instance_array_text = block
+            .identifier
+            .as_ref()
+            .and_then(|i| i.array_spec.as_ref())
+            .map(|a| text[span_of(&a.span)].to_owned())
+            .unwrap_or_default();
+        let block_index = self.interface_blocks.len();
+        let mut members = Vec::new();
+        for field in &block.fields {
+            let field_q = qualifiers(&field.qualifier);
+            let ty = GlslType::from_ast(&field.ty.ty.content);
+            let type_text = text[span_of(&field.ty.ty.span)].to_owned();
+            let mut interpolation = q.interpolation.clone();
+            interpolation.extend(field_q.interpolation.iter().copied());
+            for identifier in &field.identifiers {
+                let member = identifier.ident.as_str().to_owned();
+                let array_text = identifier
+                    .array_spec
+                    .as_ref()
+                    .map(|a| text[span_of(&a.span)].to_owned())
+                    .unwrap_or_default();
+                let array_text = format!("{instance_array_text}{array_text}");
+                let variable = match &instance {
+                    Some(instance) => format!("_sg_{instance}_{member}"),
+                    None => member.clone(),
+                };
+                members.push(self.varyings.len());
+                self.varyings.push(Varying {
+                    direction,
+                    key: format!("{name}.{member}"),
+                    variable,
+                    ty: ty.clone(),
+                    type_text: type_text.clone(),
+                    array_text,
+                    interpolation: interpolation.clone(),
+                    location: field_q.layout.value("location").and_then(|v| u32::try_from(v).ok()),
+                    range: span_of(&field.span),
+                    block: Some(block_index),
+                });
+            }
+        }
+        self.interface_blocks.push(InterfaceBlock {
+            direction,
+            name,
+            instance,
+            instance_is_array,
+            declaration: range,
+            members,
+        });
+    }
+
+    pub fn varyings(&self, direction: Direction) -> impl Iterator<Item = &Varying> {
+        self.varyings.iter().filter(move |v| v.direction == direction)
+    }
+}

@@ -1,0 +1,423 @@
+//! The GLSL front end: load the lab's OpenGL GLSL, rewrite it into the GLSL naga reads,
+//! validate it with naga, and report every error on the student's own file and line.
+//!
+//! The stages of this module, in order: [`limits`] (raw bytes), [`parse`] (glsl-lang),
+//! [`declarations`] (what the shader declares), [`geometry`] (a geometry shader's layout),
+//! [`rewrite`] (edits spliced into the original by [`splice`]), naga's parser and
+//! validator, [`diagnostic`] (errors mapped back) and [`reflect`] (names for the renderer).
+
+pub mod bindings;
+pub mod declarations;
+pub mod diagnostic;
+pub mod geometry;
+pub mod limits;
+pub mod parse;
+pub mod reflect;
+pub mod rewrite;
+pub mod source;
+pub mod splice;
+pub mod stage;
+pub mod types;
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+
+pub use diagnostic::{Diagnostic, Diagnostics, Position};
+pub use geometry::GeometryLayout;
+pub use limits::InputLimits;
+pub use reflect::Reflection;
+pub use rewrite::{GeometryForm, LinkPlan};
+pub use source::SourceFile;
+pub use splice::Spliced;
+pub use stage::Stage;
+
+use declarations::{Declarations, Direction, Refusal, VersionLine};
+
+/// Everything that can go wrong between a file name and a validated shader.
+#[derive(Debug, thiserror::Error)]
+pub enum FrontendError {
+    #[error("cannot read `{path}`: {source}")]
+    Read {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("`{path}`: cannot tell the shader stage from the file name; name it {}", Stage::accepted_suffixes())]
+    UnknownStage { path: String },
+    /// The student's shader is wrong; the diagnostics say where and why.
+    #[error("{}", .0.render(false))]
+    Invalid(Diagnostics),
+    /// The grader's own rewrite produced something naga rejects: a bug in shadergrade.
+    #[error("internal error in shadergrade while compiling `{path}`: {message}{}", .generated.as_ref().map(|p| format!(" (generated text saved to {})", p.display())).unwrap_or_default())]
+    Internal {
+        path: String,
+        message: String,
+        generated: Option<PathBuf>,
+    },
+    #[error("`{path}` took longer than {seconds} s to compile; the grader stopped it")]
+    TimedOut { path: String, seconds: u64 },
+}
+
+impl FrontendError {
+    /// True when the student's file is at fault (rather than the disk or the grader).
+    pub fn is_student_error(&self) -> bool {
+        matches!(self, FrontendError::Invalid(_) | FrontendError::UnknownStage { .. } | FrontendError::TimedOut { .. })
+    }
+}
+
+/// A shader parsed and checked at the level of its declarations, ready to be linked.
+#[derive(Debug)]
+pub struct ParsedShader {
+    pub file: SourceFile,
+    pub stage: Stage,
+    unit: glsl_lang::ast::TranslationUnit,
+    pub declarations: Declarations,
+    version: VersionLine,
+    pub geometry: Option<GeometryLayout>,
+}
+
+/// A shader validated by naga, with its generated text and its reflection.
+#[derive(Debug)]
+pub struct CompiledShader {
+    pub file: SourceFile,
+    pub stage: Stage,
+    pub generated: Spliced,
+    pub module: naga::Module,
+    pub info: naga::valid::ModuleInfo,
+    pub reflection: Reflection,
+}
+
+fn invalid(file: &SourceFile, items: Vec<Diagnostic>) -> FrontendError {
+    FrontendError::Invalid(Diagnostics {
+        file: file.clone(),
+        items,
+    })
+}
+
+fn refusal_diagnostic(refusal: Refusal) -> Diagnostic {
+    let mut diagnostic = Diagnostic::error(refusal.message).with_primary(refusal.range, "");
+    if let Some(note) = refusal.note {
+        diagnostic = diagnostic.with_note(note);
+    }
+    diagnostic
+}
+
+/// Reads a file within the input limits. The name shown in diagnostics is the path as given.
+pub fn read_source(path: &Path, limits: &InputLimits) -> Result<SourceFile, FrontendError> {
+    let name = path.display().to_string();
+    let metadata = std::fs::metadata(path).map_err(|source| FrontendError::Read {
+        path: name.clone(),
+        source,
+    })?;
+    let empty = SourceFile::new(name.clone(), "");
+    if metadata.len() > limits.max_file_bytes as u64 {
+        return Err(invalid(
+            &empty,
+            vec![Diagnostic::error(format!(
+                "the file is {} bytes; a shader may have at most {} bytes",
+                metadata.len(),
+                limits.max_file_bytes
+            ))],
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|source| FrontendError::Read {
+        path: name.clone(),
+        source,
+    })?;
+    source_from_bytes(name, &bytes, limits)
+}
+
+/// Checks raw bytes (from a file, an upload or a test) and makes a source file of them.
+pub fn source_from_bytes(name: String, bytes: &[u8], limits: &InputLimits) -> Result<SourceFile, FrontendError> {
+    match limits::check_bytes(bytes, limits) {
+        Ok(text) => Ok(SourceFile::new(name, text)),
+        Err(problem) => {
+            // Show the problem on the file's own text where it can be shown.
+            let shown = String::from_utf8_lossy(&bytes[..bytes.len().min(limits.max_file_bytes)]).replace('\0', " ");
+            let file = SourceFile::new(name, if problem.offset.is_some() { shown } else { String::new() });
+            let mut diagnostic = Diagnostic::error(problem.message);
+            if let Some(offset) = problem.offset {
+                let offset = offset.min(file.text.len());
+                let end = file.text[offset..].chars().next().map_or(offset, |c| offset + c.len_utf8());
+                diagnostic = diagnostic.with_primary(offset..end, "");
+            }
+            if let Some(note) = problem.note {
+                diagnostic = diagnostic.with_note(note);
+            }
+            Err(invalid(&file, vec![diagnostic]))
+        }
+    }
+}
+
+const GEOMETRY_ONLY_LAYOUTS: [&str; 8] = [
+    "points",
+    "lines",
+    "triangles",
+    "line_strip",
+    "triangle_strip",
+    "max_vertices",
+    "invocations",
+    "lines_adjacency",
+];
+
+/// Parses a shader and checks its declarations; nothing is compiled yet.
+pub fn parse_shader(file: SourceFile, stage: Stage, limits: &InputLimits) -> Result<ParsedShader, FrontendError> {
+    if let Err(problem) = limits::check_structure(&file.text, limits) {
+        let mut diagnostic = Diagnostic::error(problem.message);
+        if let Some(offset) = problem.offset {
+            let end = (offset + 1).min(file.text.len());
+            diagnostic = diagnostic.with_primary(offset..end, "");
+        }
+        if let Some(note) = problem.note {
+            diagnostic = diagnostic.with_note(note);
+        }
+        return Err(invalid(&file, vec![diagnostic]));
+    }
+    let Some(version) = declarations::find_version(&file.text) else {
+        return Err(invalid(
+            &file,
+            vec![Diagnostic::error("the shader does not start with a `#version` line")
+                .with_primary(0..file.text.find('\n').unwrap_or(file.text.len()).min(1), "")
+                .with_note("the lab's shaders start with `#version 450 core` (any version from 330 to 460, core profile)")],
+        ));
+    };
+    match (version.number, version.profile.as_deref()) {
+        (Some(n), None | Some("core")) if (330..=460).contains(&n) => {}
+        (Some(n), Some(profile)) if (330..=460).contains(&n) => {
+            return Err(invalid(
+                &file,
+                vec![Diagnostic::error(format!("the `{profile}` profile is not supported"))
+                    .with_primary(version.range.clone(), "")
+                    .with_note("the lab uses the core profile: `#version 450 core`")],
+            ))
+        }
+        _ => {
+            return Err(invalid(
+                &file,
+                vec![Diagnostic::error("unsupported GLSL version")
+                    .with_primary(version.range.clone(), "")
+                    .with_note("the lab uses OpenGL 4.5: write a version from 330 to 460, core profile")],
+            ))
+        }
+    }
+    let unit = parse::parse(&file.text).map_err(|error| {
+        let range = if error.range.is_empty() {
+            let start = error.range.start.min(file.text.len());
+            let end = file.text[start..].chars().next().map_or(start, |c| start + c.len_utf8());
+            start..end
+        } else {
+            error.range.clone()
+        };
+        invalid(&file, vec![Diagnostic::error(error.message).with_primary(range, "")])
+    })?;
+    let declarations = Declarations::collect(&unit, &file.text);
+    let mut problems: Vec<Refusal> = declarations.refusals.clone();
+    if !declarations.has_main {
+        problems.push(Refusal {
+            range: file.text.len()..file.text.len(),
+            message: "the shader has no `main` function".into(),
+            note: None,
+        });
+    }
+    if stage != Stage::Geometry {
+        for layout in &declarations.layouts {
+            for (name, _, range) in &layout.layout.entries {
+                if GEOMETRY_ONLY_LAYOUTS.contains(&name.as_str()) {
+                    problems.push(Refusal {
+                        range: if range.is_empty() { layout.declaration.clone() } else { range.clone() },
+                        message: format!("`{name}` is a geometry-shader layout, but this is a {stage} shader"),
+                        note: Some(format!(
+                            "name the file `*_geometry.glsl` if it is a geometry shader; the stage comes from the file name ({})",
+                            Stage::accepted_suffixes()
+                        )),
+                    });
+                }
+            }
+        }
+    }
+    let geometry = if stage == Stage::Geometry {
+        match GeometryLayout::from_declarations(&declarations, file.text.len()) {
+            Ok(layout) => Some(layout),
+            Err(mut refusals) => {
+                problems.append(&mut refusals);
+                None
+            }
+        }
+    } else {
+        None
+    };
+    if !problems.is_empty() {
+        problems.sort_by_key(|p| p.range.start);
+        return Err(invalid(&file, problems.into_iter().map(refusal_diagnostic).collect()));
+    }
+    Ok(ParsedShader {
+        file,
+        stage,
+        unit,
+        declarations,
+        version,
+        geometry,
+    })
+}
+
+impl ParsedShader {
+    /// The linkage keys of this stage's outputs or inputs, in declaration order.
+    pub fn varying_keys(&self, direction: Direction) -> Vec<String> {
+        self.declarations.varyings(direction).map(|v| v.key.clone()).collect()
+    }
+
+    /// Rewrites the shader for naga with the given link plan, then parses and validates it.
+    pub fn compile(&self, plan: &LinkPlan, form: &GeometryForm) -> Result<CompiledShader, FrontendError> {
+        let rewritten = rewrite::rewrite(
+            &self.file.text,
+            &self.unit,
+            &self.declarations,
+            &self.version,
+            self.stage,
+            self.geometry.as_ref(),
+            plan,
+            form,
+        )
+        .map_err(|refusals| {
+            let mut refusals = refusals;
+            refusals.sort_by_key(|r| r.range.start);
+            invalid(&self.file, refusals.into_iter().map(refusal_diagnostic).collect())
+        })?;
+        let generated = rewritten.spliced;
+        let options = naga::front::glsl::Options::from(self.stage.naga_stage());
+        let module = naga::front::glsl::Frontend::default()
+            .parse(&options, &generated.text)
+            .map_err(|errors| {
+                let translated = errors
+                    .errors
+                    .iter()
+                    .map(|e| {
+                        let spans: Vec<_> = e.meta.to_range().map(|r| (r, String::new())).into_iter().collect();
+                        diagnostic::translate(&self.file, &generated, &e.kind.to_string(), &spans, &[])
+                    })
+                    .collect();
+                self.collect_translated(translated, &generated)
+            })?;
+        let mut validator = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), validation_capabilities());
+        let info = validator.validate(&module).map_err(|error| {
+            let spans: Vec<_> = error
+                .spans()
+                .filter_map(|(span, label)| span.to_range().map(|r| (r, label.clone())))
+                .collect();
+            let mut notes = Vec::new();
+            let mut source: &dyn std::error::Error = error.as_inner();
+            while let Some(next) = source.source() {
+                notes.push(next.to_string());
+                source = next;
+            }
+            let translated = diagnostic::translate(&self.file, &generated, &error.as_inner().to_string(), &spans, &notes);
+            self.collect_translated(vec![translated], &generated)
+        })?;
+        let reflection = reflect::reflect(self.stage, &module, &self.declarations, &rewritten.resolved, self.geometry.as_ref());
+        Ok(CompiledShader {
+            file: self.file.clone(),
+            stage: self.stage,
+            generated,
+            module,
+            info,
+            reflection,
+        })
+    }
+
+    fn collect_translated(&self, translated: Vec<diagnostic::Translated>, generated: &Spliced) -> FrontendError {
+        let mut student = Vec::new();
+        for item in translated {
+            match item {
+                diagnostic::Translated::Student(d) => student.push(d),
+                diagnostic::Translated::Internal(message) => {
+                    return FrontendError::Internal {
+                        path: self.file.name.clone(),
+                        message,
+                        generated: save_generated(&self.file.name, &generated.text),
+                    }
+                }
+            }
+        }
+        invalid(&self.file, student)
+    }
+}
+
+/// The capabilities the grader's renderer asks of every device.
+pub fn validation_capabilities() -> naga::valid::Capabilities {
+    naga::valid::Capabilities::default() | naga::valid::Capabilities::CUBE_ARRAY_TEXTURES
+}
+
+/// Keeps the generated text of an internal error for a bug report.
+fn save_generated(name: &str, text: &str) -> Option<PathBuf> {
+    use std::hash::{Hash, Hasher};
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    text.hash(&mut hasher);
+    let stem = Path::new(name).file_stem().and_then(|s| s.to_str()).unwrap_or("shader");
+    let path = std::env::temp_dir().join(format!("shadergrade-internal-{stem}-{:016x}.glsl", hasher.finish()));
+    std::fs::write(&path, text).ok().map(|_| path)
+}
+
+/// Runs front-end work on a thread of its own with a large stack and a time limit, so a
+/// pathological file can neither overflow the caller's stack nor hang the grader. A thread
+/// that runs past the limit is abandoned; the process exits without waiting for it.
+pub fn guarded<T: Send + 'static>(
+    name: &str,
+    limits: &InputLimits,
+    work: impl FnOnce() -> Result<T, FrontendError> + Send + 'static,
+) -> Result<T, FrontendError> {
+    let (sender, receiver) = mpsc::channel();
+    let spawned = std::thread::Builder::new()
+        .name("shadergrade-frontend".into())
+        .stack_size(256 << 20)
+        .spawn(move || {
+            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work));
+            let _ = sender.send(result);
+        });
+    if let Err(error) = spawned {
+        return Err(FrontendError::Internal {
+            path: name.to_owned(),
+            message: format!("cannot start the front end's thread: {error}"),
+            generated: None,
+        });
+    }
+    match receiver.recv_timeout(limits.time_limit) {
+        Ok(Ok(result)) => result,
+        Ok(Err(panic)) => {
+            let message = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "panic".into());
+            Err(FrontendError::Internal {
+                path: name.to_owned(),
+                message: format!("the front end panicked: {message}"),
+                generated: None,
+            })
+        }
+        Err(_) => Err(FrontendError::TimedOut {
+            path: name.to_owned(),
+            seconds: limits.time_limit.as_secs().max(1),
+        }),
+    }
+}
+
+/// Validates one file on its own, as `grade validate` does: the stage from the file name,
+/// locations and bindings in declaration order.
+pub fn validate_file(path: &Path, limits: &InputLimits) -> Result<CompiledShader, FrontendError> {
+    let stage = Stage::from_path(path).ok_or_else(|| FrontendError::UnknownStage {
+        path: path.display().to_string(),
+    })?;
+    let file = read_source(path, limits)?;
+    validate_source(file, stage, limits)
+}
+
+/// Validates text already read, in a guarded thread.
+pub fn validate_source(file: SourceFile, stage: Stage, limits: &InputLimits) -> Result<CompiledShader, FrontendError> {
+    let name = file.name.clone();
+    let limits_for_thread = limits.clone();
+    guarded(&name, limits, move || {
+        parse_shader(file, stage, &limits_for_thread)?.compile(&LinkPlan::default(), &GeometryForm::Validation)
+    })
+}
+
+pub use declarations::Direction as VaryingDirection;

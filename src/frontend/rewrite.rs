@@ -1,0 +1,794 @@
+//! The second pass: the edits that turn the lab's OpenGL GLSL into GLSL naga reads.
+//!
+//! Every edit is spliced into the original text (see [`super::splice`]); nothing is
+//! re-printed from the AST except the handful of global declarations that must change
+//! shape, and each of those is anchored to the student's own declaration.
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::ops::Range;
+
+use glsl_lang::ast::{self, ExprData, ExternalDeclarationData, FunIdentifierData};
+use glsl_lang::visitor::{Host, Visit, Visitor};
+
+use super::bindings;
+use super::declarations::{span_of, BindingInsert, Declarations, Direction, Refusal, VersionLine};
+use super::geometry::GeometryLayout;
+use super::splice::{Origin, Spliced, Splicer};
+use super::stage::Stage;
+use super::types::{GlslType, SamplerType};
+
+/// Locations and bindings decided by linking, by name; anything not named here is
+/// assigned in declaration order.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LinkPlan {
+    pub input_locations: HashMap<String, u32>,
+    pub output_locations: HashMap<String, u32>,
+    pub block_bindings: HashMap<String, u32>,
+    pub texture_units: HashMap<String, u32>,
+}
+
+/// Which generated form a geometry shader takes.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub enum GeometryForm {
+    /// A compute shader whose `EmitVertex()`/`EndPrimitive()` do nothing: enough for naga to
+    /// type-check the student's code.
+    #[default]
+    Validation,
+    /// A compute shader that runs the student's code: `prelude` holds generated declarations
+    /// and function bodies (written by the renderer's emulated stage), and the student's
+    /// `main` is renamed to [`STUDENT_MAIN`].
+    Emulation { prelude: String, epilogue: String },
+}
+
+/// The name a geometry shader's `main` gets in the emulation form.
+pub const STUDENT_MAIN: &str = "_sg_student_main";
+
+/// What the rewrite decided, for reflection.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Resolved {
+    pub input_locations: BTreeMap<String, u32>,
+    pub output_locations: BTreeMap<String, u32>,
+    pub block_bindings: BTreeMap<String, u32>,
+    pub texture_units: BTreeMap<String, u32>,
+    pub loose_block_binding: Option<u32>,
+    pub builtins: BTreeSet<String>,
+}
+
+pub struct Rewrite {
+    pub spliced: Spliced,
+    pub resolved: Resolved,
+}
+
+/// The name of the generated block that gathers a stage's loose uniforms.
+pub const LOOSE_BLOCK: &str = "_sg_DefaultUniforms";
+
+pub fn sampler_variable(name: &str) -> String {
+    format!("_sg_{name}_sampler")
+}
+
+/// Assigns each name a location: the student's own, then the link plan's, then the next
+/// free one in declaration order.
+fn assign_locations<'v>(
+    varyings: impl Iterator<Item = &'v super::declarations::Varying>,
+    plan: &HashMap<String, u32>,
+) -> BTreeMap<String, u32> {
+    let varyings: Vec<_> = varyings.collect();
+    let mut assigned = BTreeMap::new();
+    let mut used = BTreeSet::new();
+    for v in &varyings {
+        if let Some(location) = v.location.or_else(|| plan.get(&v.key).copied()) {
+            assigned.insert(v.key.clone(), location);
+            used.insert(location);
+        }
+    }
+    let mut next = 0;
+    for v in &varyings {
+        if assigned.contains_key(&v.key) {
+            continue;
+        }
+        while used.contains(&next) {
+            next += 1;
+        }
+        assigned.insert(v.key.clone(), next);
+        used.insert(next);
+    }
+    assigned
+}
+
+pub fn rewrite(
+    text: &str,
+    unit: &ast::TranslationUnit,
+    declarations: &Declarations,
+    version: &VersionLine,
+    stage: Stage,
+    geometry: Option<&GeometryLayout>,
+    plan: &LinkPlan,
+    form: &GeometryForm,
+) -> Result<Rewrite, Vec<Refusal>> {
+    let mut splicer = Splicer::new(text);
+    let mut resolved = Resolved::default();
+    let mut refusals = Vec::new();
+
+    // The version line: naga reads 440, 450 and 460 core; the lab's 330 to 430 core code
+    // means the same thing for everything the lab uses.
+    if !matches!(version.number, Some(450 | 460)) || version.profile.as_deref().is_some_and(|p| p != "core") {
+        splicer.rewrite(version.range.clone(), " 450 core");
+    }
+
+    // Texture units and uniform-block bindings.
+    let mut used_units: BTreeSet<u32> = declarations.samplers.iter().filter_map(|s| s.unit).collect();
+    used_units.extend(plan.texture_units.values().copied());
+    let mut next_unit = 0;
+    for sampler in &declarations.samplers {
+        let unit = sampler.unit.or_else(|| plan.texture_units.get(&sampler.name).copied()).unwrap_or_else(|| {
+            while used_units.contains(&next_unit) {
+                next_unit += 1;
+            }
+            used_units.insert(next_unit);
+            next_unit
+        });
+        if unit >= bindings::MAX_TEXTURE_UNITS {
+            refusals.push(Refusal {
+                range: sampler.name_range.clone(),
+                message: format!("texture unit {unit} is over the grader's {} units", bindings::MAX_TEXTURE_UNITS),
+                note: None,
+            });
+        }
+        if !sampler.array_text.is_empty() {
+            refusals.push(Refusal {
+                range: sampler.name_range.clone(),
+                message: "arrays of samplers are not supported".into(),
+                note: Some("declare one sampler per texture".into()),
+            });
+        }
+        resolved.texture_units.insert(sampler.name.clone(), unit);
+    }
+    let mut used_bindings: BTreeSet<u32> = declarations.uniform_blocks.iter().filter_map(|b| b.binding).collect();
+    used_bindings.extend(plan.block_bindings.values().copied());
+    let mut next_binding = 0;
+    for block in &declarations.uniform_blocks {
+        let binding = match block.binding {
+            Some(b) => b,
+            None => {
+                let b = plan.block_bindings.get(&block.name).copied().unwrap_or_else(|| {
+                    while used_bindings.contains(&next_binding) {
+                        next_binding += 1;
+                    }
+                    used_bindings.insert(next_binding);
+                    next_binding
+                });
+                let insert = format!("binding = {b}");
+                match block.binding_insert {
+                    BindingInsert::AfterLayoutParen(at) => {
+                        splicer.insert(at, format!("{insert}, "), Origin::Rewrite(block.declaration.clone()))
+                    }
+                    BindingInsert::AtStart(at) => {
+                        splicer.insert(at, format!("layout({insert}) "), Origin::Rewrite(block.declaration.clone()))
+                    }
+                }
+                b
+            }
+        };
+        if binding >= bindings::MAX_BLOCK_BINDINGS {
+            refusals.push(Refusal {
+                range: block.declaration.clone(),
+                message: format!(
+                    "uniform block binding {binding} is over the grader's {} bindings",
+                    bindings::MAX_BLOCK_BINDINGS
+                ),
+                note: None,
+            });
+        }
+        resolved.block_bindings.insert(block.name.clone(), binding);
+    }
+
+    // Loose uniforms, gathered into one std140 block where the first of them stood.
+    let loose_binding = bindings::loose_block_binding(stage);
+    let mut loose_by_declaration: BTreeMap<usize, Vec<&super::declarations::LooseUniform>> = BTreeMap::new();
+    for uniform in &declarations.loose_uniforms {
+        loose_by_declaration.entry(uniform.declaration.start).or_default().push(uniform);
+    }
+    let mut first_loose = true;
+    for uniforms in loose_by_declaration.values() {
+        let declaration = uniforms[0].declaration.clone();
+        let mut pieces = Vec::new();
+        if first_loose {
+            pieces.push((
+                format!("layout(std140, set = 0, binding = {loose_binding}) uniform {LOOSE_BLOCK} {{ "),
+                Origin::Synthetic,
+            ));
+        }
+        for uniform in uniforms {
+            let ty = uniform.ty.host_shareable_bool().unwrap_or(&uniform.type_text);
+            pieces.push((
+                format!("{ty} {}{}; ", uniform.name, uniform.array_text),
+                Origin::Rewrite(declaration.clone()),
+            ));
+        }
+        if first_loose {
+            // The rest of the loose uniforms join this block: the block is closed after the
+            // last of them, so its members keep the students' declaration order.
+            let rest: Vec<_> = declarations
+                .loose_uniforms
+                .iter()
+                .filter(|u| u.declaration.start != declaration.start)
+                .collect();
+            for uniform in &rest {
+                let ty = uniform.ty.host_shareable_bool().unwrap_or(&uniform.type_text);
+                pieces.push((
+                    format!("{ty} {}{}; ", uniform.name, uniform.array_text),
+                    Origin::Rewrite(uniform.declaration.clone()),
+                ));
+            }
+            pieces.push(("};".into(), Origin::Synthetic));
+            pieces.push((newlines_in(&text[declaration.clone()]), Origin::Rewrite(declaration.clone())));
+            splicer.replace_pieces(declaration, pieces);
+            first_loose = false;
+        } else {
+            splicer.delete(declaration);
+        }
+    }
+    if !declarations.loose_uniforms.is_empty() {
+        resolved.loose_block_binding = Some(loose_binding);
+    }
+
+    // Combined samplers, split into a texture and a sampler.
+    let mut sampler_declarations: BTreeMap<usize, Vec<&super::declarations::SamplerUniform>> = BTreeMap::new();
+    for sampler in &declarations.samplers {
+        sampler_declarations.entry(sampler.declaration.start).or_default().push(sampler);
+    }
+    for samplers in sampler_declarations.values() {
+        let declaration = samplers[0].declaration.clone();
+        let mut replacement = String::new();
+        for sampler in samplers {
+            let unit = resolved.texture_units[&sampler.name];
+            replacement.push_str(&format!(
+                "layout(set = 0, binding = {}) uniform {} {}; layout(set = 0, binding = {}) uniform {} {}; ",
+                bindings::texture_binding(unit),
+                sampler.ty.texture,
+                sampler.name,
+                bindings::sampler_binding(unit),
+                sampler.ty.sampler(),
+                sampler_variable(&sampler.name),
+            ));
+        }
+        replacement.push_str(&newlines_in(&text[declaration.clone()]));
+        splicer.rewrite(declaration, replacement.trim_start().to_owned());
+    }
+
+    // In and out variables.
+    let inputs = assign_locations(declarations.varyings(Direction::In), &plan.input_locations);
+    let outputs = assign_locations(declarations.varyings(Direction::Out), &plan.output_locations);
+    let emulated = stage == Stage::Geometry;
+    let needs_flat = |direction: Direction| match stage {
+        Stage::Vertex => direction == Direction::Out,
+        Stage::Fragment => direction == Direction::In,
+        _ => false,
+    };
+    let declare = |v: &super::declarations::Varying, location: Option<u32>| -> String {
+        let mut words = Vec::new();
+        if let Some(location) = location {
+            words.push(format!("layout(location = {location})"));
+        }
+        let mut interpolation: Vec<&str> = v.interpolation.clone();
+        if v.ty.is_integer() && needs_flat(v.direction) && !interpolation.contains(&"flat") {
+            // GL lets a vertex shader output an integer without `flat`; naga insists on it.
+            interpolation.retain(|q| *q != "smooth" && *q != "noperspective");
+            interpolation.push("flat");
+        }
+        words.extend(interpolation.iter().map(|s| s.to_string()));
+        words.push(if v.direction == Direction::In { "in".into() } else { "out".into() });
+        words.push(v.type_text.clone());
+        format!("{} {}{}; ", words.join(" "), v.variable, v.array_text)
+    };
+    let mut geometry_globals = Vec::new();
+    let gs_input_length = geometry.map_or(1, |g| g.input.vertex_count());
+    let handle_members = |splicer: &mut Splicer, declaration: Range<usize>, members: &[usize], geometry_globals: &mut Vec<(String, Origin)>| {
+        if emulated {
+            for &index in members {
+                let v = &declarations.varyings[index];
+                let array = if v.direction == Direction::In { format!("[{gs_input_length}]") } else { v.array_text.clone() };
+                geometry_globals.push((format!("{} {}{}; ", v.type_text, v.variable, array), Origin::Rewrite(v.range.clone())));
+            }
+            splicer.delete(declaration);
+            return;
+        }
+        let mut pieces = Vec::new();
+        let mut cursor = declaration.start;
+        for &index in members {
+            let v = &declarations.varyings[index];
+            let location = if v.direction == Direction::In { inputs.get(&v.key) } else { outputs.get(&v.key) };
+            // Keep the line breaks that stood before this member so later lines keep their numbers.
+            let gap_end = v.range.start.clamp(cursor, declaration.end);
+            pieces.push((newlines_in(&text[cursor..gap_end]), Origin::Rewrite(declaration.clone())));
+            pieces.push((declare(v, location.copied()), Origin::Rewrite(v.range.clone())));
+            cursor = gap_end;
+        }
+        pieces.push((newlines_in(&text[cursor..declaration.end]), Origin::Rewrite(declaration.clone())));
+        splicer.replace_pieces(declaration, pieces);
+    };
+    for group in &declarations.varying_declarations {
+        handle_members(&mut splicer, group.declaration.clone(), &group.members, &mut geometry_globals);
+    }
+    for block in &declarations.interface_blocks {
+        handle_members(&mut splicer, block.declaration.clone(), &block.members, &mut geometry_globals);
+    }
+    resolved.input_locations = if emulated { BTreeMap::new() } else { inputs };
+    resolved.output_locations = if emulated { BTreeMap::new() } else { outputs };
+
+    for range in &declarations.per_vertex_redeclarations {
+        splicer.delete(range.clone());
+    }
+    if emulated {
+        for layout in &declarations.layouts {
+            if layout.direction.is_some() {
+                splicer.delete(layout.declaration.clone());
+            }
+        }
+    }
+
+    // Function bodies and parameters.
+    let context = BodyContext::new(declarations, stage, text);
+    let mut walker = BodyWalker {
+        splicer: &mut splicer,
+        text,
+        context: &context,
+        parameter_samplers: HashMap::new(),
+        refusals: Vec::new(),
+        builtins: BTreeSet::new(),
+        gs_input_length,
+    };
+    for external in &unit.0 {
+        match &external.content {
+            ExternalDeclarationData::FunctionDefinition(definition) => {
+                walker.parameter_samplers.clear();
+                walker.prototype(&definition.prototype);
+                if emulated && definition.prototype.name.as_str() == "main" {
+                    if let GeometryForm::Emulation { .. } = form {
+                        walker.splicer.rewrite(span_of(&definition.prototype.name.span), STUDENT_MAIN);
+                    }
+                }
+                definition.statement.visit(&mut walker);
+            }
+            ExternalDeclarationData::Declaration(declaration) => {
+                if let ast::DeclarationData::FunctionPrototype(prototype) = &declaration.content {
+                    walker.parameter_samplers.clear();
+                    walker.prototype(prototype);
+                }
+            }
+            ExternalDeclarationData::Preprocessor(_) => {}
+        }
+    }
+    refusals.append(&mut walker.refusals);
+    resolved.builtins = std::mem::take(&mut walker.builtins);
+
+    // Generated declarations go just before the student's first global declaration.
+    let mut prelude: Vec<(String, Origin)> = Vec::new();
+    match stage {
+        Stage::Vertex => {
+            if resolved.builtins.contains("gl_Layer") {
+                prelude.push(("int _sg_gl_Layer = 0; ".into(), Origin::Synthetic));
+            }
+            if resolved.builtins.contains("gl_ViewportIndex") {
+                prelude.push(("int _sg_gl_ViewportIndex = 0; ".into(), Origin::Synthetic));
+            }
+        }
+        Stage::Geometry => {
+            if matches!(form, GeometryForm::Validation) {
+                prelude.push(("layout(local_size_x = 1) in; ".into(), Origin::Synthetic));
+            }
+            prelude.push((
+                format!(
+                    "vec4 _sg_gl_in_Position[{n}]; float _sg_gl_in_PointSize[{n}]; int _sg_gl_PrimitiveIDIn = 0; int _sg_gl_InvocationID = 0; vec4 _sg_gl_Position; float _sg_gl_PointSize; int _sg_gl_Layer = 0; int _sg_gl_ViewportIndex = 0; int _sg_gl_PrimitiveID = 0; ",
+                    n = gs_input_length
+                ),
+                Origin::Synthetic,
+            ));
+            prelude.append(&mut geometry_globals);
+            match form {
+                GeometryForm::Validation => prelude.push((
+                    "void _sg_EmitVertex() {} void _sg_EndPrimitive() {} ".into(),
+                    Origin::Synthetic,
+                )),
+                GeometryForm::Emulation { prelude: generated, .. } => {
+                    prelude.push((generated.clone(), Origin::Synthetic))
+                }
+            }
+        }
+        Stage::Fragment | Stage::Compute => {}
+    }
+    if !prelude.is_empty() {
+        let at = declarations.first_declaration.unwrap_or(text.len());
+        splicer.replace_pieces(at..at, prelude);
+    }
+    if let GeometryForm::Emulation { epilogue, .. } = form {
+        if stage == Stage::Geometry {
+            splicer.insert(text.len(), format!("\n{epilogue}"), Origin::Synthetic);
+        }
+    }
+
+    if !refusals.is_empty() {
+        return Err(refusals);
+    }
+    let spliced = splicer.finish().map_err(|conflict| {
+        vec![Refusal {
+            range: conflict.second.clone(),
+            message: format!("internal error: the grader's rewrite collided with itself ({conflict})"),
+            note: Some("this is a bug in shadergrade, not in your shader; please report it".into()),
+        }]
+    })?;
+    Ok(Rewrite { spliced, resolved })
+}
+
+fn newlines_in(text: &str) -> String {
+    text.chars().filter(|&c| c == '\n').collect()
+}
+
+/// Names the body rewrite looks for, gathered once per shader.
+struct BodyContext<'d> {
+    stage: Stage,
+    samplers: HashMap<&'d str, SamplerType>,
+    loose_bools: HashMap<&'d str, &'static str>,
+    /// Interface-block instance name -> (is an array, member name -> generated variable).
+    instances: HashMap<&'d str, (bool, HashMap<String, String>)>,
+    functions: &'d BTreeSet<String>,
+    /// Whether the shader enables an extension that lets a vertex shader write `gl_Layer`.
+    layer_extension: bool,
+}
+
+/// Extensions that let a vertex shader write `gl_Layer` and `gl_ViewportIndex`.
+pub const LAYER_EXTENSIONS: [&str; 3] = [
+    "GL_ARB_shader_viewport_layer_array",
+    "GL_AMD_vertex_shader_layer",
+    "GL_NV_viewport_array2",
+];
+
+impl<'d> BodyContext<'d> {
+    fn new(declarations: &'d Declarations, stage: Stage, text: &str) -> Self {
+        let mut instances = HashMap::new();
+        for block in &declarations.interface_blocks {
+            if let Some(instance) = &block.instance {
+                let members = block
+                    .members
+                    .iter()
+                    .map(|&i| {
+                        let v = &declarations.varyings[i];
+                        let member = v.key.rsplit('.').next().unwrap_or(&v.key).to_owned();
+                        (member, v.variable.clone())
+                    })
+                    .collect();
+                instances.insert(instance.as_str(), (block.instance_is_array, members));
+            }
+        }
+        BodyContext {
+            stage,
+            samplers: declarations.samplers.iter().map(|s| (s.name.as_str(), s.ty)).collect(),
+            loose_bools: declarations
+                .loose_uniforms
+                .iter()
+                .filter_map(|u| u.ty.host_shareable_bool().map(|t| (u.name.as_str(), t)))
+                .collect(),
+            instances,
+            functions: &declarations.functions,
+            layer_extension: super::declarations::find_extensions(text)
+                .iter()
+                .any(|e| LAYER_EXTENSIONS.contains(&e.as_str())),
+        }
+    }
+}
+
+struct BodyWalker<'s, 'a, 'c> {
+    splicer: &'s mut Splicer<'a>,
+    text: &'a str,
+    context: &'c BodyContext<'c>,
+    parameter_samplers: HashMap<String, SamplerType>,
+    refusals: Vec<Refusal>,
+    builtins: BTreeSet<String>,
+    gs_input_length: u32,
+}
+
+/// Built-ins renamed in each stage, and what they become.
+fn builtin_replacement(stage: Stage, name: &str) -> Option<&'static str> {
+    Some(match (stage, name) {
+        (_, "gl_VertexID") => "int(gl_VertexIndex)",
+        (_, "gl_InstanceID") => "int(gl_InstanceIndex)",
+        (Stage::Vertex | Stage::Geometry, "gl_Layer") => "_sg_gl_Layer",
+        (Stage::Vertex | Stage::Geometry, "gl_ViewportIndex") => "_sg_gl_ViewportIndex",
+        (Stage::Geometry, "gl_Position") => "_sg_gl_Position",
+        (Stage::Geometry, "gl_PointSize") => "_sg_gl_PointSize",
+        (Stage::Geometry, "gl_InvocationID") => "_sg_gl_InvocationID",
+        (Stage::Geometry, "gl_PrimitiveIDIn") => "_sg_gl_PrimitiveIDIn",
+        (Stage::Geometry, "gl_PrimitiveID") => "_sg_gl_PrimitiveID",
+        _ => return None,
+    })
+}
+
+impl BodyWalker<'_, '_, '_> {
+    fn refuse(&mut self, range: Range<usize>, message: impl Into<String>, note: Option<String>) {
+        self.refusals.push(Refusal {
+            range,
+            message: message.into(),
+            note,
+        });
+    }
+
+    fn sampler_of(&self, name: &str) -> Option<SamplerType> {
+        self.parameter_samplers
+            .get(name)
+            .copied()
+            .or_else(|| self.context.samplers.get(name).copied())
+    }
+
+    /// Sampler parameters become a texture and a sampler parameter.
+    fn prototype(&mut self, prototype: &ast::FunctionPrototype) {
+        for parameter in &prototype.parameters {
+            let (ty, name, end) = match &parameter.content {
+                ast::FunctionParameterDeclarationData::Named(_, declarator) => (
+                    &declarator.ty,
+                    Some(declarator.ident.ident.as_str().to_owned()),
+                    span_of(&declarator.span).end,
+                ),
+                ast::FunctionParameterDeclarationData::Unnamed(_, ty) => (ty, None, span_of(&ty.span).end),
+            };
+            if let GlslType::Sampler(sampler) = GlslType::from_ast(&ty.ty.content) {
+                self.splicer.rewrite(span_of(&ty.ty.span), sampler.texture);
+                let extra = match &name {
+                    Some(name) => format!(", {} {}", sampler.sampler(), sampler_variable(name)),
+                    None => format!(", {}", sampler.sampler()),
+                };
+                self.splicer.insert(end, extra, Origin::Rewrite(span_of(&parameter.span)));
+                if let Some(name) = name {
+                    self.parameter_samplers.insert(name, sampler);
+                }
+            }
+        }
+    }
+
+    /// Checks that a span really holds the token we are about to rewrite: a token that came
+    /// out of a macro expansion has no place of its own in the text to edit.
+    fn token_at(&mut self, range: &Range<usize>, expected: &str) -> bool {
+        if self.text.get(range.clone()) == Some(expected) {
+            return true;
+        }
+        self.refuse(
+            range.clone(),
+            format!("`{expected}` comes out of a macro here, and the grader must rewrite it"),
+            Some(format!("write `{expected}` directly instead of through a macro")),
+        );
+        false
+    }
+
+    fn variable(&mut self, identifier: &ast::Identifier) {
+        let name = identifier.as_str();
+        let range = span_of(&identifier.span);
+        if name.starts_with("gl_") {
+            self.builtins.insert(name.to_owned());
+        }
+        if self.context.stage == Stage::Vertex
+            && matches!(name, "gl_Layer" | "gl_ViewportIndex")
+            && !self.context.layer_extension
+        {
+            self.refuse(
+                range,
+                format!("`{name}` in a vertex shader needs `#extension GL_ARB_shader_viewport_layer_array : require`"),
+                Some("without the extension only a geometry shader may write the layer".into()),
+            );
+            return;
+        }
+        if let Some(replacement) = builtin_replacement(self.context.stage, name) {
+            if self.token_at(&range, name) {
+                self.splicer.rewrite(range, replacement);
+            }
+            return;
+        }
+        if name == "gl_in" {
+            self.refuse(range, "`gl_in` must be indexed and a member read, e.g. `gl_in[i].gl_Position`", None);
+            return;
+        }
+        if let Some(sampler) = self.sampler_of(name) {
+            if self.token_at(&range, name) {
+                self.splicer
+                    .rewrite(range, format!("{}({name}, {})", sampler.combined, sampler_variable(name)));
+            }
+            return;
+        }
+        if let Some(carrier) = self.context.loose_bools.get(name) {
+            if self.token_at(&range, name) {
+                let replacement = if *carrier == "uint" {
+                    format!("({name} != 0u)")
+                } else {
+                    format!("notEqual({name}, {carrier}(0u))")
+                };
+                self.splicer.rewrite(range, replacement);
+            }
+            return;
+        }
+        if self.context.instances.contains_key(name) {
+            self.refuse(
+                range,
+                format!("`{name}` is used as a whole; the grader supports interface blocks member by member"),
+                Some(format!("read or write its members, e.g. `{name}.member`")),
+            );
+        }
+    }
+
+    /// `instance.member` and `instance[i].member` of an interface block, and `gl_in[i].x`.
+    fn member_access(&mut self, whole: &ast::Expr, base: &ast::Expr, field: &ast::Identifier) -> bool {
+        let whole_range = span_of(&whole.span);
+        let (variable, index) = match &base.content {
+            ExprData::Variable(v) => (v, None),
+            ExprData::Bracket(array, index) => match &array.content {
+                ExprData::Variable(v) => (v, Some(index)),
+                _ => return false,
+            },
+            _ => return false,
+        };
+        let name = variable.as_str();
+        let replacement = if name == "gl_in" {
+            if self.context.stage != Stage::Geometry {
+                return false;
+            }
+            match field.as_str() {
+                "gl_Position" => "_sg_gl_in_Position".to_owned(),
+                "gl_PointSize" => "_sg_gl_in_PointSize".to_owned(),
+                other => {
+                    self.refuse(span_of(&field.span), format!("`gl_in[].{other}` is not supported"), None);
+                    return true;
+                }
+            }
+        } else if let Some((_, members)) = self.context.instances.get(name) {
+            match members.get(field.as_str()) {
+                Some(variable) => variable.clone(),
+                None => {
+                    self.refuse(
+                        whole_range,
+                        format!("the interface block `{name}` has no member `{}`", field.as_str()),
+                        None,
+                    );
+                    return true;
+                }
+            }
+        } else {
+            return false;
+        };
+        self.builtins.extend((name == "gl_in").then(|| "gl_in".to_owned()));
+        let variable_range = span_of(&variable.span);
+        if !self.token_at(&variable_range, name) {
+            return true;
+        }
+        self.splicer.rewrite(variable_range, replacement);
+        let base_end = span_of(&base.span).end;
+        self.splicer.delete(base_end..whole_range.end);
+        if let Some(index) = index {
+            self.expr(index);
+        }
+        true
+    }
+
+    fn call(&mut self, whole: &ast::Expr, callee: &ast::FunIdentifier, arguments: &[ast::Expr]) {
+        let whole_range = span_of(&whole.span);
+        let (name, name_range) = match &callee.content {
+            FunIdentifierData::Expr(expr) => match &expr.content {
+                ExprData::Variable(v) => (Some(v.as_str().to_owned()), span_of(&v.span)),
+                ExprData::Dot(base, method) if method.as_str() == "length" => {
+                    self.length_call(whole, base);
+                    return;
+                }
+                _ => {
+                    self.expr(expr);
+                    (None, 0..0)
+                }
+            },
+            FunIdentifierData::TypeSpecifier(ty) => match &ty.ty.content {
+                ast::TypeSpecifierNonArrayData::TypeName(name) => (Some(name.as_str().to_owned()), span_of(&ty.span)),
+                _ => (None, 0..0),
+            },
+        };
+        let name = name.unwrap_or_default();
+        let stage = self.context.stage;
+        match name.as_str() {
+            "EmitVertex" | "EndPrimitive" => {
+                if stage == Stage::Geometry {
+                    if self.token_at(&name_range, &name) {
+                        self.splicer.rewrite(name_range, format!("_sg_{name}"));
+                    }
+                } else {
+                    self.refuse(
+                        name_range,
+                        format!("`{name}()` exists only in geometry shaders"),
+                        Some(format!("this is a {stage} shader")),
+                    );
+                }
+            }
+            "EmitStreamVertex" | "EndStreamPrimitive" => self.refuse(
+                name_range,
+                "several geometry-shader output streams are not supported",
+                Some("use `EmitVertex()` and `EndPrimitive()`".into()),
+            ),
+            n if n.starts_with("atomic") || n.starts_with("imageAtomic") => self.refuse(
+                name_range,
+                format!("`{n}` is not supported: the grader's shaders may not use atomics"),
+                None,
+            ),
+            "texture" if stage != Stage::Fragment => {
+                // Outside the fragment stage there are no derivatives, so GL samples the base
+                // level; naga wants that said explicitly.
+                if self.token_at(&name_range, "texture") && self.text.as_bytes().get(whole_range.end - 1) == Some(&b')') {
+                    self.splicer.rewrite(name_range, "textureLod");
+                    self.splicer.insert(whole_range.end - 1, ", 0.0", Origin::Rewrite(whole_range.clone()));
+                }
+            }
+            _ => {}
+        }
+        let user_function = self.context.functions.contains(&name);
+        for argument in arguments {
+            if user_function {
+                if let ExprData::Variable(v) = &argument.content {
+                    if self.sampler_of(v.as_str()).is_some() {
+                        let range = span_of(&v.span);
+                        if self.token_at(&range, v.as_str()) {
+                            self.splicer.insert(
+                                range.end,
+                                format!(", {}", sampler_variable(v.as_str())),
+                                Origin::Rewrite(range.clone()),
+                            );
+                        }
+                        continue;
+                    }
+                }
+            }
+            self.expr(argument);
+        }
+    }
+
+    /// `gl_in.length()` and `in_data.length()` are the input primitive's vertex count.
+    fn length_call(&mut self, whole: &ast::Expr, base: &ast::Expr) {
+        if let ExprData::Variable(v) = &base.content {
+            let is_input_array = v.as_str() == "gl_in"
+                || self.context.instances.get(v.as_str()).is_some_and(|(array, _)| *array);
+            if is_input_array && self.context.stage == Stage::Geometry {
+                self.splicer.rewrite(span_of(&whole.span), format!("{}", self.gs_input_length));
+                return;
+            }
+        }
+        self.expr(base);
+    }
+
+    fn expr(&mut self, expr: &ast::Expr) {
+        match &expr.content {
+            ExprData::Variable(identifier) => self.variable(identifier),
+            ExprData::IntConst(_)
+            | ExprData::UIntConst(_)
+            | ExprData::BoolConst(_)
+            | ExprData::FloatConst(_)
+            | ExprData::DoubleConst(_) => {}
+            ExprData::Unary(_, e) | ExprData::PostInc(e) | ExprData::PostDec(e) => self.expr(e),
+            ExprData::Binary(_, a, b) | ExprData::Bracket(a, b) | ExprData::Comma(a, b) => {
+                self.expr(a);
+                self.expr(b);
+            }
+            ExprData::Assignment(a, _, b) => {
+                self.expr(a);
+                self.expr(b);
+            }
+            ExprData::Ternary(a, b, c) => {
+                self.expr(a);
+                self.expr(b);
+                self.expr(c);
+            }
+            ExprData::FunCall(callee, arguments) => self.call(expr, callee, arguments),
+            ExprData::Dot(base, field) => {
+                if !self.member_access(expr, base, field) {
+                    self.expr(base);
+                }
+            }
+        }
+    }
+}
+
+impl Visitor for BodyWalker<'_, '_, '_> {
+    fn visit_expr(&mut self, expr: &ast::Expr) -> Visit {
+        self.expr(expr);
+        Visit::Parent
+    }
+}

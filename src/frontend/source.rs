@@ -1,0 +1,42 @@
+//! A shader's original text, as the student wrote it, with line and column look-ups.
+
+use std::ops::Range;
+
+/// One shader file as read from disk (after the input limits were checked).
+#[derive(Clone, Debug)]
+pub struct SourceFile {
+    /// The name shown in diagnostics: the path as the user gave it.
+    pub name: String,
+    pub text: String,
+    line_starts: Vec<usize>,
+}
+
+impl SourceFile {
+    pub fn new(name: impl Into<String>, text: impl Into<String>) -> Self {
+        let text = text.into();
+        let line_starts = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        SourceFile {
+            name: name.into(),
+            text,
+            line_starts,
+        }
+    }
+
+    /// 1-based line and column (in characters) of a byte offset.
+    pub fn line_col(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.text.len());
+        let line = self.line_starts.partition_point(|&s| s <= offset) - 1;
+        let start = self.line_starts[line];
+        let col = self.text[start..offset].chars().count() + 1;
+        (line + 1, col)
+    }
+
+    /// The text of a byte range, clamped to the file.
+    pub fn slice(&self, range: Range<usize>) -> &str {
+        let end = range.end.min(self.text.len());
+        let start = range.start.min(end);
+        self.text.get(start..end).unwrap_or("")
+    }
+}

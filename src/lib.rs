@@ -1,0 +1,7 @@
+//! shadergrade: a shader test framework and grader for GPU-rendering courses.
+//!
+//! The pipeline is laid out by stage: [`frontend`] reads the lab's OpenGL GLSL and
+//! validates it with naga; [`compare`] diffs rendered faces on the CPU.
+
+pub mod compare;
+pub mod frontend;

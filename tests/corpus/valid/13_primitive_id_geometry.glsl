@@ -1,0 +1,32 @@
+#version 450 core
+
+// gl_PrimitiveIDIn selects the layer; gl_PrimitiveID passes it to the fragment shader.
+
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+
+in VertexData {
+    vec3 position_ws;
+    vec3 normal_ws;
+    vec2 tex_coord;
+} in_data[];
+
+out VertexData {
+    vec3 position_ws;
+    vec3 normal_ws;
+    vec2 tex_coord;
+} out_data;
+
+void main()
+{
+    for (int i = 0; i < 3; i++) {
+        gl_Layer = gl_PrimitiveIDIn % 6;
+        gl_PrimitiveID = gl_PrimitiveIDIn;
+        gl_Position = gl_in[i].gl_Position;
+        out_data.position_ws = in_data[i].position_ws;
+        out_data.normal_ws = in_data[i].normal_ws;
+        out_data.tex_coord = in_data[i].tex_coord;
+        EmitVertex();
+    }
+    EndPrimitive();
+}
