@@ -11,7 +11,11 @@ use clap::{Parser, Subcommand};
 use shadergrade::frontend::{self, FrontendError, InputLimits};
 
 #[derive(Parser)]
-#[command(name = "grade", version, about = "Grade the lab's shaders: validate, render, compare.")]
+#[command(
+    name = "grade",
+    version,
+    about = "Grade the lab's shaders: validate, render, compare."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -51,7 +55,10 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<Outcome> {
     match cli.command {
-        Command::Validate { files, show_generated } => Ok(validate(&files, show_generated)),
+        Command::Validate {
+            files,
+            show_generated,
+        } => Ok(validate(&files, show_generated)),
     }
 }
 

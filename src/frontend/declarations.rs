@@ -13,7 +13,9 @@ use super::types::GlslType;
 
 /// The byte range of an AST node in the original text.
 pub fn span_of(span: &Option<NodeSpan>) -> Range<usize> {
-    span.map_or(0..0, |s| usize::from(s.start().offset)..usize::from(s.end().offset))
+    span.map_or(0..0, |s| {
+        usize::from(s.start().offset)..usize::from(s.end().offset)
+    })
 }
 
 /// `#version N [profile]`, found in the text since glsl-lang keeps directives apart.
@@ -65,7 +67,11 @@ fn find_version_after(_text: &str, _offset: usize) -> Option<VersionLine> {
 pub fn find_extensions(text: &str) -> Vec<String> {
     text.lines()
         .filter_map(|line| {
-            let rest = line.trim_start().strip_prefix('#')?.trim_start().strip_prefix("extension")?;
+            let rest = line
+                .trim_start()
+                .strip_prefix('#')?
+                .trim_start()
+                .strip_prefix("extension")?;
             let name = rest.split(':').next()?.trim();
             (!name.is_empty()).then(|| name.to_owned())
         })
@@ -162,17 +168,21 @@ pub fn qualifiers(qualifier: &Option<ast::TypeQualifier>) -> Qualifiers {
                                 span_of(&id.span),
                             ));
                         }
-                        ast::LayoutQualifierSpecData::Shared => {
-                            result.layout.entries.push(("shared".to_owned(), None, span_of(&id.span)))
-                        }
+                        ast::LayoutQualifierSpecData::Shared => result.layout.entries.push((
+                            "shared".to_owned(),
+                            None,
+                            span_of(&id.span),
+                        )),
                     }
                 }
             }
-            Q::Interpolation(interpolation) => result.interpolation.push(match interpolation.content {
-                ast::InterpolationQualifierData::Flat => "flat",
-                ast::InterpolationQualifierData::Smooth => "smooth",
-                ast::InterpolationQualifierData::NoPerspective => "noperspective",
-            }),
+            Q::Interpolation(interpolation) => {
+                result.interpolation.push(match interpolation.content {
+                    ast::InterpolationQualifierData::Flat => "flat",
+                    ast::InterpolationQualifierData::Smooth => "smooth",
+                    ast::InterpolationQualifierData::NoPerspective => "noperspective",
+                })
+            }
             Q::Invariant | Q::Precise | Q::Precision(_) => {}
         }
     }
@@ -323,7 +333,12 @@ impl Declarations {
         });
     }
 
-    fn collect_declaration(&mut self, declaration: &ast::Declaration, range: Range<usize>, text: &str) {
+    fn collect_declaration(
+        &mut self,
+        declaration: &ast::Declaration,
+        range: Range<usize>,
+        text: &str,
+    ) {
         match &declaration.content {
             DeclarationData::FunctionPrototype(prototype) => {
                 self.functions.insert(prototype.name.as_str().to_owned());
@@ -367,13 +382,22 @@ impl Declarations {
                 _ => None,
             };
             if let Some((message, note)) = message {
-                let at = if entry_range.is_empty() { range.clone() } else { entry_range.clone() };
+                let at = if entry_range.is_empty() {
+                    range.clone()
+                } else {
+                    entry_range.clone()
+                };
                 self.refuse(at, message, Some(note));
             }
         }
     }
 
-    fn collect_variables(&mut self, list: &ast::InitDeclaratorList, range: Range<usize>, text: &str) {
+    fn collect_variables(
+        &mut self,
+        list: &ast::InitDeclaratorList,
+        range: Range<usize>,
+        text: &str,
+    ) {
         let head = &list.head;
         let q = qualifiers(&head.ty.qualifier);
         self.check_layout(&q.layout, &range);
@@ -387,7 +411,11 @@ impl Declarations {
             .map(|a| text[span_of(&a.span)].to_owned())
             .unwrap_or_default();
         if q.patch {
-            self.refuse(range.clone(), "`patch` variables belong to tessellation, which is not supported", None);
+            self.refuse(
+                range.clone(),
+                "`patch` variables belong to tessellation, which is not supported",
+                None,
+            );
             return;
         }
         if matches!(ty, GlslType::OtherOpaque("atomic_uint")) {
@@ -405,8 +433,16 @@ impl Declarations {
                 .as_ref()
                 .map(|a| text[span_of(&a.span)].to_owned())
                 .unwrap_or_default();
-            let initializer = head.initializer.as_ref().map(|i| text[span_of(&i.span)].to_owned());
-            declarators.push((name.as_str().to_owned(), span_of(&name.span), format!("{type_array}{array}"), initializer));
+            let initializer = head
+                .initializer
+                .as_ref()
+                .map(|i| text[span_of(&i.span)].to_owned());
+            declarators.push((
+                name.as_str().to_owned(),
+                span_of(&name.span),
+                format!("{type_array}{array}"),
+                initializer,
+            ));
         }
         for tail in &list.tail {
             let array = tail
@@ -415,7 +451,10 @@ impl Declarations {
                 .as_ref()
                 .map(|a| text[span_of(&a.span)].to_owned())
                 .unwrap_or_default();
-            let initializer = tail.initializer.as_ref().map(|i| text[span_of(&i.span)].to_owned());
+            let initializer = tail
+                .initializer
+                .as_ref()
+                .map(|i| text[span_of(&i.span)].to_owned());
             declarators.push((
                 tail.ident.ident.as_str().to_owned(),
                 span_of(&tail.ident.ident.span),
@@ -430,14 +469,19 @@ impl Declarations {
                     GlslType::Sampler(sampler) => self.samplers.push(SamplerUniform {
                         name,
                         ty: *sampler,
-                        unit: q.layout.value("binding").and_then(|v| u32::try_from(v).ok()),
+                        unit: q
+                            .layout
+                            .value("binding")
+                            .and_then(|v| u32::try_from(v).ok()),
                         declaration: range.clone(),
                         name_range,
                         array_text,
                     }),
-                    GlslType::OtherOpaque(what) => {
-                        self.refuse(span_of(&type_specifier.span), format!("`{what}` uniforms are not supported"), None)
-                    }
+                    GlslType::OtherOpaque(what) => self.refuse(
+                        span_of(&type_specifier.span),
+                        format!("`{what}` uniforms are not supported"),
+                        None,
+                    ),
                     _ => self.loose_uniforms.push(LooseUniform {
                         name,
                         ty: ty.clone(),
@@ -468,7 +512,10 @@ impl Declarations {
                     type_text: type_text.clone(),
                     array_text,
                     interpolation: q.interpolation.clone(),
-                    location: q.layout.value("location").and_then(|v| u32::try_from(v).ok()),
+                    location: q
+                        .layout
+                        .value("location")
+                        .and_then(|v| u32::try_from(v).ok()),
                     range: name_range,
                     block: None,
                 });
@@ -489,17 +536,28 @@ impl Declarations {
             return;
         }
         if q.uniform || q.buffer {
-            let layout_paren = block.qualifier.qualifiers.iter().find_map(|spec| match &spec.content {
-                ast::TypeQualifierSpecData::Layout(layout) => {
-                    let start = span_of(&layout.span).start;
-                    text[start..].find('(').map(|p| start + p + 1)
-                }
-                _ => None,
-            });
+            let layout_paren =
+                block
+                    .qualifier
+                    .qualifiers
+                    .iter()
+                    .find_map(|spec| match &spec.content {
+                        ast::TypeQualifierSpecData::Layout(layout) => {
+                            let start = span_of(&layout.span).start;
+                            text[start..].find('(').map(|p| start + p + 1)
+                        }
+                        _ => None,
+                    });
             self.uniform_blocks.push(UniformBlock {
                 name,
-                instance: block.identifier.as_ref().map(|i| i.ident.as_str().to_owned()),
-                binding: q.layout.value("binding").and_then(|v| u32::try_from(v).ok()),
+                instance: block
+                    .identifier
+                    .as_ref()
+                    .map(|i| i.ident.as_str().to_owned()),
+                binding: q
+                    .layout
+                    .value("binding")
+                    .and_then(|v| u32::try_from(v).ok()),
                 declaration: range.clone(),
                 binding_insert: match layout_paren {
                     Some(at) => BindingInsert::AfterLayoutParen(at),
@@ -513,11 +571,21 @@ impl Declarations {
             return;
         };
         if q.patch {
-            self.refuse(range, "`patch` blocks belong to tessellation, which is not supported", None);
+            self.refuse(
+                range,
+                "`patch` blocks belong to tessellation, which is not supported",
+                None,
+            );
             return;
         }
-        let instance = block.identifier.as_ref().map(|i| i.ident.as_str().to_owned());
-        let instance_is_array = block.identifier.as_ref().is_some_and(|i| i.array_spec.is_some());
+        let instance = block
+            .identifier
+            .as_ref()
+            .map(|i| i.ident.as_str().to_owned());
+        let instance_is_array = block
+            .identifier
+            .as_ref()
+            .is_some_and(|i| i.array_spec.is_some());
         // An arrayed block (`out Corners { vec2 corner; } corners[2];`) flattens into arrayed
         // members (`corner[2]`); a geometry shader's input arrays are sized later instead.
         let instance_array_text = block
@@ -555,7 +623,10 @@ impl Declarations {
                     type_text: type_text.clone(),
                     array_text,
                     interpolation: interpolation.clone(),
-                    location: field_q.layout.value("location").and_then(|v| u32::try_from(v).ok()),
+                    location: field_q
+                        .layout
+                        .value("location")
+                        .and_then(|v| u32::try_from(v).ok()),
                     range: span_of(&field.span),
                     block: Some(block_index),
                 });
@@ -572,6 +643,8 @@ impl Declarations {
     }
 
     pub fn varyings(&self, direction: Direction) -> impl Iterator<Item = &Varying> {
-        self.varyings.iter().filter(move |v| v.direction == direction)
+        self.varyings
+            .iter()
+            .filter(move |v| v.direction == direction)
     }
 }

@@ -59,7 +59,10 @@ impl Diagnostic {
 
     /// The first primary label's range.
     pub fn primary_range(&self) -> Option<Range<usize>> {
-        self.labels.iter().find(|l| l.primary).map(|l| l.range.clone())
+        self.labels
+            .iter()
+            .find(|l| l.primary)
+            .map(|l| l.range.clone())
     }
 }
 
@@ -95,7 +98,11 @@ impl Diagnostics {
     pub fn render(&self, color: bool) -> String {
         let files = SimpleFile::new(self.file.name.as_str(), self.file.text.as_str());
         let config = term::Config::default();
-        let mut buffer = if color { termcolor::Buffer::ansi() } else { termcolor::Buffer::no_color() };
+        let mut buffer = if color {
+            termcolor::Buffer::ansi()
+        } else {
+            termcolor::Buffer::no_color()
+        };
         for item in &self.items {
             let severity = match item.severity {
                 Severity::Error => Codespan::error(),
@@ -183,10 +190,7 @@ pub fn translate(
     // A label after the function's start is the student's expression; one before it is a
     // global declaration the expression refers to. The expression is what needs fixing.
     if let Some(function) = &function_note {
-        if let Some(inside) = labels
-            .iter()
-            .position(|l| l.range.start >= function.start)
-        {
+        if let Some(inside) = labels.iter().position(|l| l.range.start >= function.start) {
             for (i, label) in labels.iter_mut().enumerate() {
                 label.primary = i == inside;
             }
@@ -204,7 +208,9 @@ pub fn translate(
         }
     }
     // The most specific message is the last in naga's chain of causes.
-    let mut chain: Vec<String> = std::iter::once(message.to_owned()).chain(notes.iter().cloned()).collect();
+    let mut chain: Vec<String> = std::iter::once(message.to_owned())
+        .chain(notes.iter().cloned())
+        .collect();
     let specific = chain.pop().unwrap_or_default();
     let readable = |text: &str| {
         let mut text = readable_types(text);
@@ -242,13 +248,22 @@ fn readable_types(text: &str) -> String {
         let inner = format!("Scalar {{ kind: {kind}, width: {width} }}");
         for (columns_name, columns) in sizes {
             for (rows_name, rows) in sizes {
-                let matrix = format!("Matrix {{ columns: {columns_name}, rows: {rows_name}, scalar: {inner} }}");
-                let glsl = if columns == rows { format!("mat{columns}") } else { format!("mat{columns}x{rows}") };
+                let matrix = format!(
+                    "Matrix {{ columns: {columns_name}, rows: {rows_name}, scalar: {inner} }}"
+                );
+                let glsl = if columns == rows {
+                    format!("mat{columns}")
+                } else {
+                    format!("mat{columns}x{rows}")
+                };
                 text = text.replace(&matrix, &glsl);
             }
         }
         for (size_name, size) in sizes {
-            text = text.replace(&format!("Vector {{ size: {size_name}, scalar: {inner} }}"), &format!("{vector}{size}"));
+            text = text.replace(
+                &format!("Vector {{ size: {size_name}, scalar: {inner} }}"),
+                &format!("{vector}{size}"),
+            );
         }
         text = text.replace(&format!("Scalar({inner})"), scalar);
     }
@@ -258,7 +273,10 @@ fn readable_types(text: &str) -> String {
 /// Rewords naga messages that would mislead a student.
 fn rephrase(text: &str) -> String {
     // naga reports a built-in called with arguments no overload takes as an unknown function.
-    if let Some(name) = text.strip_prefix("Unknown function '").and_then(|r| r.strip_suffix('\'')) {
+    if let Some(name) = text
+        .strip_prefix("Unknown function '")
+        .and_then(|r| r.strip_suffix('\''))
+    {
         if GLSL_BUILTINS.contains(&name) {
             return format!("no overload of the built-in `{name}` takes these arguments");
         }
@@ -276,12 +294,62 @@ fn rephrase(text: &str) -> String {
 /// GLSL built-in functions the lab's shaders call; a "not found" on one of them means the
 /// arguments are wrong, not the name.
 const GLSL_BUILTINS: &[&str] = &[
-    "abs", "acos", "all", "any", "asin", "atan", "ceil", "clamp", "cos", "cross", "degrees", "determinant",
-    "distance", "dot", "equal", "exp", "exp2", "faceforward", "floor", "fract", "greaterThan", "inverse",
-    "inversesqrt", "length", "lessThan", "log", "log2", "matrixCompMult", "max", "min", "mix", "mod",
-    "normalize", "not", "notEqual", "outerProduct", "pow", "radians", "reflect", "refract", "round", "sign",
-    "sin", "smoothstep", "sqrt", "step", "tan", "texelFetch", "texture", "textureGrad", "textureLod",
-    "textureOffset", "textureProj", "textureSize", "transpose", "trunc",
+    "abs",
+    "acos",
+    "all",
+    "any",
+    "asin",
+    "atan",
+    "ceil",
+    "clamp",
+    "cos",
+    "cross",
+    "degrees",
+    "determinant",
+    "distance",
+    "dot",
+    "equal",
+    "exp",
+    "exp2",
+    "faceforward",
+    "floor",
+    "fract",
+    "greaterThan",
+    "inverse",
+    "inversesqrt",
+    "length",
+    "lessThan",
+    "log",
+    "log2",
+    "matrixCompMult",
+    "max",
+    "min",
+    "mix",
+    "mod",
+    "normalize",
+    "not",
+    "notEqual",
+    "outerProduct",
+    "pow",
+    "radians",
+    "reflect",
+    "refract",
+    "round",
+    "sign",
+    "sin",
+    "smoothstep",
+    "sqrt",
+    "step",
+    "tan",
+    "texelFetch",
+    "texture",
+    "textureGrad",
+    "textureLod",
+    "textureOffset",
+    "textureProj",
+    "textureSize",
+    "transpose",
+    "trunc",
 ];
 
 /// `[14] (of type bool)` where no snippet names handle 14 reads as `a bool`.

@@ -62,7 +62,10 @@ pub struct GeometryLayout {
 
 impl GeometryLayout {
     /// Reads the layouts and checks them against GL 4.5's limits.
-    pub fn from_declarations(declarations: &Declarations, file_end: usize) -> Result<GeometryLayout, Vec<Refusal>> {
+    pub fn from_declarations(
+        declarations: &Declarations,
+        file_end: usize,
+    ) -> Result<GeometryLayout, Vec<Refusal>> {
         let mut problems = Vec::new();
         let mut input = None;
         let mut output = None;
@@ -72,7 +75,11 @@ impl GeometryLayout {
         let mut output_range = 0..0;
         for layout in &declarations.layouts {
             for (name, value, range) in &layout.layout.entries {
-                let range = if range.is_empty() { layout.declaration.clone() } else { range.clone() };
+                let range = if range.is_empty() {
+                    layout.declaration.clone()
+                } else {
+                    range.clone()
+                };
                 match (layout.direction, name.as_str()) {
                     (Some(Direction::In), "points") => input = Some(InputPrimitive::Points),
                     (Some(Direction::In), "lines") => input = Some(InputPrimitive::Lines),
@@ -132,7 +139,10 @@ impl GeometryLayout {
             problems.push(missing("input primitive", "layout(triangles) in;"));
         }
         if output.is_none() {
-            problems.push(missing("output primitive", "layout(triangle_strip, max_vertices = 3) out;"));
+            problems.push(missing(
+                "output primitive",
+                "layout(triangle_strip, max_vertices = 3) out;",
+            ));
         }
         if max_vertices.is_none() && !problems.iter().any(|p| p.message.contains("max_vertices")) {
             let mut refusal = missing("maximum output vertex count", "max_vertices = N");

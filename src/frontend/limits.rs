@@ -96,22 +96,24 @@ pub fn check_bytes(bytes: &[u8], limits: &InputLimits) -> Result<String, InputPr
         } else if i - line_start >= limits.max_line_bytes {
             return Err(InputProblem::at(
                 line_start,
-                format!(
-                    "this line is longer than {} bytes",
-                    limits.max_line_bytes
-                ),
+                format!("this line is longer than {} bytes", limits.max_line_bytes),
             ));
         }
     }
     let text = text_with_comment_bytes_blanked(bytes)?;
-    if text.chars().any(|c| c.is_control() && !matches!(c, '\n' | '\r' | '\t' | '\x0c' | '\x0b')) {
+    if text
+        .chars()
+        .any(|c| c.is_control() && !matches!(c, '\n' | '\r' | '\t' | '\x0c' | '\x0b'))
+    {
         let offset = text
             .char_indices()
             .find(|(_, c)| c.is_control() && !matches!(c, '\n' | '\r' | '\t' | '\x0c' | '\x0b'))
             .map(|(i, _)| i)
             .unwrap_or(0);
-        return Err(InputProblem::at(offset, "the file contains a control character")
-            .with_note("this looks like a binary file, not GLSL source text"));
+        return Err(
+            InputProblem::at(offset, "the file contains a control character")
+                .with_note("this looks like a binary file, not GLSL source text"),
+        );
     }
     Ok(text)
 }
@@ -128,18 +130,40 @@ fn text_with_comment_bytes_blanked(bytes: &[u8]) -> Result<String, InputProblem>
     let mut base = 0;
     while let Err(error) = std::str::from_utf8(rest) {
         let bad_start = base + error.valid_up_to();
-        let bad_len = error.error_len().unwrap_or(rest.len() - error.valid_up_to());
-        for offset in bad_start..bad_start + bad_len {
-            if !comments.iter().any(|r| r.contains(&offset)) {
-                return Err(InputProblem::at(bad_start, "this byte is not UTF-8 text")
-                    .with_note("save the shader as UTF-8; other encodings are accepted only inside comments"));
-            }
-            cleaned[offset] = b' ';
+        let bad_len = error
+            .error_len()
+            .unwrap_or(rest.len() - error.valid_up_to());
+        let in_comments =
+            (bad_start..bad_start + bad_len).all(|o| comments.iter().any(|r| r.contains(&o)));
+        if !in_comments {
+            return Err(
+                InputProblem::at(bad_start, "this byte is not UTF-8 text").with_note(
+                    "save the shader as UTF-8; other encodings are accepted only inside comments",
+                ),
+            );
         }
+        cleaned[bad_start..bad_start + bad_len].fill(b' ');
         base = bad_start + bad_len;
         rest = &bytes[base..];
     }
     Ok(String::from_utf8(cleaned).expect("every invalid byte was replaced by a space"))
+}
+
+/// The bytes as text for showing a problem: every byte that is not UTF-8 text, and every
+/// NUL, becomes one `?`, so byte offsets stay where they were.
+pub fn text_keeping_offsets(bytes: &[u8]) -> String {
+    let mut cleaned: Vec<u8> = bytes
+        .iter()
+        .map(|&b| if b == 0 { b'?' } else { b })
+        .collect();
+    let mut base = 0;
+    while let Err(error) = std::str::from_utf8(&cleaned[base..]) {
+        let bad_start = base + error.valid_up_to();
+        let bad_len = error.error_len().unwrap_or(cleaned.len() - bad_start);
+        cleaned[bad_start..bad_start + bad_len].fill(b'?');
+        base = bad_start + bad_len;
+    }
+    String::from_utf8(cleaned).expect("every invalid byte was replaced")
 }
 
 /// Byte ranges of `//` and `/* */` comments, found without decoding the text.
@@ -215,7 +239,10 @@ fn scan_lines(text: &str) -> Vec<ScanLine<'_>> {
             continue;
         }
         if b == b'/' && bytes.get(i + 1) == Some(&b'/') {
-            i = bytes[i..].iter().position(|&c| c == b'\n').map_or(bytes.len(), |p| i + p);
+            i = bytes[i..]
+                .iter()
+                .position(|&c| c == b'\n')
+                .map_or(bytes.len(), |p| i + p);
             continue;
         }
         if b == b'/' && bytes.get(i + 1) == Some(&b'*') {
@@ -231,7 +258,9 @@ fn scan_lines(text: &str) -> Vec<ScanLine<'_>> {
         at_line_start = false;
         let start = i;
         if b.is_ascii_alphanumeric() || b == b'_' || b >= 0x80 {
-            while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_' || bytes[i] >= 0x80) {
+            while i < bytes.len()
+                && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_' || bytes[i] >= 0x80)
+            {
                 i += 1;
             }
         } else {
@@ -301,7 +330,10 @@ pub fn check_structure(text: &str, limits: &InputLimits) -> Result<(), InputProb
                 if depth > limits.max_nesting {
                     return Err(InputProblem::at(
                         token.offset,
-                        format!("brackets are nested more than {} deep here", limits.max_nesting),
+                        format!(
+                            "brackets are nested more than {} deep here",
+                            limits.max_nesting
+                        ),
                     ));
                 }
             }
@@ -482,7 +514,10 @@ mod tests {
     fn a_macro_bomb_is_refused_quickly() {
         let started = std::time::Instant::now();
         let problem = check_structure(&bomb(40), &InputLimits::default()).unwrap_err();
-        assert!(problem.message.contains("expands to more than"), "{problem:?}");
+        assert!(
+            problem.message.contains("expands to more than"),
+            "{problem:?}"
+        );
         assert!(started.elapsed() < Duration::from_secs(1));
     }
 
@@ -499,14 +534,19 @@ mod tests {
 
     #[test]
     fn ordinary_macros_pass() {
-        let text = "#define FACES 6\n#define SQ(x) ((x) * (x))\nvoid main() { int n = SQ(FACES); }\n";
+        let text =
+            "#define FACES 6\n#define SQ(x) ((x) * (x))\nvoid main() { int n = SQ(FACES); }\n";
         check_structure(text, &InputLimits::default()).unwrap();
         check_structure(&bomb(5), &InputLimits::default()).unwrap();
     }
 
     #[test]
     fn deep_nesting_is_refused() {
-        let text = format!("void main() {{ float x = {}1.0{}; }}", "(".repeat(100), ")".repeat(100));
+        let text = format!(
+            "void main() {{ float x = {}1.0{}; }}",
+            "(".repeat(100),
+            ")".repeat(100)
+        );
         let problem = check_structure(&text, &InputLimits::default()).unwrap_err();
         assert!(problem.message.contains("nested"));
     }
@@ -514,13 +554,25 @@ mod tests {
     #[test]
     fn raw_byte_checks() {
         let limits = InputLimits::default();
-        assert!(check_bytes(b"", &limits).unwrap_err().message.contains("empty"));
-        assert!(check_bytes(b"  \n\t", &limits).unwrap_err().message.contains("empty"));
-        assert!(check_bytes(b"void\0main", &limits).unwrap_err().message.contains("NUL"));
+        assert!(check_bytes(b"", &limits)
+            .unwrap_err()
+            .message
+            .contains("empty"));
+        assert!(check_bytes(b"  \n\t", &limits)
+            .unwrap_err()
+            .message
+            .contains("empty"));
+        assert!(check_bytes(b"void\0main", &limits)
+            .unwrap_err()
+            .message
+            .contains("NUL"));
         let long_line = vec![b'a'; 1 << 20];
         assert!(check_bytes(&long_line, &limits).is_err());
         let long_line = vec![b'a'; 8192];
-        assert!(check_bytes(&long_line, &limits).unwrap_err().message.contains("longer"));
+        assert!(check_bytes(&long_line, &limits)
+            .unwrap_err()
+            .message
+            .contains("longer"));
         // Latin-1 in a comment is accepted and blanked, keeping offsets.
         let text = check_bytes(b"// Ji\xf8\xed\nvoid main() {}", &limits).unwrap();
         assert_eq!(text.len(), 20);

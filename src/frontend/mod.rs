@@ -42,7 +42,10 @@ pub enum FrontendError {
         #[source]
         source: std::io::Error,
     },
-    #[error("`{path}`: cannot tell the shader stage from the file name; name it {}", Stage::accepted_suffixes())]
+    #[error(
+        "`{path}`: cannot tell the shader stage from the file name; name it {}",
+        Stage::accepted_suffixes()
+    )]
     UnknownStage { path: String },
     /// The student's shader is wrong; the diagnostics say where and why.
     #[error("{}", .0.render(false))]
@@ -61,7 +64,12 @@ pub enum FrontendError {
 impl FrontendError {
     /// True when the student's file is at fault (rather than the disk or the grader).
     pub fn is_student_error(&self) -> bool {
-        matches!(self, FrontendError::Invalid(_) | FrontendError::UnknownStage { .. } | FrontendError::TimedOut { .. })
+        matches!(
+            self,
+            FrontendError::Invalid(_)
+                | FrontendError::UnknownStage { .. }
+                | FrontendError::TimedOut { .. }
+        )
     }
 }
 
@@ -128,17 +136,32 @@ pub fn read_source(path: &Path, limits: &InputLimits) -> Result<SourceFile, Fron
 }
 
 /// Checks raw bytes (from a file, an upload or a test) and makes a source file of them.
-pub fn source_from_bytes(name: String, bytes: &[u8], limits: &InputLimits) -> Result<SourceFile, FrontendError> {
+pub fn source_from_bytes(
+    name: String,
+    bytes: &[u8],
+    limits: &InputLimits,
+) -> Result<SourceFile, FrontendError> {
     match limits::check_bytes(bytes, limits) {
         Ok(text) => Ok(SourceFile::new(name, text)),
         Err(problem) => {
             // Show the problem on the file's own text where it can be shown.
-            let shown = String::from_utf8_lossy(&bytes[..bytes.len().min(limits.max_file_bytes)]).replace('\0', " ");
-            let file = SourceFile::new(name, if problem.offset.is_some() { shown } else { String::new() });
+            let shown =
+                limits::text_keeping_offsets(&bytes[..bytes.len().min(limits.max_file_bytes)]);
+            let file = SourceFile::new(
+                name,
+                if problem.offset.is_some() {
+                    shown
+                } else {
+                    String::new()
+                },
+            );
             let mut diagnostic = Diagnostic::error(problem.message);
             if let Some(offset) = problem.offset {
                 let offset = offset.min(file.text.len());
-                let end = file.text[offset..].chars().next().map_or(offset, |c| offset + c.len_utf8());
+                let end = file.text[offset..]
+                    .chars()
+                    .next()
+                    .map_or(offset, |c| offset + c.len_utf8());
                 diagnostic = diagnostic.with_primary(offset..end, "");
             }
             if let Some(note) = problem.note {
@@ -161,7 +184,11 @@ const GEOMETRY_ONLY_LAYOUTS: [&str; 8] = [
 ];
 
 /// Parses a shader and checks its declarations; nothing is compiled yet.
-pub fn parse_shader(file: SourceFile, stage: Stage, limits: &InputLimits) -> Result<ParsedShader, FrontendError> {
+pub fn parse_shader(
+    file: SourceFile,
+    stage: Stage,
+    limits: &InputLimits,
+) -> Result<ParsedShader, FrontendError> {
     if let Err(problem) = limits::check_structure(&file.text, limits) {
         let mut diagnostic = Diagnostic::error(problem.message);
         if let Some(offset) = problem.offset {
@@ -186,9 +213,11 @@ pub fn parse_shader(file: SourceFile, stage: Stage, limits: &InputLimits) -> Res
         (Some(n), Some(profile)) if (330..=460).contains(&n) => {
             return Err(invalid(
                 &file,
-                vec![Diagnostic::error(format!("the `{profile}` profile is not supported"))
-                    .with_primary(version.range.clone(), "")
-                    .with_note("the lab uses the core profile: `#version 450 core`")],
+                vec![
+                    Diagnostic::error(format!("the `{profile}` profile is not supported"))
+                        .with_primary(version.range.clone(), "")
+                        .with_note("the lab uses the core profile: `#version 450 core`"),
+                ],
             ))
         }
         _ => {
@@ -196,19 +225,27 @@ pub fn parse_shader(file: SourceFile, stage: Stage, limits: &InputLimits) -> Res
                 &file,
                 vec![Diagnostic::error("unsupported GLSL version")
                     .with_primary(version.range.clone(), "")
-                    .with_note("the lab uses OpenGL 4.5: write a version from 330 to 460, core profile")],
+                    .with_note(
+                        "the lab uses OpenGL 4.5: write a version from 330 to 460, core profile",
+                    )],
             ))
         }
     }
     let unit = parse::parse(&file.text).map_err(|error| {
         let range = if error.range.is_empty() {
             let start = error.range.start.min(file.text.len());
-            let end = file.text[start..].chars().next().map_or(start, |c| start + c.len_utf8());
+            let end = file.text[start..]
+                .chars()
+                .next()
+                .map_or(start, |c| start + c.len_utf8());
             start..end
         } else {
             error.range.clone()
         };
-        invalid(&file, vec![Diagnostic::error(error.message).with_primary(range, "")])
+        invalid(
+            &file,
+            vec![Diagnostic::error(error.message).with_primary(range, "")],
+        )
     })?;
     let declarations = Declarations::collect(&unit, &file.text);
     let mut problems: Vec<Refusal> = declarations.refusals.clone();
@@ -248,7 +285,10 @@ pub fn parse_shader(file: SourceFile, stage: Stage, limits: &InputLimits) -> Res
     };
     if !problems.is_empty() {
         problems.sort_by_key(|p| p.range.start);
-        return Err(invalid(&file, problems.into_iter().map(refusal_diagnostic).collect()));
+        return Err(invalid(
+            &file,
+            problems.into_iter().map(refusal_diagnostic).collect(),
+        ));
     }
     Ok(ParsedShader {
         file,
@@ -263,25 +303,33 @@ pub fn parse_shader(file: SourceFile, stage: Stage, limits: &InputLimits) -> Res
 impl ParsedShader {
     /// The linkage keys of this stage's outputs or inputs, in declaration order.
     pub fn varying_keys(&self, direction: Direction) -> Vec<String> {
-        self.declarations.varyings(direction).map(|v| v.key.clone()).collect()
+        self.declarations
+            .varyings(direction)
+            .map(|v| v.key.clone())
+            .collect()
     }
 
     /// Rewrites the shader for naga with the given link plan, then parses and validates it.
-    pub fn compile(&self, plan: &LinkPlan, form: &GeometryForm) -> Result<CompiledShader, FrontendError> {
-        let rewritten = rewrite::rewrite(
-            &self.file.text,
-            &self.unit,
-            &self.declarations,
-            &self.version,
-            self.stage,
-            self.geometry.as_ref(),
-            plan,
-            form,
-        )
-        .map_err(|refusals| {
+    pub fn compile(
+        &self,
+        plan: &LinkPlan,
+        form: &GeometryForm,
+    ) -> Result<CompiledShader, FrontendError> {
+        let parts = rewrite::ShaderParts {
+            text: &self.file.text,
+            unit: &self.unit,
+            declarations: &self.declarations,
+            version: &self.version,
+            stage: self.stage,
+            geometry: self.geometry.as_ref(),
+        };
+        let rewritten = rewrite::rewrite(&parts, plan, form).map_err(|refusals| {
             let mut refusals = refusals;
             refusals.sort_by_key(|r| r.range.start);
-            invalid(&self.file, refusals.into_iter().map(refusal_diagnostic).collect())
+            invalid(
+                &self.file,
+                refusals.into_iter().map(refusal_diagnostic).collect(),
+            )
         })?;
         let generated = rewritten.spliced;
         let options = naga::front::glsl::Options::from(self.stage.naga_stage());
@@ -292,13 +340,27 @@ impl ParsedShader {
                     .errors
                     .iter()
                     .map(|e| {
-                        let spans: Vec<_> = e.meta.to_range().map(|r| (r, String::new())).into_iter().collect();
-                        diagnostic::translate(&self.file, &generated, &e.kind.to_string(), &spans, &[])
+                        let spans: Vec<_> = e
+                            .meta
+                            .to_range()
+                            .map(|r| (r, String::new()))
+                            .into_iter()
+                            .collect();
+                        diagnostic::translate(
+                            &self.file,
+                            &generated,
+                            &e.kind.to_string(),
+                            &spans,
+                            &[],
+                        )
                     })
                     .collect();
                 self.collect_translated(translated, &generated)
             })?;
-        let mut validator = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), validation_capabilities());
+        let mut validator = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            validation_capabilities(),
+        );
         let info = validator.validate(&module).map_err(|error| {
             let spans: Vec<_> = error
                 .spans()
@@ -310,10 +372,22 @@ impl ParsedShader {
                 notes.push(next.to_string());
                 source = next;
             }
-            let translated = diagnostic::translate(&self.file, &generated, &error.as_inner().to_string(), &spans, &notes);
+            let translated = diagnostic::translate(
+                &self.file,
+                &generated,
+                &error.as_inner().to_string(),
+                &spans,
+                &notes,
+            );
             self.collect_translated(vec![translated], &generated)
         })?;
-        let reflection = reflect::reflect(self.stage, &module, &self.declarations, &rewritten.resolved, self.geometry.as_ref());
+        let reflection = reflect::reflect(
+            self.stage,
+            &module,
+            &self.declarations,
+            &rewritten.resolved,
+            self.geometry.as_ref(),
+        );
         Ok(CompiledShader {
             file: self.file.clone(),
             stage: self.stage,
@@ -324,7 +398,11 @@ impl ParsedShader {
         })
     }
 
-    fn collect_translated(&self, translated: Vec<diagnostic::Translated>, generated: &Spliced) -> FrontendError {
+    fn collect_translated(
+        &self,
+        translated: Vec<diagnostic::Translated>,
+        generated: &Spliced,
+    ) -> FrontendError {
         let mut student = Vec::new();
         for item in translated {
             match item {
@@ -352,8 +430,14 @@ fn save_generated(name: &str, text: &str) -> Option<PathBuf> {
     use std::hash::{Hash, Hasher};
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
     text.hash(&mut hasher);
-    let stem = Path::new(name).file_stem().and_then(|s| s.to_str()).unwrap_or("shader");
-    let path = std::env::temp_dir().join(format!("shadergrade-internal-{stem}-{:016x}.glsl", hasher.finish()));
+    let stem = Path::new(name)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("shader");
+    let path = std::env::temp_dir().join(format!(
+        "shadergrade-internal-{stem}-{:016x}.glsl",
+        hasher.finish()
+    ));
     std::fs::write(&path, text).ok().map(|_| path)
 }
 
@@ -412,11 +496,16 @@ pub fn validate_file(path: &Path, limits: &InputLimits) -> Result<CompiledShader
 }
 
 /// Validates text already read, in a guarded thread.
-pub fn validate_source(file: SourceFile, stage: Stage, limits: &InputLimits) -> Result<CompiledShader, FrontendError> {
+pub fn validate_source(
+    file: SourceFile,
+    stage: Stage,
+    limits: &InputLimits,
+) -> Result<CompiledShader, FrontendError> {
     let name = file.name.clone();
     let limits_for_thread = limits.clone();
     guarded(&name, limits, move || {
-        parse_shader(file, stage, &limits_for_thread)?.compile(&LinkPlan::default(), &GeometryForm::Validation)
+        parse_shader(file, stage, &limits_for_thread)?
+            .compile(&LinkPlan::default(), &GeometryForm::Validation)
     })
 }
 

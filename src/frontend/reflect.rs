@@ -134,12 +134,21 @@ pub fn reflect(
         .collect();
     for (name, binding, loose) in blocks {
         let Some((_, global)) = module.global_variables.iter().find(|(_, g)| {
-            matches!(g.space, AddressSpace::Uniform | AddressSpace::Storage { .. })
-                && g.binding.as_ref().is_some_and(|b| b.group == 0 && b.binding == binding)
+            matches!(
+                g.space,
+                AddressSpace::Uniform | AddressSpace::Storage { .. }
+            ) && g
+                .binding
+                .as_ref()
+                .is_some_and(|b| b.group == 0 && b.binding == binding)
         }) else {
             continue;
         };
-        let size = if laid_out { layouter[global.ty].size } else { 0 };
+        let size = if laid_out {
+            layouter[global.ty].size
+        } else {
+            0
+        };
         let members = match &module.types[global.ty].inner {
             TypeInner::Struct { members, .. } => members
                 .iter()

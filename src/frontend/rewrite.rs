@@ -95,42 +95,67 @@ fn assign_locations<'v>(
     assigned
 }
 
+/// The parsed shader the rewrite works on.
+pub struct ShaderParts<'a> {
+    pub text: &'a str,
+    pub unit: &'a ast::TranslationUnit,
+    pub declarations: &'a Declarations,
+    pub version: &'a VersionLine,
+    pub stage: Stage,
+    pub geometry: Option<&'a GeometryLayout>,
+}
+
 pub fn rewrite(
-    text: &str,
-    unit: &ast::TranslationUnit,
-    declarations: &Declarations,
-    version: &VersionLine,
-    stage: Stage,
-    geometry: Option<&GeometryLayout>,
+    shader: &ShaderParts<'_>,
     plan: &LinkPlan,
     form: &GeometryForm,
 ) -> Result<Rewrite, Vec<Refusal>> {
+    let ShaderParts {
+        text,
+        unit,
+        declarations,
+        version,
+        stage,
+        geometry,
+    } = *shader;
     let mut splicer = Splicer::new(text);
     let mut resolved = Resolved::default();
     let mut refusals = Vec::new();
 
     // The version line: naga reads 440, 450 and 460 core; the lab's 330 to 430 core code
     // means the same thing for everything the lab uses.
-    if !matches!(version.number, Some(450 | 460)) || version.profile.as_deref().is_some_and(|p| p != "core") {
+    if !matches!(version.number, Some(450 | 460))
+        || version.profile.as_deref().is_some_and(|p| p != "core")
+    {
         splicer.rewrite(version.range.clone(), " 450 core");
     }
 
     // Texture units and uniform-block bindings.
-    let mut used_units: BTreeSet<u32> = declarations.samplers.iter().filter_map(|s| s.unit).collect();
+    let mut used_units: BTreeSet<u32> = declarations
+        .samplers
+        .iter()
+        .filter_map(|s| s.unit)
+        .collect();
     used_units.extend(plan.texture_units.values().copied());
     let mut next_unit = 0;
     for sampler in &declarations.samplers {
-        let unit = sampler.unit.or_else(|| plan.texture_units.get(&sampler.name).copied()).unwrap_or_else(|| {
-            while used_units.contains(&next_unit) {
-                next_unit += 1;
-            }
-            used_units.insert(next_unit);
-            next_unit
-        });
+        let unit = sampler
+            .unit
+            .or_else(|| plan.texture_units.get(&sampler.name).copied())
+            .unwrap_or_else(|| {
+                while used_units.contains(&next_unit) {
+                    next_unit += 1;
+                }
+                used_units.insert(next_unit);
+                next_unit
+            });
         if unit >= bindings::MAX_TEXTURE_UNITS {
             refusals.push(Refusal {
                 range: sampler.name_range.clone(),
-                message: format!("texture unit {unit} is over the grader's {} units", bindings::MAX_TEXTURE_UNITS),
+                message: format!(
+                    "texture unit {unit} is over the grader's {} units",
+                    bindings::MAX_TEXTURE_UNITS
+                ),
                 note: None,
             });
         }
@@ -143,28 +168,40 @@ pub fn rewrite(
         }
         resolved.texture_units.insert(sampler.name.clone(), unit);
     }
-    let mut used_bindings: BTreeSet<u32> = declarations.uniform_blocks.iter().filter_map(|b| b.binding).collect();
+    let mut used_bindings: BTreeSet<u32> = declarations
+        .uniform_blocks
+        .iter()
+        .filter_map(|b| b.binding)
+        .collect();
     used_bindings.extend(plan.block_bindings.values().copied());
     let mut next_binding = 0;
     for block in &declarations.uniform_blocks {
         let binding = match block.binding {
             Some(b) => b,
             None => {
-                let b = plan.block_bindings.get(&block.name).copied().unwrap_or_else(|| {
-                    while used_bindings.contains(&next_binding) {
-                        next_binding += 1;
-                    }
-                    used_bindings.insert(next_binding);
-                    next_binding
-                });
+                let b = plan
+                    .block_bindings
+                    .get(&block.name)
+                    .copied()
+                    .unwrap_or_else(|| {
+                        while used_bindings.contains(&next_binding) {
+                            next_binding += 1;
+                        }
+                        used_bindings.insert(next_binding);
+                        next_binding
+                    });
                 let insert = format!("binding = {b}");
                 match block.binding_insert {
-                    BindingInsert::AfterLayoutParen(at) => {
-                        splicer.insert(at, format!("{insert}, "), Origin::Rewrite(block.declaration.clone()))
-                    }
-                    BindingInsert::AtStart(at) => {
-                        splicer.insert(at, format!("layout({insert}) "), Origin::Rewrite(block.declaration.clone()))
-                    }
+                    BindingInsert::AfterLayoutParen(at) => splicer.insert(
+                        at,
+                        format!("{insert}, "),
+                        Origin::Rewrite(block.declaration.clone()),
+                    ),
+                    BindingInsert::AtStart(at) => splicer.insert(
+                        at,
+                        format!("layout({insert}) "),
+                        Origin::Rewrite(block.declaration.clone()),
+                    ),
                 }
                 b
             }
@@ -184,9 +221,13 @@ pub fn rewrite(
 
     // Loose uniforms, gathered into one std140 block where the first of them stood.
     let loose_binding = bindings::loose_block_binding(stage);
-    let mut loose_by_declaration: BTreeMap<usize, Vec<&super::declarations::LooseUniform>> = BTreeMap::new();
+    let mut loose_by_declaration: BTreeMap<usize, Vec<&super::declarations::LooseUniform>> =
+        BTreeMap::new();
     for uniform in &declarations.loose_uniforms {
-        loose_by_declaration.entry(uniform.declaration.start).or_default().push(uniform);
+        loose_by_declaration
+            .entry(uniform.declaration.start)
+            .or_default()
+            .push(uniform);
     }
     let mut first_loose = true;
     for uniforms in loose_by_declaration.values() {
@@ -194,12 +235,17 @@ pub fn rewrite(
         let mut pieces = Vec::new();
         if first_loose {
             pieces.push((
-                format!("layout(std140, set = 0, binding = {loose_binding}) uniform {LOOSE_BLOCK} {{ "),
+                format!(
+                    "layout(std140, set = 0, binding = {loose_binding}) uniform {LOOSE_BLOCK} {{ "
+                ),
                 Origin::Synthetic,
             ));
         }
         for uniform in uniforms {
-            let ty = uniform.ty.host_shareable_bool().unwrap_or(&uniform.type_text);
+            let ty = uniform
+                .ty
+                .host_shareable_bool()
+                .unwrap_or(&uniform.type_text);
             pieces.push((
                 format!("{ty} {}{}; ", uniform.name, uniform.array_text),
                 Origin::Rewrite(declaration.clone()),
@@ -214,14 +260,20 @@ pub fn rewrite(
                 .filter(|u| u.declaration.start != declaration.start)
                 .collect();
             for uniform in &rest {
-                let ty = uniform.ty.host_shareable_bool().unwrap_or(&uniform.type_text);
+                let ty = uniform
+                    .ty
+                    .host_shareable_bool()
+                    .unwrap_or(&uniform.type_text);
                 pieces.push((
                     format!("{ty} {}{}; ", uniform.name, uniform.array_text),
                     Origin::Rewrite(uniform.declaration.clone()),
                 ));
             }
             pieces.push(("};".into(), Origin::Synthetic));
-            pieces.push((newlines_in(&text[declaration.clone()]), Origin::Rewrite(declaration.clone())));
+            pieces.push((
+                newlines_in(&text[declaration.clone()]),
+                Origin::Rewrite(declaration.clone()),
+            ));
             splicer.replace_pieces(declaration, pieces);
             first_loose = false;
         } else {
@@ -233,9 +285,13 @@ pub fn rewrite(
     }
 
     // Combined samplers, split into a texture and a sampler.
-    let mut sampler_declarations: BTreeMap<usize, Vec<&super::declarations::SamplerUniform>> = BTreeMap::new();
+    let mut sampler_declarations: BTreeMap<usize, Vec<&super::declarations::SamplerUniform>> =
+        BTreeMap::new();
     for sampler in &declarations.samplers {
-        sampler_declarations.entry(sampler.declaration.start).or_default().push(sampler);
+        sampler_declarations
+            .entry(sampler.declaration.start)
+            .or_default()
+            .push(sampler);
     }
     for samplers in sampler_declarations.values() {
         let declaration = samplers[0].declaration.clone();
@@ -258,7 +314,10 @@ pub fn rewrite(
 
     // In and out variables.
     let inputs = assign_locations(declarations.varyings(Direction::In), &plan.input_locations);
-    let outputs = assign_locations(declarations.varyings(Direction::Out), &plan.output_locations);
+    let outputs = assign_locations(
+        declarations.varyings(Direction::Out),
+        &plan.output_locations,
+    );
     let emulated = stage == Stage::Geometry;
     let needs_flat = |direction: Direction| match stage {
         Stage::Vertex => direction == Direction::Out,
@@ -277,18 +336,32 @@ pub fn rewrite(
             interpolation.push("flat");
         }
         words.extend(interpolation.iter().map(|s| s.to_string()));
-        words.push(if v.direction == Direction::In { "in".into() } else { "out".into() });
+        words.push(if v.direction == Direction::In {
+            "in".into()
+        } else {
+            "out".into()
+        });
         words.push(v.type_text.clone());
         format!("{} {}{}; ", words.join(" "), v.variable, v.array_text)
     };
     let mut geometry_globals = Vec::new();
     let gs_input_length = geometry.map_or(1, |g| g.input.vertex_count());
-    let handle_members = |splicer: &mut Splicer, declaration: Range<usize>, members: &[usize], geometry_globals: &mut Vec<(String, Origin)>| {
+    let handle_members = |splicer: &mut Splicer,
+                          declaration: Range<usize>,
+                          members: &[usize],
+                          geometry_globals: &mut Vec<(String, Origin)>| {
         if emulated {
             for &index in members {
                 let v = &declarations.varyings[index];
-                let array = if v.direction == Direction::In { format!("[{gs_input_length}]") } else { v.array_text.clone() };
-                geometry_globals.push((format!("{} {}{}; ", v.type_text, v.variable, array), Origin::Rewrite(v.range.clone())));
+                let array = if v.direction == Direction::In {
+                    format!("[{gs_input_length}]")
+                } else {
+                    v.array_text.clone()
+                };
+                geometry_globals.push((
+                    format!("{} {}{}; ", v.type_text, v.variable, array),
+                    Origin::Rewrite(v.range.clone()),
+                ));
             }
             splicer.delete(declaration);
             return;
@@ -297,21 +370,44 @@ pub fn rewrite(
         let mut cursor = declaration.start;
         for &index in members {
             let v = &declarations.varyings[index];
-            let location = if v.direction == Direction::In { inputs.get(&v.key) } else { outputs.get(&v.key) };
+            let location = if v.direction == Direction::In {
+                inputs.get(&v.key)
+            } else {
+                outputs.get(&v.key)
+            };
             // Keep the line breaks that stood before this member so later lines keep their numbers.
             let gap_end = v.range.start.clamp(cursor, declaration.end);
-            pieces.push((newlines_in(&text[cursor..gap_end]), Origin::Rewrite(declaration.clone())));
-            pieces.push((declare(v, location.copied()), Origin::Rewrite(v.range.clone())));
+            pieces.push((
+                newlines_in(&text[cursor..gap_end]),
+                Origin::Rewrite(declaration.clone()),
+            ));
+            pieces.push((
+                declare(v, location.copied()),
+                Origin::Rewrite(v.range.clone()),
+            ));
             cursor = gap_end;
         }
-        pieces.push((newlines_in(&text[cursor..declaration.end]), Origin::Rewrite(declaration.clone())));
+        pieces.push((
+            newlines_in(&text[cursor..declaration.end]),
+            Origin::Rewrite(declaration.clone()),
+        ));
         splicer.replace_pieces(declaration, pieces);
     };
     for group in &declarations.varying_declarations {
-        handle_members(&mut splicer, group.declaration.clone(), &group.members, &mut geometry_globals);
+        handle_members(
+            &mut splicer,
+            group.declaration.clone(),
+            &group.members,
+            &mut geometry_globals,
+        );
     }
     for block in &declarations.interface_blocks {
-        handle_members(&mut splicer, block.declaration.clone(), &block.members, &mut geometry_globals);
+        handle_members(
+            &mut splicer,
+            block.declaration.clone(),
+            &block.members,
+            &mut geometry_globals,
+        );
     }
     resolved.input_locations = if emulated { BTreeMap::new() } else { inputs };
     resolved.output_locations = if emulated { BTreeMap::new() } else { outputs };
@@ -345,7 +441,9 @@ pub fn rewrite(
                 walker.prototype(&definition.prototype);
                 if emulated && definition.prototype.name.as_str() == "main" {
                     if let GeometryForm::Emulation { .. } = form {
-                        walker.splicer.rewrite(span_of(&definition.prototype.name.span), STUDENT_MAIN);
+                        walker
+                            .splicer
+                            .rewrite(span_of(&definition.prototype.name.span), STUDENT_MAIN);
                     }
                 }
                 definition.statement.visit(&mut walker);
@@ -390,9 +488,9 @@ pub fn rewrite(
                     "void _sg_EmitVertex() {} void _sg_EndPrimitive() {} ".into(),
                     Origin::Synthetic,
                 )),
-                GeometryForm::Emulation { prelude: generated, .. } => {
-                    prelude.push((generated.clone(), Origin::Synthetic))
-                }
+                GeometryForm::Emulation {
+                    prelude: generated, ..
+                } => prelude.push((generated.clone(), Origin::Synthetic)),
             }
         }
         Stage::Fragment | Stage::Compute => {}
@@ -413,7 +511,9 @@ pub fn rewrite(
     let spliced = splicer.finish().map_err(|conflict| {
         vec![Refusal {
             range: conflict.second.clone(),
-            message: format!("internal error: the grader's rewrite collided with itself ({conflict})"),
+            message: format!(
+                "internal error: the grader's rewrite collided with itself ({conflict})"
+            ),
             note: Some("this is a bug in shadergrade, not in your shader; please report it".into()),
         }]
     })?;
@@ -462,7 +562,11 @@ impl<'d> BodyContext<'d> {
         }
         BodyContext {
             stage,
-            samplers: declarations.samplers.iter().map(|s| (s.name.as_str(), s.ty)).collect(),
+            samplers: declarations
+                .samplers
+                .iter()
+                .map(|s| (s.name.as_str(), s.ty))
+                .collect(),
             loose_bools: declarations
                 .loose_uniforms
                 .iter()
@@ -528,7 +632,9 @@ impl BodyWalker<'_, '_, '_> {
                     Some(declarator.ident.ident.as_str().to_owned()),
                     span_of(&declarator.span).end,
                 ),
-                ast::FunctionParameterDeclarationData::Unnamed(_, ty) => (ty, None, span_of(&ty.span).end),
+                ast::FunctionParameterDeclarationData::Unnamed(_, ty) => {
+                    (ty, None, span_of(&ty.span).end)
+                }
             };
             if let GlslType::Sampler(sampler) = GlslType::from_ast(&ty.ty.content) {
                 self.splicer.rewrite(span_of(&ty.ty.span), sampler.texture);
@@ -536,7 +642,8 @@ impl BodyWalker<'_, '_, '_> {
                     Some(name) => format!(", {} {}", sampler.sampler(), sampler_variable(name)),
                     None => format!(", {}", sampler.sampler()),
                 };
-                self.splicer.insert(end, extra, Origin::Rewrite(span_of(&parameter.span)));
+                self.splicer
+                    .insert(end, extra, Origin::Rewrite(span_of(&parameter.span)));
                 if let Some(name) = name {
                     self.parameter_samplers.insert(name, sampler);
                 }
@@ -553,7 +660,9 @@ impl BodyWalker<'_, '_, '_> {
         self.refuse(
             range.clone(),
             format!("`{expected}` comes out of a macro here, and the grader must rewrite it"),
-            Some(format!("write `{expected}` directly instead of through a macro")),
+            Some(format!(
+                "write `{expected}` directly instead of through a macro"
+            )),
         );
         false
     }
@@ -582,13 +691,19 @@ impl BodyWalker<'_, '_, '_> {
             return;
         }
         if name == "gl_in" {
-            self.refuse(range, "`gl_in` must be indexed and a member read, e.g. `gl_in[i].gl_Position`", None);
+            self.refuse(
+                range,
+                "`gl_in` must be indexed and a member read, e.g. `gl_in[i].gl_Position`",
+                None,
+            );
             return;
         }
         if let Some(sampler) = self.sampler_of(name) {
             if self.token_at(&range, name) {
-                self.splicer
-                    .rewrite(range, format!("{}({name}, {})", sampler.combined, sampler_variable(name)));
+                self.splicer.rewrite(
+                    range,
+                    format!("{}({name}, {})", sampler.combined, sampler_variable(name)),
+                );
             }
             return;
         }
@@ -613,7 +728,12 @@ impl BodyWalker<'_, '_, '_> {
     }
 
     /// `instance.member` and `instance[i].member` of an interface block, and `gl_in[i].x`.
-    fn member_access(&mut self, whole: &ast::Expr, base: &ast::Expr, field: &ast::Identifier) -> bool {
+    fn member_access(
+        &mut self,
+        whole: &ast::Expr,
+        base: &ast::Expr,
+        field: &ast::Identifier,
+    ) -> bool {
         let whole_range = span_of(&whole.span);
         let (variable, index) = match &base.content {
             ExprData::Variable(v) => (v, None),
@@ -632,7 +752,11 @@ impl BodyWalker<'_, '_, '_> {
                 "gl_Position" => "_sg_gl_in_Position".to_owned(),
                 "gl_PointSize" => "_sg_gl_in_PointSize".to_owned(),
                 other => {
-                    self.refuse(span_of(&field.span), format!("`gl_in[].{other}` is not supported"), None);
+                    self.refuse(
+                        span_of(&field.span),
+                        format!("`gl_in[].{other}` is not supported"),
+                        None,
+                    );
                     return true;
                 }
             }
@@ -642,7 +766,10 @@ impl BodyWalker<'_, '_, '_> {
                 None => {
                     self.refuse(
                         whole_range,
-                        format!("the interface block `{name}` has no member `{}`", field.as_str()),
+                        format!(
+                            "the interface block `{name}` has no member `{}`",
+                            field.as_str()
+                        ),
                         None,
                     );
                     return true;
@@ -651,7 +778,8 @@ impl BodyWalker<'_, '_, '_> {
         } else {
             return false;
         };
-        self.builtins.extend((name == "gl_in").then(|| "gl_in".to_owned()));
+        self.builtins
+            .extend((name == "gl_in").then(|| "gl_in".to_owned()));
         let variable_range = span_of(&variable.span);
         if !self.token_at(&variable_range, name) {
             return true;
@@ -680,7 +808,9 @@ impl BodyWalker<'_, '_, '_> {
                 }
             },
             FunIdentifierData::TypeSpecifier(ty) => match &ty.ty.content {
-                ast::TypeSpecifierNonArrayData::TypeName(name) => (Some(name.as_str().to_owned()), span_of(&ty.span)),
+                ast::TypeSpecifierNonArrayData::TypeName(name) => {
+                    (Some(name.as_str().to_owned()), span_of(&ty.span))
+                }
                 _ => (None, 0..0),
             },
         };
@@ -710,13 +840,19 @@ impl BodyWalker<'_, '_, '_> {
                 format!("`{n}` is not supported: the grader's shaders may not use atomics"),
                 None,
             ),
-            "texture" if stage != Stage::Fragment => {
-                // Outside the fragment stage there are no derivatives, so GL samples the base
-                // level; naga wants that said explicitly.
-                if self.token_at(&name_range, "texture") && self.text.as_bytes().get(whole_range.end - 1) == Some(&b')') {
-                    self.splicer.rewrite(name_range, "textureLod");
-                    self.splicer.insert(whole_range.end - 1, ", 0.0", Origin::Rewrite(whole_range.clone()));
-                }
+            // Outside the fragment stage there are no derivatives, so GL samples the base
+            // level; naga wants that said explicitly.
+            "texture"
+                if stage != Stage::Fragment
+                    && self.token_at(&name_range, "texture")
+                    && self.text.as_bytes().get(whole_range.end - 1) == Some(&b')') =>
+            {
+                self.splicer.rewrite(name_range, "textureLod");
+                self.splicer.insert(
+                    whole_range.end - 1,
+                    ", 0.0",
+                    Origin::Rewrite(whole_range.clone()),
+                );
             }
             _ => {}
         }
@@ -745,9 +881,14 @@ impl BodyWalker<'_, '_, '_> {
     fn length_call(&mut self, whole: &ast::Expr, base: &ast::Expr) {
         if let ExprData::Variable(v) = &base.content {
             let is_input_array = v.as_str() == "gl_in"
-                || self.context.instances.get(v.as_str()).is_some_and(|(array, _)| *array);
+                || self
+                    .context
+                    .instances
+                    .get(v.as_str())
+                    .is_some_and(|(array, _)| *array);
             if is_input_array && self.context.stage == Stage::Geometry {
-                self.splicer.rewrite(span_of(&whole.span), format!("{}", self.gs_input_length));
+                self.splicer
+                    .rewrite(span_of(&whole.span), format!("{}", self.gs_input_length));
                 return;
             }
         }

@@ -153,7 +153,11 @@ impl Spliced {
     /// Maps one byte offset of the generated text to the original, if it has a counterpart.
     fn map_offset(&self, offset: usize, is_end: bool) -> Option<usize> {
         // An end offset belongs to the segment that holds the byte just before it.
-        let probe = if is_end { offset.saturating_sub(1) } else { offset };
+        let probe = if is_end {
+            offset.saturating_sub(1)
+        } else {
+            offset
+        };
         let index = self
             .segments
             .partition_point(|s| s.generated.end <= probe)
@@ -217,7 +221,10 @@ mod tests {
         let spliced = splicer.finish().unwrap();
         assert_eq!(spliced.to_original(8..20), Mapped::Original(8..11));
         // A span from the call's start to past the rewrite covers the original call.
-        assert_eq!(spliced.to_original(0..spliced.text.len()), Mapped::Original(0..15));
+        assert_eq!(
+            spliced.to_original(0..spliced.text.len()),
+            Mapped::Original(0..15)
+        );
     }
 
     #[test]

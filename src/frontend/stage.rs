@@ -80,7 +80,10 @@ mod tests {
         let cases = [
             ("reflection_fragment.glsl", Some(Stage::Fragment)),
             ("texture_to_cube_geometry.glsl", Some(Stage::Geometry)),
-            ("dir/skybox_to_cube_instancing_vertex.glsl", Some(Stage::Vertex)),
+            (
+                "dir/skybox_to_cube_instancing_vertex.glsl",
+                Some(Stage::Vertex),
+            ),
             ("blur_compute.glsl", Some(Stage::Compute)),
             ("a.vert", Some(Stage::Vertex)),
             ("a.geom", Some(Stage::Geometry)),

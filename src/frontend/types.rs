@@ -141,10 +141,9 @@ impl GlslType {
             T::USamplerCubeArray => sampler("usamplerCubeArray", "utextureCubeArray", false),
             T::USampler2DMs => sampler("usampler2DMS", "utexture2DMS", false),
             T::AtomicUInt => GlslType::OtherOpaque("atomic_uint"),
-            T::Sampler2DRect
-            | T::Sampler2DRectShadow
-            | T::ISampler2DRect
-            | T::USampler2DRect => GlslType::OtherOpaque("sampler2DRect"),
+            T::Sampler2DRect | T::Sampler2DRectShadow | T::ISampler2DRect | T::USampler2DRect => {
+                GlslType::OtherOpaque("sampler2DRect")
+            }
             T::SamplerBuffer | T::ISamplerBuffer | T::USamplerBuffer => {
                 GlslType::OtherOpaque("samplerBuffer")
             }
@@ -162,7 +161,11 @@ impl GlslType {
     /// `MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS`.
     pub fn components(&self) -> u32 {
         match self {
-            GlslType::Numeric { scalar, rows, columns } => {
+            GlslType::Numeric {
+                scalar,
+                rows,
+                columns,
+            } => {
                 let per = if *scalar == Scalar::Double { 2 } else { 1 };
                 u32::from(*rows) * u32::from(*columns) * per
             }
