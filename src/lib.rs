@@ -5,3 +5,4 @@
 
 pub mod compare;
 pub mod frontend;
+pub mod render;

@@ -68,7 +68,7 @@ pub fn sampler_variable(name: &str) -> String {
 
 /// Assigns each name a location: the student's own, then the link plan's, then the next
 /// free one in declaration order.
-fn assign_locations<'v>(
+pub fn assign_locations<'v>(
     varyings: impl Iterator<Item = &'v super::declarations::Varying>,
     plan: &HashMap<String, u32>,
 ) -> BTreeMap<String, u32> {

@@ -1,0 +1,196 @@
+//! The GPU: wgpu, headless, on whatever backend the machine has.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// Which wgpu backend to use; `Auto` tries Vulkan, then GL, then Metal and DX12.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BackendChoice {
+    #[default]
+    Auto,
+    Vulkan,
+    Gl,
+    Metal,
+    Dx12,
+}
+
+impl FromStr for BackendChoice {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "auto" | "" => Ok(BackendChoice::Auto),
+            "vulkan" | "vk" => Ok(BackendChoice::Vulkan),
+            "gl" | "gles" | "opengl" => Ok(BackendChoice::Gl),
+            "metal" | "mtl" => Ok(BackendChoice::Metal),
+            "dx12" | "d3d12" => Ok(BackendChoice::Dx12),
+            other => Err(format!(
+                "unknown backend `{other}`; use vulkan, gl, metal or dx12"
+            )),
+        }
+    }
+}
+
+impl fmt::Display for BackendChoice {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            BackendChoice::Auto => "auto",
+            BackendChoice::Vulkan => "vulkan",
+            BackendChoice::Gl => "gl",
+            BackendChoice::Metal => "metal",
+            BackendChoice::Dx12 => "dx12",
+        })
+    }
+}
+
+impl BackendChoice {
+    /// The choice from `WGPU_BACKEND`, when it is set and names one backend.
+    pub fn from_env() -> Option<BackendChoice> {
+        std::env::var("WGPU_BACKEND")
+            .ok()
+            .and_then(|v| v.parse().ok())
+    }
+
+    fn candidates(self) -> Vec<wgpu::Backends> {
+        match self {
+            BackendChoice::Auto => vec![
+                wgpu::Backends::VULKAN,
+                wgpu::Backends::GL,
+                wgpu::Backends::METAL,
+                wgpu::Backends::DX12,
+            ],
+            BackendChoice::Vulkan => vec![wgpu::Backends::VULKAN],
+            BackendChoice::Gl => vec![wgpu::Backends::GL],
+            BackendChoice::Metal => vec![wgpu::Backends::METAL],
+            BackendChoice::Dx12 => vec![wgpu::Backends::DX12],
+        }
+    }
+}
+
+/// The adapter a report names: which device, driver and backend drew the pictures.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct AdapterSummary {
+    pub name: String,
+    pub driver: String,
+    pub driver_info: String,
+    pub backend: String,
+    pub device_type: String,
+}
+
+impl fmt::Display for AdapterSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} ({} {}, {})",
+            self.name, self.driver, self.driver_info, self.backend
+        )
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum DeviceError {
+    #[error("no GPU adapter found for {tried}. {hint}")]
+    NoAdapter { tried: String, hint: String },
+    #[error("the adapter {adapter} refused to open a device: {message}")]
+    RequestDevice { adapter: String, message: String },
+}
+
+/// An open device and its queue.
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter: AdapterSummary,
+    pub limits: wgpu::Limits,
+    pub features: wgpu::Features,
+    pub backend: wgpu::Backend,
+}
+
+fn install_hint() -> String {
+    if cfg!(target_os = "linux") {
+        "Install Mesa's CPU drivers, which need no GPU: `sudo apt-get install mesa-vulkan-drivers` (Vulkan, lavapipe) or `libegl-mesa0 libgl1-mesa-dri` (OpenGL, llvmpipe).".into()
+    } else if cfg!(target_os = "windows") {
+        "Update the graphics driver, or install a Vulkan driver; DX12 ships with Windows 10 and later.".into()
+    } else if cfg!(target_os = "macos") {
+        "Metal ships with macOS 10.13 and later; check that the machine is not a VM without graphics.".into()
+    } else {
+        "Install a Vulkan or OpenGL driver for this machine.".into()
+    }
+}
+
+impl Gpu {
+    /// Opens a headless device. An explicit choice wins over `WGPU_BACKEND`, which wins over
+    /// the automatic order.
+    pub fn open(choice: BackendChoice) -> Result<Gpu, DeviceError> {
+        let choice = if choice == BackendChoice::Auto {
+            BackendChoice::from_env().unwrap_or(BackendChoice::Auto)
+        } else {
+            choice
+        };
+        let mut tried = Vec::new();
+        for backends in choice.candidates() {
+            tried.push(format!("{backends:?}"));
+            let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+                backends,
+                flags: wgpu::InstanceFlags::empty(),
+                memory_budget_thresholds: Default::default(),
+                backend_options: wgpu::BackendOptions::from_env_or_default(),
+                display: None,
+            });
+            let adapter =
+                pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                    power_preference: wgpu::PowerPreference::HighPerformance,
+                    force_fallback_adapter: false,
+                    compatible_surface: None,
+                    // The grader is trusted code that wants the adapter's real limits.
+                    apply_limit_buckets: false,
+                }));
+            let Ok(adapter) = adapter else {
+                continue;
+            };
+            let info = adapter.get_info();
+            let summary = AdapterSummary {
+                name: info.name.clone(),
+                driver: info.driver.clone(),
+                driver_info: info.driver_info.clone(),
+                backend: format!("{:?}", info.backend).to_lowercase(),
+                device_type: format!("{:?}", info.device_type),
+            };
+            // Ask for what the adapter has: big scenes need big buffers, and the benchmark
+            // wants timestamps where they exist.
+            let limits = adapter.limits();
+            let features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
+            let (device, queue) =
+                pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+                    label: Some("shadergrade"),
+                    required_features: features,
+                    required_limits: limits.clone(),
+                    experimental_features: wgpu::ExperimentalFeatures::disabled(),
+                    memory_hints: wgpu::MemoryHints::MemoryUsage,
+                    trace: wgpu::Trace::Off,
+                }))
+                .map_err(|e| DeviceError::RequestDevice {
+                    adapter: summary.to_string(),
+                    message: e.to_string(),
+                })?;
+            return Ok(Gpu {
+                device,
+                queue,
+                adapter: summary,
+                limits,
+                features,
+                backend: info.backend,
+            });
+        }
+        Err(DeviceError::NoAdapter {
+            tried: tried.join(", "),
+            hint: install_hint(),
+        })
+    }
+
+    /// Waits for all submitted work.
+    pub fn wait(&self) {
+        // A lost device shows up as errors on the next use; waiting cannot fail otherwise.
+        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+}

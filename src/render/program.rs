@@ -1,0 +1,628 @@
+//! Programs: shaders from the front end linked the way GL links them (by name), turned into
+//! wgpu pipelines, and bound to scene values by name.
+
+use std::borrow::Cow;
+use std::collections::{BTreeMap, HashMap};
+
+use glam::{Mat4, Vec3, Vec4};
+use wgpu::util::DeviceExt;
+
+use crate::frontend::declarations::Direction;
+use crate::frontend::reflect::{Reflection, Texture, UniformBlock};
+use crate::frontend::rewrite::assign_locations;
+use crate::frontend::{
+    CompiledShader, Diagnostic, Diagnostics, FrontendError, GeometryForm, LinkPlan, ParsedShader,
+    Stage,
+};
+
+use super::device::Gpu;
+use super::mesh::ATTRIBUTES;
+use super::target::{COLOR_FORMAT, DEPTH_FORMAT};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ProgramError {
+    /// The student's shader or the link between two shaders is wrong.
+    #[error(transparent)]
+    Shader(#[from] FrontendError),
+    /// wgpu refused what naga accepted: the grader's fault, or a device limit.
+    #[error("the device refused the {what}: {message}")]
+    Device { what: String, message: String },
+}
+
+/// A value the scene offers to shaders by name.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Float(f32),
+    Int(i32),
+    Bool(bool),
+    Vec3(Vec3),
+    Vec4(Vec4),
+    Mat4(Mat4),
+    Mat4Array(Vec<Mat4>),
+}
+
+/// Scene values by uniform name.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Values(pub BTreeMap<String, Value>);
+
+impl Values {
+    pub fn set(&mut self, name: &str, value: Value) -> &mut Self {
+        self.0.insert(name.to_owned(), value);
+        self
+    }
+
+    pub fn merged(&self, other: &Values) -> Values {
+        let mut merged = self.clone();
+        merged
+            .0
+            .extend(other.0.iter().map(|(k, v)| (k.clone(), v.clone())));
+        merged
+    }
+}
+
+/// A texture and its sampler, offered by name.
+pub struct BoundTexture<'a> {
+    pub view: &'a wgpu::TextureView,
+    pub sampler: &'a wgpu::Sampler,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum BindError {
+    #[error("the {stage} shader declares the uniform `{name}`, which the scene does not provide; it provides {offered}")]
+    MissingUniform {
+        stage: Stage,
+        name: String,
+        offered: String,
+    },
+    #[error(
+        "the {stage} shader declares `{name}` as `{declared}`, but the scene provides a {provided}"
+    )]
+    WrongType {
+        stage: Stage,
+        name: String,
+        declared: String,
+        provided: String,
+    },
+    #[error("the {stage} shader samples `{name}`, a texture the scene does not provide; it provides {offered}")]
+    MissingTexture {
+        stage: Stage,
+        name: String,
+        offered: String,
+    },
+}
+
+/// The vertex attributes scenes offer, at fixed locations.
+pub fn attribute_locations() -> HashMap<String, u32> {
+    ATTRIBUTES
+        .iter()
+        .enumerate()
+        .map(|(i, (name, ..))| (name.to_string(), i as u32))
+        .collect()
+}
+
+fn link_error(
+    file: &crate::frontend::SourceFile,
+    range: std::ops::Range<usize>,
+    message: String,
+    note: String,
+) -> FrontendError {
+    FrontendError::Invalid(Diagnostics {
+        file: file.clone(),
+        items: vec![Diagnostic::error(message)
+            .with_primary(range, "")
+            .with_note(note)],
+    })
+}
+
+/// Links a chain of stages the way GL links a program: each stage's inputs take the
+/// locations of the previous stage's outputs of the same name; textures and uniform blocks
+/// of the same name share a binding. Returns one plan per stage.
+pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
+    let mut plans = vec![LinkPlan::default(); stages.len()];
+    // Program-wide texture units and block bindings: explicit ones first, the rest in order.
+    let mut units: HashMap<String, u32> = HashMap::new();
+    let mut blocks: HashMap<String, u32> = HashMap::new();
+    for stage in stages {
+        for s in &stage.declarations.samplers {
+            if let Some(unit) = s.unit {
+                units.entry(s.name.clone()).or_insert(unit);
+            }
+        }
+        for b in &stage.declarations.uniform_blocks {
+            if let Some(binding) = b.binding {
+                blocks.entry(b.name.clone()).or_insert(binding);
+            }
+        }
+    }
+    for stage in stages {
+        for s in &stage.declarations.samplers {
+            if !units.contains_key(&s.name) {
+                let next = (0..).find(|u| !units.values().any(|v| v == u)).unwrap_or(0);
+                units.insert(s.name.clone(), next);
+            }
+        }
+        for b in &stage.declarations.uniform_blocks {
+            if !blocks.contains_key(&b.name) {
+                let next = (0..)
+                    .find(|u| !blocks.values().any(|v| v == u))
+                    .unwrap_or(0);
+                blocks.insert(b.name.clone(), next);
+            }
+        }
+    }
+    let mut upstream: Option<(BTreeMap<String, u32>, &ParsedShader)> = None;
+    for (index, stage) in stages.iter().enumerate() {
+        let plan = &mut plans[index];
+        plan.texture_units = units.clone();
+        plan.block_bindings = blocks.clone();
+        match &upstream {
+            None if stage.stage == Stage::Vertex => {
+                let offered = attribute_locations();
+                for input in stage.declarations.varyings(Direction::In) {
+                    if !offered.contains_key(&input.key) {
+                        return Err(link_error(
+                            &stage.file,
+                            input.range.clone(),
+                            format!("the scene offers no vertex attribute `{}`", input.key),
+                            "the scenes offer `in vec3 position`, `in vec3 normal` and `in vec2 tex_coord`".into(),
+                        ));
+                    }
+                }
+                plan.input_locations = offered;
+            }
+            None => {}
+            Some((locations, previous)) => {
+                let outputs: HashMap<&str, &crate::frontend::declarations::Varying> = previous
+                    .declarations
+                    .varyings(Direction::Out)
+                    .map(|v| (v.key.as_str(), v))
+                    .collect();
+                for input in stage.declarations.varyings(Direction::In) {
+                    let Some(output) = outputs.get(input.key.as_str()) else {
+                        let written: Vec<&str> = outputs.keys().copied().collect();
+                        return Err(link_error(
+                            &stage.file,
+                            input.range.clone(),
+                            format!(
+                                "the {} shader does not write `{}`",
+                                previous.stage, input.key
+                            ),
+                            format!(
+                                "GL links stages by name; the {} shader writes: {}",
+                                previous.stage,
+                                if written.is_empty() {
+                                    "nothing".into()
+                                } else {
+                                    written.join(", ")
+                                }
+                            ),
+                        ));
+                    };
+                    if output.type_text != input.type_text {
+                        return Err(link_error(
+                            &stage.file,
+                            input.range.clone(),
+                            format!(
+                                "`{}` is a `{}` here, but the {} shader writes a `{}`",
+                                input.key, input.type_text, previous.stage, output.type_text
+                            ),
+                            "the types of an output and the input of the same name must match"
+                                .into(),
+                        ));
+                    }
+                }
+                plan.input_locations = locations.iter().map(|(k, v)| (k.clone(), *v)).collect();
+            }
+        }
+        let outputs =
+            assign_locations(stage.declarations.varyings(Direction::Out), &HashMap::new());
+        upstream = Some((outputs, stage));
+    }
+    Ok(plans)
+}
+
+/// What one binding of group 0 holds.
+#[derive(Clone, Debug)]
+enum Slot {
+    Uniform { stage: Stage, block: UniformBlock },
+    Texture(Texture, Stage),
+    Sampler(Texture, Stage),
+}
+
+/// A render program: vertex and fragment shaders linked, with their pipeline.
+pub struct Program {
+    pub label: String,
+    pub shaders: Vec<CompiledShader>,
+    pub pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    slots: BTreeMap<u32, Slot>,
+    visibility: BTreeMap<u32, wgpu::ShaderStages>,
+}
+
+fn visibility(stage: Stage) -> wgpu::ShaderStages {
+    match stage {
+        Stage::Vertex => wgpu::ShaderStages::VERTEX,
+        Stage::Fragment => wgpu::ShaderStages::FRAGMENT,
+        Stage::Geometry | Stage::Compute => wgpu::ShaderStages::COMPUTE,
+    }
+}
+
+fn view_dimension(sampler_type: &str) -> wgpu::TextureViewDimension {
+    let base = sampler_type
+        .trim_start_matches(['i', 'u'])
+        .trim_end_matches("Shadow");
+    match base {
+        "sampler1D" => wgpu::TextureViewDimension::D1,
+        "sampler3D" => wgpu::TextureViewDimension::D3,
+        "samplerCube" => wgpu::TextureViewDimension::Cube,
+        "samplerCubeArray" => wgpu::TextureViewDimension::CubeArray,
+        "sampler2DArray" | "sampler1DArray" => wgpu::TextureViewDimension::D2Array,
+        _ => wgpu::TextureViewDimension::D2,
+    }
+}
+
+fn sample_type(texture: &Texture) -> wgpu::TextureSampleType {
+    if texture.comparison {
+        wgpu::TextureSampleType::Depth
+    } else if texture.sampler_type.starts_with('i') {
+        wgpu::TextureSampleType::Sint
+    } else if texture.sampler_type.starts_with('u') {
+        wgpu::TextureSampleType::Uint
+    } else {
+        wgpu::TextureSampleType::Float { filterable: true }
+    }
+}
+
+/// Creates a shader module from naga IR, turning wgpu's validation errors into values.
+pub fn shader_module(
+    gpu: &Gpu,
+    label: &str,
+    module: &naga::Module,
+) -> Result<wgpu::ShaderModule, ProgramError> {
+    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = gpu
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(label),
+            source: wgpu::ShaderSource::Naga(Cow::Owned(module.clone())),
+        });
+    if let Some(error) = pollster::block_on(scope.pop()) {
+        return Err(ProgramError::Device {
+            what: format!("shader module {label}"),
+            message: error.to_string(),
+        });
+    }
+    Ok(module)
+}
+
+/// Collects the bindings of group 0 over all stages; the same binding in two stages must
+/// hold the same thing.
+fn collect_slots(
+    reflections: &[&Reflection],
+) -> (BTreeMap<u32, Slot>, BTreeMap<u32, wgpu::ShaderStages>) {
+    let mut slots = BTreeMap::new();
+    let mut stages: BTreeMap<u32, wgpu::ShaderStages> = BTreeMap::new();
+    for reflection in reflections {
+        for block in &reflection.uniform_blocks {
+            slots.entry(block.binding).or_insert_with(|| Slot::Uniform {
+                stage: reflection.stage,
+                block: block.clone(),
+            });
+            *stages
+                .entry(block.binding)
+                .or_insert(wgpu::ShaderStages::NONE) |= visibility(reflection.stage);
+        }
+        for texture in &reflection.textures {
+            slots
+                .entry(texture.texture_binding)
+                .or_insert_with(|| Slot::Texture(texture.clone(), reflection.stage));
+            slots
+                .entry(texture.sampler_binding)
+                .or_insert_with(|| Slot::Sampler(texture.clone(), reflection.stage));
+            for binding in [texture.texture_binding, texture.sampler_binding] {
+                *stages.entry(binding).or_insert(wgpu::ShaderStages::NONE) |=
+                    visibility(reflection.stage);
+            }
+        }
+    }
+    (slots, stages)
+}
+
+/// The bind group layout of group 0 for the given slots.
+fn layout_for(
+    gpu: &Gpu,
+    label: &str,
+    slots: &BTreeMap<u32, Slot>,
+    stages: &BTreeMap<u32, wgpu::ShaderStages>,
+) -> wgpu::BindGroupLayout {
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = slots
+        .iter()
+        .map(|(&binding, slot)| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: stages[&binding],
+            ty: match slot {
+                Slot::Uniform { .. } => wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                Slot::Texture(texture, _) => wgpu::BindingType::Texture {
+                    sample_type: sample_type(texture),
+                    view_dimension: view_dimension(&texture.sampler_type),
+                    multisampled: false,
+                },
+                Slot::Sampler(texture, _) => wgpu::BindingType::Sampler(if texture.comparison {
+                    wgpu::SamplerBindingType::Comparison
+                } else {
+                    wgpu::SamplerBindingType::Filtering
+                }),
+            },
+            count: None,
+        })
+        .collect();
+    gpu.device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(label),
+            entries: &entries,
+        })
+}
+
+impl Program {
+    /// Links and compiles a vertex and a fragment shader into a render pipeline.
+    pub fn new(
+        gpu: &Gpu,
+        label: &str,
+        vertex: &ParsedShader,
+        fragment: &ParsedShader,
+    ) -> Result<Program, ProgramError> {
+        let plans = link(&[vertex, fragment])?;
+        let vertex = vertex.compile(&plans[0], &GeometryForm::Validation)?;
+        let fragment = fragment.compile(&plans[1], &GeometryForm::Validation)?;
+        let (slots, stages) = collect_slots(&[&vertex.reflection, &fragment.reflection]);
+        let layout = layout_for(gpu, label, &slots, &stages);
+        let pipeline_layout = gpu
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(&layout)],
+                immediate_size: 0,
+            });
+        let vertex_module = shader_module(gpu, &format!("{label} vertex"), &vertex.module)?;
+        let fragment_module = shader_module(gpu, &format!("{label} fragment"), &fragment.module)?;
+        let attributes: Vec<wgpu::VertexAttribute> = vertex
+            .reflection
+            .inputs
+            .iter()
+            .filter_map(|input| {
+                let (_, offset, format) =
+                    ATTRIBUTES.iter().find(|(name, ..)| *name == input.key)?;
+                Some(wgpu::VertexAttribute {
+                    format: *format,
+                    offset: *offset,
+                    shader_location: input.location?,
+                })
+            })
+            .collect();
+        let targets: Vec<Option<wgpu::ColorTargetState>> = fragment
+            .reflection
+            .outputs
+            .iter()
+            .map(|_| {
+                Some(wgpu::ColorTargetState {
+                    format: COLOR_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })
+            })
+            .collect();
+        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let pipeline = gpu
+            .device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &vertex_module,
+                    entry_point: Some("main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<super::mesh::Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    // The cube faces' y flip reverses the winding; with depth testing on closed
+                    // meshes culling changes nothing visible, so it is off everywhere.
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &fragment_module,
+                    entry_point: Some("main"),
+                    compilation_options: Default::default(),
+                    targets: &targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(ProgramError::Device {
+                what: format!("pipeline {label}"),
+                message: error.to_string(),
+            });
+        }
+        Ok(Program {
+            label: label.to_owned(),
+            shaders: vec![vertex, fragment],
+            pipeline,
+            layout,
+            slots,
+            visibility: stages,
+        })
+    }
+
+    /// Builds the bind group of one draw: uniform buffers filled by name from `values`,
+    /// textures by name from `textures`.
+    pub fn bind_group(
+        &self,
+        gpu: &Gpu,
+        values: &Values,
+        textures: &HashMap<&str, BoundTexture<'_>>,
+    ) -> Result<wgpu::BindGroup, BindError> {
+        bind_group(
+            gpu,
+            &self.label,
+            &self.layout,
+            &self.slots,
+            values,
+            textures,
+        )
+    }
+
+    pub fn stage_visibility(&self) -> &BTreeMap<u32, wgpu::ShaderStages> {
+        &self.visibility
+    }
+}
+
+fn bind_group(
+    gpu: &Gpu,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    slots: &BTreeMap<u32, Slot>,
+    values: &Values,
+    textures: &HashMap<&str, BoundTexture<'_>>,
+) -> Result<wgpu::BindGroup, BindError> {
+    let mut buffers = Vec::new();
+    for (binding, slot) in slots {
+        if let Slot::Uniform { stage, block } = slot {
+            let data = fill_block(*stage, block, values)?;
+            let buffer = gpu
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(&block.name),
+                    contents: &data,
+                    usage: wgpu::BufferUsages::UNIFORM,
+                });
+            buffers.push((*binding, buffer));
+        }
+    }
+    let offered_textures = || {
+        textures
+            .keys()
+            .map(|k| format!("`{k}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut entries = Vec::new();
+    for (binding, slot) in slots {
+        let resource = match slot {
+            Slot::Uniform { .. } => {
+                let buffer = &buffers
+                    .iter()
+                    .find(|(b, _)| b == binding)
+                    .expect("filled above")
+                    .1;
+                buffer.as_entire_binding()
+            }
+            Slot::Texture(texture, stage) | Slot::Sampler(texture, stage) => {
+                let bound = textures.get(texture.name.as_str()).ok_or_else(|| {
+                    BindError::MissingTexture {
+                        stage: *stage,
+                        name: texture.name.clone(),
+                        offered: offered_textures(),
+                    }
+                })?;
+                match slot {
+                    Slot::Texture(..) => wgpu::BindingResource::TextureView(bound.view),
+                    _ => wgpu::BindingResource::Sampler(bound.sampler),
+                }
+            }
+        };
+        entries.push(wgpu::BindGroupEntry {
+            binding: *binding,
+            resource,
+        });
+    }
+    Ok(gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &entries,
+    }))
+}
+
+/// Lays the values out as std140 at the offsets naga computed.
+fn fill_block(stage: Stage, block: &UniformBlock, values: &Values) -> Result<Vec<u8>, BindError> {
+    let mut data = vec![0u8; block.size.max(16) as usize];
+    let offered = || {
+        values
+            .0
+            .keys()
+            .map(|k| format!("`{k}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    for member in &block.members {
+        let value = values
+            .0
+            .get(&member.name)
+            .ok_or_else(|| BindError::MissingUniform {
+                stage,
+                name: member.name.clone(),
+                offered: offered(),
+            })?;
+        let at = member.offset as usize;
+        let mut put = |bytes: &[u8], offset: usize| {
+            let end = (at + offset + bytes.len()).min(data.len());
+            let start = (at + offset).min(end);
+            data[start..end].copy_from_slice(&bytes[..end - start]);
+        };
+        let wrong = |provided: &str| BindError::WrongType {
+            stage,
+            name: member.name.clone(),
+            declared: if member.from_bool {
+                "bool".into()
+            } else {
+                member.ty.clone()
+            },
+            provided: provided.into(),
+        };
+        match (member.ty.as_str(), value) {
+            ("float", Value::Float(v)) => put(&v.to_le_bytes(), 0),
+            ("int", Value::Int(v)) => put(&v.to_le_bytes(), 0),
+            ("uint", Value::Bool(v)) if member.from_bool => put(&u32::from(*v).to_le_bytes(), 0),
+            ("uint", Value::Int(v)) => put(&(*v as u32).to_le_bytes(), 0),
+            ("vec3", Value::Vec3(v)) => put(bytemuck::cast_slice(&v.to_array()), 0),
+            ("vec4", Value::Vec4(v)) => put(bytemuck::cast_slice(&v.to_array()), 0),
+            ("mat4", Value::Mat4(m)) => put(bytemuck::cast_slice(&m.to_cols_array()), 0),
+            ("mat3", Value::Mat4(m)) => {
+                // std140 pads each mat3 column to 16 bytes.
+                for (i, column) in [m.x_axis, m.y_axis, m.z_axis].iter().enumerate() {
+                    put(bytemuck::cast_slice(&column.truncate().to_array()), i * 16);
+                }
+            }
+            (ty, Value::Mat4Array(ms)) if ty.starts_with("mat4[") => {
+                for (i, m) in ms.iter().enumerate() {
+                    put(bytemuck::cast_slice(&m.to_cols_array()), i * 64);
+                }
+            }
+            (_, Value::Float(_)) => return Err(wrong("float")),
+            (_, Value::Int(_)) => return Err(wrong("int")),
+            (_, Value::Bool(_)) => return Err(wrong("bool")),
+            (_, Value::Vec3(_)) => return Err(wrong("vec3")),
+            (_, Value::Vec4(_)) => return Err(wrong("vec4")),
+            (_, Value::Mat4(_)) => return Err(wrong("mat4")),
+            (_, Value::Mat4Array(ms)) => return Err(wrong(&format!("mat4[{}]", ms.len()))),
+        }
+    }
+    Ok(data)
+}
