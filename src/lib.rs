@@ -5,4 +5,6 @@
 
 pub mod compare;
 pub mod frontend;
+pub mod grading;
 pub mod render;
+pub mod report;

@@ -2,19 +2,24 @@
 //!
 //! Exit codes: 0 passed (or valid), 1 failed (or invalid), 2 could not grade.
 
+use std::ffi::OsString;
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::Result;
-use clap::{Parser, Subcommand};
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand};
 use shadergrade::frontend::{self, FrontendError, InputLimits};
+use shadergrade::grading::{Expected, Grader, GraderData, Status, TaskResult, TaskSpec};
+use shadergrade::render::BackendChoice;
+use shadergrade::report;
 
 #[derive(Parser)]
 #[command(
     name = "grade",
     version,
-    about = "Grade the lab's shaders: validate, render, compare."
+    about = "Grade the lab's shaders: validate them, render them headless, compare them with the reference.",
+    after_help = "Grade one task with `grade TASK` (for example `grade task1`); `grade list` shows the tasks."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -32,10 +37,71 @@ enum Command {
         #[arg(long)]
         show_generated: bool,
     },
+    /// List the tasks, their files and points.
+    List(DataArgs),
+    /// Grade every task.
+    All(GradeArgs),
+    /// (Teachers) Re-render the goldens from the reference solutions and show what changed.
+    Bless {
+        #[command(flatten)]
+        common: CommonArgs,
+        /// Bless only these tasks (all when none are named).
+        tasks: Vec<String>,
+        /// The reference solutions.
+        #[arg(long, default_value = "reference_shaders")]
+        reference: PathBuf,
+    },
+    #[command(external_subcommand)]
+    Task(Vec<OsString>),
+}
+
+#[derive(Args, Clone)]
+struct DataArgs {
+    /// The grader's data folder (tasks, scenes, framework shaders, goldens).
+    #[arg(long, env = "SHADERGRADE_DATA")]
+    data: Option<PathBuf>,
+}
+
+#[derive(Args, Clone)]
+struct CommonArgs {
+    #[command(flatten)]
+    data: DataArgs,
+    /// The wgpu backend: vulkan, gl, metal, dx12 (default: WGPU_BACKEND, else the first that works).
+    #[arg(long, default_value = "auto")]
+    backend: BackendChoice,
+}
+
+#[derive(Args, Clone)]
+struct GradeArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// The folder with your shaders.
+    #[arg(long, default_value = "student_shaders")]
+    shaders: PathBuf,
+    /// Where the report goes (default: grade-out/TASK).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Render the expected images from these reference solutions (default:
+    /// reference_shaders/ next to the grader's data, when it exists).
+    #[arg(long, conflicts_with = "goldens")]
+    reference: Option<PathBuf>,
+    /// Compare against the committed golden images even where reference solutions exist.
+    #[arg(long)]
+    goldens: bool,
+    /// Print the report as JSON instead of the summary.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Parser)]
+#[command(name = "grade TASK")]
+struct TaskCli {
+    #[command(flatten)]
+    args: GradeArgs,
 }
 
 /// What a run ended with, mapped to the exit code.
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Debug)]
 enum Outcome {
     Passed = 0,
     Failed = 1,
@@ -53,17 +119,156 @@ fn main() -> ExitCode {
     }
 }
 
+fn color() -> bool {
+    std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+}
+
 fn run(cli: Cli) -> Result<Outcome> {
     match cli.command {
         Command::Validate {
             files,
             show_generated,
         } => Ok(validate(&files, show_generated)),
+        Command::List(args) => list(&args),
+        Command::All(args) => {
+            let data = GraderData::locate(args.common.data.data.as_deref())?;
+            let tasks = data.tasks()?;
+            grade_tasks(&data, &tasks, &args)
+        }
+        Command::Bless {
+            common,
+            tasks,
+            reference,
+        } => bless(&common, &tasks, &reference),
+        Command::Task(words) => {
+            let name = words[0].to_string_lossy().into_owned();
+            let mut argv = vec![OsString::from(format!("grade {name}"))];
+            argv.extend(words.into_iter().skip(1));
+            let parsed = TaskCli::try_parse_from(argv).unwrap_or_else(|e| e.exit());
+            let data = GraderData::locate(parsed.args.common.data.data.as_deref())?;
+            let task = data.task(&name)?;
+            grade_tasks(&data, &[task], &parsed.args)
+        }
     }
 }
 
+fn list(args: &DataArgs) -> Result<Outcome> {
+    let data = GraderData::locate(args.data.as_deref())?;
+    for task in data.tasks()? {
+        println!(
+            "{:<14} {:>5.1} points  {}",
+            task.name, task.points, task.title
+        );
+        println!("{:<14} files: {}", "", task.student_files().join(", "));
+    }
+    Ok(Outcome::Passed)
+}
+
+fn expected_for(data: &GraderData, args: &GradeArgs) -> Expected {
+    if args.goldens {
+        return Expected::Goldens;
+    }
+    match args
+        .reference
+        .clone()
+        .or_else(|| data.default_reference_dir())
+    {
+        Some(dir) => Expected::Reference(dir),
+        None => Expected::Goldens,
+    }
+}
+
+fn grade_tasks(data: &GraderData, tasks: &[TaskSpec], args: &GradeArgs) -> Result<Outcome> {
+    let grader =
+        Grader::new(args.common.backend, data.clone()).context("cannot open a GPU device")?;
+    let expected = expected_for(data, args);
+    let template_path = data.template("report.html");
+    let template = std::fs::read_to_string(&template_path).with_context(|| {
+        format!(
+            "cannot read the report template {}",
+            template_path.display()
+        )
+    })?;
+    let mut outcome = Outcome::Passed;
+    let mut results: Vec<TaskResult> = Vec::new();
+    for task in tasks {
+        let mut result = grader.grade(task, &args.shaders, &expected);
+        let dir = match &args.out {
+            Some(out) if tasks.len() == 1 => out.clone(),
+            Some(out) => out.join(&task.name),
+            None => Path::new("grade-out").join(&task.name),
+        };
+        let page = report::write_task_report(&mut result, &dir, &template)?;
+        if !args.json {
+            print!(
+                "{}",
+                report::terminal::summary(&result, Some(&page), color())
+            );
+        }
+        outcome = outcome.max(match result.status {
+            Status::Passed => Outcome::Passed,
+            Status::Failed => Outcome::Failed,
+            Status::Error => Outcome::CouldNotGrade,
+        });
+        results.push(result);
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&results)?);
+    } else if tasks.len() > 1 {
+        let points: f32 = results.iter().map(|r| r.points).sum();
+        let max: f32 = results.iter().map(|r| r.max_points).sum();
+        let passed = results
+            .iter()
+            .filter(|r| r.status == Status::Passed)
+            .count();
+        println!(
+            "{passed} of {} tasks passed, {points:.1} of {max:.1} points",
+            results.len()
+        );
+    }
+    Ok(outcome)
+}
+
+fn bless(common: &CommonArgs, names: &[String], reference: &Path) -> Result<Outcome> {
+    let data = GraderData::locate(common.data.data.as_deref())?;
+    let tasks: Vec<TaskSpec> = if names.is_empty() {
+        data.tasks()?
+    } else {
+        names
+            .iter()
+            .map(|n| data.task(n))
+            .collect::<Result<_, _>>()?
+    };
+    let grader = Grader::new(common.backend, data.clone()).context("cannot open a GPU device")?;
+    println!("rendering goldens on {}", grader.gpu.adapter);
+    let mut outcome = Outcome::Passed;
+    for task in &tasks {
+        match grader.bless(task, reference) {
+            Ok(changes) => {
+                for (image, change) in changes {
+                    match change {
+                        None => println!("{:<14} {image:<12} new", task.name),
+                        Some(error) if error <= 1.0 / 65535.0 => {
+                            println!("{:<14} {image:<12} unchanged", task.name)
+                        }
+                        Some(error) => println!(
+                            "{:<14} {image:<12} changed, largest difference {error:.4}",
+                            task.name
+                        ),
+                    }
+                }
+            }
+            Err(problem) => {
+                println!("{:<14} could not render: {}", task.name, problem.message);
+                outcome = Outcome::CouldNotGrade;
+            }
+        }
+    }
+    Ok(outcome)
+}
+
 fn validate(files: &[PathBuf], show_generated: bool) -> Outcome {
-    let color = std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+    let color = color();
     let limits = InputLimits::default();
     let mut outcome = Outcome::Passed;
     for path in files {

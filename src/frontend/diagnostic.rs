@@ -137,7 +137,7 @@ impl Diagnostics {
 /// The original snippet a naga message's `[N]` handle stands for, for readable messages.
 fn snippet(file: &SourceFile, range: &Range<usize>) -> Option<String> {
     let text = file.slice(range.clone()).trim();
-    (!text.is_empty() && text.len() <= 60 && !text.contains('\n')).then(|| text.to_owned())
+    (!text.is_empty() && text.len() <= 100 && !text.contains('\n')).then(|| text.to_owned())
 }
 
 /// Where naga's diagnostic landed.
@@ -217,9 +217,42 @@ pub fn translate(
         for (handle, snippet) in &handles {
             text = text.replace(handle, snippet);
         }
-        rephrase(&unnamed_handles(&text))
+        unnamed_handles(&rephrase(&text))
     };
-    let mut diagnostic = Diagnostic::error(readable(&specific));
+    let message = readable(&specific);
+    // naga spans a store's target (a global's declaration) but not the stored value; the
+    // student's mistake is the assignment, so point at it when the text shows one.
+    let inside_function = |range: &Range<usize>| {
+        function_note
+            .as_ref()
+            .is_some_and(|f| range.start >= f.start)
+    };
+    if !labels.iter().any(|l| inside_function(&l.range)) {
+        if let Some(target) = message
+            .split("stored in `")
+            .nth(1)
+            .and_then(|rest| rest.split('`').next())
+            .filter(|name| !name.is_empty())
+        {
+            if let Some(at) = function_note
+                .as_ref()
+                .and_then(|f| find_assignment(&file.text, target, f.start))
+            {
+                for label in &mut labels {
+                    label.primary = false;
+                }
+                labels.insert(
+                    0,
+                    Label {
+                        range: at..at + target.len(),
+                        message: "assigned here".into(),
+                        primary: true,
+                    },
+                );
+            }
+        }
+    }
+    let mut diagnostic = Diagnostic::error(message);
     diagnostic.labels = labels;
     diagnostic.notes = chain.iter().map(|n| readable(n)).collect();
     if synthetic_only || diagnostic.labels.is_empty() && !spans.is_empty() {
@@ -370,9 +403,36 @@ fn unnamed_handles(text: &str) -> String {
                 }
             }
         }
+        if digits > 0 && tail.starts_with(']') {
+            // A handle no snippet names: say what it is rather than print an arena index.
+            out.push_str(&rest[..open]);
+            out.push_str("this value");
+            rest = &tail[1..];
+            continue;
+        }
         out.push_str(&rest[..open + 1]);
         rest = after;
     }
     out.push_str(rest);
     out
+}
+
+/// The first `name = ...` (not `==`) at or after `from`, as a byte offset of `name`.
+fn find_assignment(text: &str, name: &str, from: usize) -> Option<usize> {
+    let mut search = from.min(text.len());
+    while let Some(found) = text[search..].find(name) {
+        let at = search + found;
+        let before = text[..at].chars().next_back();
+        let after = text[at + name.len()..].trim_start();
+        let is_word = |c: char| c.is_alphanumeric() || c == '_';
+        if !before.is_some_and(is_word)
+            && !after.starts_with(is_word)
+            && after.starts_with('=')
+            && !after.starts_with("==")
+        {
+            return Some(at);
+        }
+        search = at + name.len();
+    }
+    None
 }

@@ -349,7 +349,7 @@ pub fn check_structure(text: &str, limits: &InputLimits) -> Result<(), InputProb
         disabled: Vec::new(),
     };
     let texts: Vec<&str> = source.iter().map(|t| t.text).collect();
-    expansion.count(&texts, 0).map_err(|failure| {
+    expansion.expand(&texts, 0).map(drop).map_err(|failure| {
         let offset = source
             .iter()
             .find(|t| t.text == failure.macro_name)
@@ -389,9 +389,11 @@ struct Expansion<'d, 'a> {
 }
 
 impl<'a> Expansion<'_, 'a> {
-    /// Counts the tokens `tokens` expands to, spending the budget as it goes, so the work
-    /// done is bounded by the budget however the macros are built.
-    fn count(&mut self, tokens: &[&'a str], depth: usize) -> Result<(), Failure<'a>> {
+    /// Expands `tokens` as the preprocessor would (arguments first, then the body rescanned
+    /// with the macro disabled), counting every token produced, intermediate ones included,
+    /// against the budget: the work is bounded by the budget however the macros are built.
+    fn expand(&mut self, tokens: &[&'a str], depth: usize) -> Result<Vec<&'a str>, Failure<'a>> {
+        let mut out = Vec::new();
         let mut i = 0;
         while i < tokens.len() {
             let token = tokens[i];
@@ -400,6 +402,7 @@ impl<'a> Expansion<'_, 'a> {
                 Some(d) if !self.disabled.contains(&token) => d,
                 _ => {
                     self.spend(token)?;
+                    out.push(token);
                     continue;
                 }
             };
@@ -414,22 +417,30 @@ impl<'a> Expansion<'_, 'a> {
                 Some(parameters) => {
                     if tokens.get(i) != Some(&"(") {
                         self.spend(token)?;
+                        out.push(token);
                         continue;
                     }
                     let (arguments, next) = split_arguments(tokens, i);
                     i = next;
+                    let expanded = arguments
+                        .iter()
+                        .map(|a| self.expand(a, depth + 1))
+                        .collect::<Result<Vec<_>, _>>()
+                        .map_err(|mut failure| {
+                            if depth == 0 {
+                                failure.macro_name = token;
+                            }
+                            failure
+                        })?;
                     let mut replacement = Vec::new();
                     for body_token in &definition.body {
                         match parameters.iter().position(|p| *p == body_token.text) {
                             Some(index) => {
-                                let argument = arguments.get(index).map_or(&[][..], |a| &a[..]);
-                                if replacement.len() + argument.len() > self.budget {
-                                    return Err(Failure {
-                                        kind: ExpansionFailure::TooLarge,
-                                        macro_name: token,
-                                    });
+                                let argument = expanded.get(index).map_or(&[][..], |a| &a[..]);
+                                for t in argument {
+                                    self.spend(token)?;
+                                    replacement.push(*t);
                                 }
-                                replacement.extend_from_slice(argument);
                             }
                             None => replacement.push(body_token.text),
                         }
@@ -438,16 +449,17 @@ impl<'a> Expansion<'_, 'a> {
                 }
             };
             self.disabled.push(token);
-            let result = self.count(&replacement, depth + 1);
+            let result = self.expand(&replacement, depth + 1);
             self.disabled.pop();
-            result.map_err(|mut failure| {
+            let expanded = result.map_err(|mut failure| {
                 if depth == 0 {
                     failure.macro_name = token;
                 }
                 failure
             })?;
+            out.extend(expanded);
         }
-        Ok(())
+        Ok(out)
     }
 
     fn spend(&mut self, token: &'a str) -> Result<(), Failure<'a>> {
@@ -515,6 +527,11 @@ mod tests {
         let started = std::time::Instant::now();
         let problem = check_structure(&bomb(40), &InputLimits::default()).unwrap_err();
         assert!(
+            problem.message.contains("macro `A40` expands"),
+            "{problem:?}"
+        );
+        let problem = check_structure(&bomb(20), &InputLimits::default()).unwrap_err();
+        assert!(
             problem.message.contains("expands to more than"),
             "{problem:?}"
         );
@@ -575,7 +592,7 @@ mod tests {
             .contains("longer"));
         // Latin-1 in a comment is accepted and blanked, keeping offsets.
         let text = check_bytes(b"// Ji\xf8\xed\nvoid main() {}", &limits).unwrap();
-        assert_eq!(text.len(), 20);
+        assert_eq!(text.len(), 22);
         assert!(text.starts_with("// Ji  \n"));
         // Outside a comment it is refused at its position.
         let problem = check_bytes(b"void m\xe9in() {}", &limits).unwrap_err();

@@ -118,6 +118,26 @@ fn install_hint() -> String {
     }
 }
 
+/// Vulkan, Metal, DX12 and WebGPU always filter across cube-map face edges; GL does so only
+/// with `GL_TEXTURE_CUBE_MAP_SEAMLESS`, which wgpu-hal 30 never enables. Without it every
+/// face seam shows as a line in a reflection rendered on GL, and the same shader would grade
+/// differently on the two backends. The flag is global state of the one context wgpu uses
+/// and wgpu never touches it, so setting it once here is safe.
+#[cfg(not(any(target_os = "macos", target_os = "ios", target_arch = "wasm32")))]
+fn enable_seamless_cube_maps(device: &wgpu::Device) {
+    use glow::HasContext;
+    // SAFETY: the hal device is only used to set a GL capability that wgpu does not track.
+    unsafe {
+        if let Some(hal) = device.as_hal::<wgpu::hal::api::Gles>() {
+            let gl = hal.context().lock();
+            gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
+        }
+    }
+}
+
+#[cfg(any(target_os = "macos", target_os = "ios", target_arch = "wasm32"))]
+fn enable_seamless_cube_maps(_device: &wgpu::Device) {}
+
 impl Gpu {
     /// Opens a headless device. An explicit choice wins over `WGPU_BACKEND`, which wins over
     /// the automatic order.
@@ -173,6 +193,9 @@ impl Gpu {
                     adapter: summary.to_string(),
                     message: e.to_string(),
                 })?;
+            if info.backend == wgpu::Backend::Gl {
+                enable_seamless_cube_maps(&device);
+            }
             return Ok(Gpu {
                 device,
                 queue,

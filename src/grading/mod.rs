@@ -1,0 +1,13 @@
+//! Grading: tasks as data, run on a device, judged by the comparison. Nothing here prints;
+//! the CLI turns results into output and exit codes.
+
+pub mod data;
+pub mod golden;
+pub mod outcome;
+pub mod run;
+pub mod task;
+
+pub use data::GraderData;
+pub use outcome::{Status, TaskResult};
+pub use run::{Expected, Grader};
+pub use task::TaskSpec;

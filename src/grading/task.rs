@@ -1,0 +1,146 @@
+//! Tasks as data: a TOML file under `grader/tasks/` says which scene, which building block
+//! (method), which shader files, the points and the comparison thresholds.
+
+use std::path::Path;
+
+use crate::compare::Thresholds;
+
+/// The building blocks a task composes; each is implemented once in Rust.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Six-pass cube update of the surroundings, then the main views with the program under
+    /// test drawing the central object, sampling the cube map as `environment_map`.
+    Reflection,
+}
+
+/// Where a shader file comes from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ShaderRef {
+    /// Shipped with the grader (`grader/shaders/`), never taken from a student's folder.
+    Framework(String),
+    /// Written by the student (or, for the expected images, by the teacher).
+    Student(String),
+}
+
+impl ShaderRef {
+    pub fn file_name(&self) -> &str {
+        match self {
+            ShaderRef::Framework(f) | ShaderRef::Student(f) => f,
+        }
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for ShaderRef {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        match text.split_once(':') {
+            Some(("framework", file)) => Ok(ShaderRef::Framework(file.to_owned())),
+            Some(("student", file)) => Ok(ShaderRef::Student(file.to_owned())),
+            _ => Err(serde::de::Error::custom(format!(
+                "`{text}`: write `framework:FILE` or `student:FILE`"
+            ))),
+        }
+    }
+}
+
+impl serde::Serialize for ShaderRef {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            ShaderRef::Framework(f) => serializer.serialize_str(&format!("framework:{f}")),
+            ShaderRef::Student(f) => serializer.serialize_str(&format!("student:{f}")),
+        }
+    }
+}
+
+/// The stages of one program.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProgramSpec {
+    pub vertex: ShaderRef,
+    #[serde(default)]
+    pub geometry: Option<ShaderRef>,
+    pub fragment: ShaderRef,
+}
+
+impl ProgramSpec {
+    pub fn files(&self) -> Vec<&ShaderRef> {
+        std::iter::once(&self.vertex)
+            .chain(self.geometry.as_ref())
+            .chain(std::iter::once(&self.fragment))
+            .collect()
+    }
+}
+
+/// The framework programs that draw the surroundings (skybox and objects).
+#[derive(Clone, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurroundingsSpec {
+    pub skybox: ProgramSpec,
+    pub object: ProgramSpec,
+}
+
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RenderSettings {
+    /// Texels per cube face.
+    pub cube_size: u32,
+    /// Width and height of each main view.
+    #[serde(default = "default_view_size")]
+    pub view_size: u32,
+}
+
+fn default_view_size() -> u32 {
+    160
+}
+
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    pub name: String,
+    pub title: String,
+    #[serde(default)]
+    pub description: String,
+    #[serde(default = "default_points")]
+    pub points: f32,
+    pub scene: String,
+    pub method: Method,
+    pub program: ProgramSpec,
+    pub surroundings: SurroundingsSpec,
+    pub render: RenderSettings,
+    pub thresholds: Thresholds,
+}
+
+fn default_points() -> f32 {
+    10.0
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("cannot read task {path}: {message}")]
+pub struct TaskError {
+    pub path: String,
+    pub message: String,
+}
+
+impl TaskSpec {
+    pub fn load(path: &Path) -> Result<TaskSpec, TaskError> {
+        let error = |message: String| TaskError {
+            path: path.display().to_string(),
+            message,
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| error(e.to_string()))?;
+        toml::from_str(&text).map_err(|e| error(e.to_string()))
+    }
+
+    /// The files a student writes for this task.
+    pub fn student_files(&self) -> Vec<&str> {
+        self.program
+            .files()
+            .into_iter()
+            .filter_map(|f| match f {
+                ShaderRef::Student(name) => Some(name.as_str()),
+                ShaderRef::Framework(_) => None,
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,19 @@
+//! The HTML report, from a minijinja template teachers can restyle
+//! (`grader/templates/report.html`).
+
+use crate::grading::TaskResult;
+
+pub fn render(
+    template: &str,
+    result: &TaskResult,
+    crosses: &[(String, String)],
+) -> Result<String, minijinja::Error> {
+    let mut environment = minijinja::Environment::new();
+    environment.add_template("report.html", template)?;
+    environment
+        .get_template("report.html")?
+        .render(minijinja::context! {
+            result => minijinja::Value::from(minijinja::value::Serde(result)),
+            crosses => minijinja::Value::from(minijinja::value::Serde(crosses)),
+        })
+}

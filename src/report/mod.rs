@@ -1,0 +1,107 @@
+//! Reports: a terminal summary, `report.json`, and an HTML page with the expected, actual
+//! and difference images of every view and face (the faces also as a cube cross). The
+//! library writes files and returns text; only the CLI prints.
+
+pub mod html;
+pub mod images;
+pub mod terminal;
+
+use std::path::{Path, PathBuf};
+
+use crate::grading::TaskResult;
+
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("cannot write the report in {path}: {message}")]
+    Write { path: String, message: String },
+}
+
+fn write_error(path: &Path, error: impl std::fmt::Display) -> ReportError {
+    ReportError::Write {
+        path: path.display().to_string(),
+        message: error.to_string(),
+    }
+}
+
+/// Writes the pictures, `report.json` and `index.html` of one task into `dir`; returns the
+/// page's path. `template` is the page's minijinja template.
+pub fn write_task_report(
+    result: &mut TaskResult,
+    dir: &Path,
+    template: &str,
+) -> Result<PathBuf, ReportError> {
+    let pictures_dir = dir.join("images");
+    std::fs::create_dir_all(&pictures_dir).map_err(|e| write_error(&pictures_dir, e))?;
+    let task = result.task.clone();
+    let mut faces = Vec::new();
+    for (index, pictures) in result.pictures.iter().enumerate() {
+        let name = result
+            .images
+            .get(index)
+            .map(|i| i.name.clone())
+            .unwrap_or_else(|| format!("image{index}"));
+        let stem: String = name
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        let stem = stem.replace('+', "pos");
+        let mut files = crate::grading::outcome::ImageFiles::default();
+        let save =
+            |suffix: &str, image: &crate::compare::FloatImage| -> Result<String, ReportError> {
+                let file = format!("images/{task}-{stem}-{suffix}.png");
+                images::save_png(&dir.join(&file), image)
+                    .map_err(|e| write_error(&dir.join(&file), e))?;
+                Ok(file)
+            };
+        files.expected = save("expected", &pictures.expected)?;
+        if let Some(actual) = &pictures.actual {
+            files.actual = save("actual", actual)?;
+        }
+        if let Some(difference) = &pictures.difference {
+            files.difference = save("difference", difference)?;
+        }
+        if let Some(image) = result.images.get_mut(index) {
+            if matches!(image.kind, crate::grading::outcome::ImageKind::Face(_)) {
+                faces.push(index);
+            }
+            image.files = files;
+        }
+    }
+    let mut crosses = Vec::new();
+    if faces.len() == 6 {
+        let pick = |f: &dyn Fn(
+            &crate::grading::outcome::Pictures,
+        ) -> Option<&crate::compare::FloatImage>|
+         -> Option<Vec<crate::compare::FloatImage>> {
+            faces
+                .iter()
+                .map(|&i| f(&result.pictures[i]).cloned())
+                .collect()
+        };
+        for (label, set) in [
+            ("expected", pick(&|p| Some(&p.expected))),
+            ("actual", pick(&|p| p.actual.as_ref())),
+            ("difference", pick(&|p| p.difference.as_ref())),
+        ] {
+            if let Some(set) = set {
+                let file = format!("images/{task}-cube-{label}.png");
+                images::save_png(&dir.join(&file), &images::cube_cross(&set))
+                    .map_err(|e| write_error(&dir.join(&file), e))?;
+                crosses.push((label.to_owned(), file));
+            }
+        }
+    }
+    let json = serde_json::to_string_pretty(result).map_err(|e| write_error(dir, e))?;
+    std::fs::write(dir.join("report.json"), json)
+        .map_err(|e| write_error(&dir.join("report.json"), e))?;
+    let page = html::render(template, result, &crosses).map_err(|e| write_error(dir, e))?;
+    let index = dir.join("index.html");
+    std::fs::write(&index, page).map_err(|e| write_error(&index, e))?;
+    Ok(index)
+}

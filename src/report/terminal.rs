@@ -1,0 +1,68 @@
+//! The terminal summary of a task.
+
+use crate::grading::outcome::{ProblemKind, Status, TaskResult};
+
+fn paint(text: &str, code: &str, color: bool) -> String {
+    if color {
+        format!("\x1b[{code}m{text}\x1b[0m")
+    } else {
+        text.to_owned()
+    }
+}
+
+/// A few lines per task: the verdict, the problems (compile errors rendered on the
+/// student's own lines), one line per image, and where the report is.
+pub fn summary(result: &TaskResult, report: Option<&std::path::Path>, color: bool) -> String {
+    let mut out = String::new();
+    let verdict = match result.status {
+        Status::Passed => paint("PASSED", "1;32", color),
+        Status::Failed => paint("FAILED", "1;31", color),
+        Status::Error => paint("ERROR", "1;33", color),
+    };
+    out.push_str(&format!(
+        "{verdict} {} ({}) {:.1}/{:.1} points: {}\n",
+        result.task, result.title, result.points, result.max_points, result.summary
+    ));
+    for problem in &result.problems {
+        match (&problem.diagnostics, problem.kind) {
+            (Some(diagnostics), ProblemKind::Compile | ProblemKind::Link) => {
+                out.push_str(&diagnostics.render(color))
+            }
+            _ => out.push_str(&format!("  {}\n", problem.message)),
+        }
+    }
+    for image in &result.images {
+        let mark = if image.verdict.passed {
+            paint("ok  ", "32", color)
+        } else {
+            paint("FAIL", "31", color)
+        };
+        out.push_str(&format!(
+            "  {mark} {:<10} max {:.4} mean {:.5} bad {:.2}% cluster {} flip {:.4}",
+            image.name,
+            image.stats.max_abs_error,
+            image.stats.mean_abs_error,
+            image.stats.bad_share * 100.0,
+            image.stats.largest_bad_cluster,
+            image.stats.flip_mean
+        ));
+        if !image.verdict.passed {
+            out.push_str(&format!(": {}", image.verdict.reason));
+        }
+        if let Some(diagnosis) = &image.diagnosis {
+            out.push_str(&format!(
+                " [{}]",
+                serde_json::to_string(diagnosis).unwrap_or_default()
+            ));
+        }
+        out.push('\n');
+    }
+    out.push_str(&format!(
+        "  on {} · expected images from {} · {:.0} ms\n",
+        result.adapter, result.expected_from, result.timings.total_ms
+    ));
+    if let Some(report) = report {
+        out.push_str(&format!("  report: {}\n", report.display()));
+    }
+    out
+}
