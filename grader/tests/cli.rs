@@ -1,0 +1,94 @@
+//! The `grade` binary's exit codes and output: 0 passed, 1 failed, 2 could not grade.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn grade(args: &[&str]) -> Output {
+    let out = std::env::temp_dir().join(format!("shadergrade-cli-{}", std::process::id()));
+    let mut command = Command::new(env!("CARGO_BIN_EXE_grade"));
+    command.current_dir(root()).args(args);
+    if args.first().is_some_and(|a| a.starts_with("task")) {
+        command.arg("--out").arg(&out);
+    }
+    command.env_remove("WGPU_BACKEND").output().unwrap()
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+#[test]
+fn validate_exit_codes() {
+    let valid = grade(&["validate", "reference_shaders/reflection_fragment.glsl"]);
+    assert_eq!(valid.status.code(), Some(0), "{}", stdout(&valid));
+    let invalid = grade(&[
+        "validate",
+        "tests/corpus/invalid/02_undeclared_identifier_fragment.glsl",
+    ]);
+    assert_eq!(invalid.status.code(), Some(1));
+    assert!(
+        stdout(&invalid).contains("02_undeclared_identifier_fragment.glsl:12:24"),
+        "{}",
+        stdout(&invalid)
+    );
+    let unreadable = grade(&["validate", "no/such/file_fragment.glsl"]);
+    assert_eq!(unreadable.status.code(), Some(2));
+    let unnamed = grade(&["validate", "README.md"]);
+    assert_eq!(unnamed.status.code(), Some(1));
+    assert!(
+        stdout(&unnamed).contains("_fragment.glsl"),
+        "{}",
+        stdout(&unnamed)
+    );
+}
+
+#[test]
+fn task_exit_codes() {
+    let passed = grade(&["task1", "--shaders", "reference_shaders"]);
+    assert_eq!(passed.status.code(), Some(0), "{}", stdout(&passed));
+    assert!(stdout(&passed).starts_with("PASSED task1"));
+    let skeleton = grade(&["task1"]);
+    assert_eq!(skeleton.status.code(), Some(1));
+    assert!(
+        stdout(&skeleton).contains("still the lab's skeleton"),
+        "{}",
+        stdout(&skeleton)
+    );
+    let bug = grade(&[
+        "task1",
+        "--shaders",
+        "tests/task1/bug_reflect_arguments_swapped",
+        "--goldens",
+    ]);
+    assert_eq!(bug.status.code(), Some(1));
+    let unknown = grade(&["task99"]);
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("no task named `task99`"));
+}
+
+#[test]
+fn no_adapter_says_what_to_install() {
+    // Linux has no Metal: asking for it is the same as a machine with no adapter at all.
+    if !cfg!(target_os = "linux") {
+        return;
+    }
+    let output = grade(&["task1", "--backend", "metal"]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("mesa-vulkan-drivers"), "{stderr}");
+}
+
+#[test]
+fn list_shows_the_tasks() {
+    let output = grade(&["list"]);
+    assert_eq!(output.status.code(), Some(0));
+    assert!(stdout(&output).contains("task1"));
+    assert!(stdout(&output).contains("reflection_fragment.glsl"));
+}
