@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use shadergrade::frontend::{self, GeometryForm, InputLimits, LinkPlan, Stage};
+use shadergrade::frontend::{self, StageForm, InputLimits, LinkPlan, Stage};
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -28,7 +28,7 @@ fn main() {
             let started = Instant::now();
             let parsed = frontend::parse_shader(source.clone(), stage, &limits).unwrap();
             parsed
-                .compile(&LinkPlan::default(), &GeometryForm::Validation)
+                .compile(&LinkPlan::default(), &StageForm::Native)
                 .unwrap();
             samples.push(started.elapsed().as_secs_f64() * 1000.0);
         }

@@ -26,7 +26,7 @@ pub use diagnostic::{Diagnostic, Diagnostics, Position};
 pub use geometry::GeometryLayout;
 pub use limits::InputLimits;
 pub use reflect::Reflection;
-pub use rewrite::{GeometryForm, LinkPlan};
+pub use rewrite::{StageForm, LinkPlan};
 pub use source::SourceFile;
 pub use splice::Spliced;
 pub use stage::Stage;
@@ -313,7 +313,7 @@ impl ParsedShader {
     pub fn compile(
         &self,
         plan: &LinkPlan,
-        form: &GeometryForm,
+        form: &StageForm,
     ) -> Result<CompiledShader, FrontendError> {
         let parts = rewrite::ShaderParts {
             text: &self.file.text,
@@ -332,7 +332,12 @@ impl ParsedShader {
             )
         })?;
         let generated = rewritten.spliced;
-        let options = naga::front::glsl::Options::from(self.stage.naga_stage());
+        let naga_stage = if form.is_emulated() {
+            naga::ShaderStage::Compute
+        } else {
+            self.stage.naga_stage()
+        };
+        let options = naga::front::glsl::Options::from(naga_stage);
         let module = naga::front::glsl::Frontend::default()
             .parse(&options, &generated.text)
             .map_err(|errors| {
@@ -505,7 +510,7 @@ pub fn validate_source(
     let limits_for_thread = limits.clone();
     guarded(&name, limits, move || {
         parse_shader(file, stage, &limits_for_thread)?
-            .compile(&LinkPlan::default(), &GeometryForm::Validation)
+            .compile(&LinkPlan::default(), &StageForm::Native)
     })
 }
 

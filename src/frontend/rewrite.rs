@@ -27,20 +27,28 @@ pub struct LinkPlan {
     pub texture_units: HashMap<String, u32>,
 }
 
-/// Which generated form a geometry shader takes.
+/// Which form the generated code takes.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
-pub enum GeometryForm {
-    /// A compute shader whose `EmitVertex()`/`EndPrimitive()` do nothing: enough for naga to
+pub enum StageForm {
+    /// The stage as wgpu runs it. A geometry shader, which wgpu cannot run, becomes a
+    /// compute shader whose `EmitVertex()`/`EndPrimitive()` do nothing: enough for naga to
     /// type-check the student's code.
     #[default]
-    Validation,
-    /// A compute shader that runs the student's code: `prelude` holds generated declarations
-    /// and function bodies (written by the renderer's emulated stage), and the student's
-    /// `main` is renamed to [`STUDENT_MAIN`].
-    Emulation { prelude: String, epilogue: String },
+    Native,
+    /// A vertex or geometry shader run as a compute shader by the renderer's emulated
+    /// stages: inputs and outputs become private globals, `prelude` (written by the
+    /// renderer) declares the buffers and the generated functions, the student's `main` is
+    /// renamed to [`STUDENT_MAIN`], and `epilogue` holds the real `main`.
+    Emulated { prelude: String, epilogue: String },
 }
 
-/// The name a geometry shader's `main` gets in the emulation form.
+impl StageForm {
+    pub fn is_emulated(&self) -> bool {
+        matches!(self, StageForm::Emulated { .. })
+    }
+}
+
+/// The name the student's `main` gets in the emulated form.
 pub const STUDENT_MAIN: &str = "_sg_student_main";
 
 /// What the rewrite decided, for reflection.
@@ -108,7 +116,7 @@ pub struct ShaderParts<'a> {
 pub fn rewrite(
     shader: &ShaderParts<'_>,
     plan: &LinkPlan,
-    form: &GeometryForm,
+    form: &StageForm,
 ) -> Result<Rewrite, Vec<Refusal>> {
     let ShaderParts {
         text,
@@ -318,7 +326,8 @@ pub fn rewrite(
         declarations.varyings(Direction::Out),
         &plan.output_locations,
     );
-    let emulated = stage == Stage::Geometry;
+    // Varyings become private globals wherever the stage runs as compute.
+    let emulated = stage == Stage::Geometry || (stage == Stage::Vertex && form.is_emulated());
     let needs_flat = |direction: Direction| match stage {
         Stage::Vertex => direction == Direction::Out,
         Stage::Fragment => direction == Direction::In,
@@ -353,7 +362,7 @@ pub fn rewrite(
         if emulated {
             for &index in members {
                 let v = &declarations.varyings[index];
-                let array = if v.direction == Direction::In {
+                let array = if v.direction == Direction::In && stage == Stage::Geometry {
                     format!("[{gs_input_length}]")
                 } else {
                     v.array_text.clone()
@@ -424,7 +433,7 @@ pub fn rewrite(
     }
 
     // Function bodies and parameters.
-    let context = BodyContext::new(declarations, stage, text);
+    let context = BodyContext::new(declarations, stage, text, form.is_emulated());
     let mut walker = BodyWalker {
         splicer: &mut splicer,
         text,
@@ -439,12 +448,10 @@ pub fn rewrite(
             ExternalDeclarationData::FunctionDefinition(definition) => {
                 walker.parameter_samplers.clear();
                 walker.prototype(&definition.prototype);
-                if emulated && definition.prototype.name.as_str() == "main" {
-                    if let GeometryForm::Emulation { .. } = form {
-                        walker
-                            .splicer
-                            .rewrite(span_of(&definition.prototype.name.span), STUDENT_MAIN);
-                    }
+                if form.is_emulated() && definition.prototype.name.as_str() == "main" {
+                    walker
+                        .splicer
+                        .rewrite(span_of(&definition.prototype.name.span), STUDENT_MAIN);
                 }
                 definition.statement.visit(&mut walker);
             }
@@ -463,6 +470,16 @@ pub fn rewrite(
     // Generated declarations go just before the student's first global declaration.
     let mut prelude: Vec<(String, Origin)> = Vec::new();
     match stage {
+        Stage::Vertex if form.is_emulated() => {
+            prelude.push((
+                "vec4 _sg_gl_Position = vec4(0.0); float _sg_gl_PointSize = 1.0; int _sg_gl_Layer = 0; int _sg_gl_ViewportIndex = 0; uint _sg_vertex_index = 0u; uint _sg_instance_index = 0u; ".into(),
+                Origin::Synthetic,
+            ));
+            prelude.append(&mut geometry_globals);
+            if let StageForm::Emulated { prelude: generated, .. } = form {
+                prelude.push((generated.clone(), Origin::Synthetic));
+            }
+        }
         Stage::Vertex => {
             if resolved.builtins.contains("gl_Layer") {
                 prelude.push(("int _sg_gl_Layer = 0; ".into(), Origin::Synthetic));
@@ -472,7 +489,7 @@ pub fn rewrite(
             }
         }
         Stage::Geometry => {
-            if matches!(form, GeometryForm::Validation) {
+            if !form.is_emulated() {
                 prelude.push(("layout(local_size_x = 1) in; ".into(), Origin::Synthetic));
             }
             prelude.push((
@@ -484,11 +501,11 @@ pub fn rewrite(
             ));
             prelude.append(&mut geometry_globals);
             match form {
-                GeometryForm::Validation => prelude.push((
+                StageForm::Native => prelude.push((
                     "void _sg_EmitVertex() {} void _sg_EndPrimitive() {} ".into(),
                     Origin::Synthetic,
                 )),
-                GeometryForm::Emulation {
+                StageForm::Emulated {
                     prelude: generated, ..
                 } => prelude.push((generated.clone(), Origin::Synthetic)),
             }
@@ -499,10 +516,8 @@ pub fn rewrite(
         let at = declarations.first_declaration.unwrap_or(text.len());
         splicer.replace_pieces(at..at, prelude);
     }
-    if let GeometryForm::Emulation { epilogue, .. } = form {
-        if stage == Stage::Geometry {
-            splicer.insert(text.len(), format!("\n{epilogue}"), Origin::Synthetic);
-        }
+    if let StageForm::Emulated { epilogue, .. } = form {
+        splicer.insert(text.len(), format!("\n{epilogue}"), Origin::Synthetic);
     }
 
     if !refusals.is_empty() {
@@ -534,6 +549,8 @@ struct BodyContext<'d> {
     functions: &'d BTreeSet<String>,
     /// Whether the shader enables an extension that lets a vertex shader write `gl_Layer`.
     layer_extension: bool,
+    /// Whether the stage runs as compute in the renderer's emulation.
+    emulated: bool,
 }
 
 /// Extensions that let a vertex shader write `gl_Layer` and `gl_ViewportIndex`.
@@ -544,7 +561,7 @@ pub const LAYER_EXTENSIONS: [&str; 3] = [
 ];
 
 impl<'d> BodyContext<'d> {
-    fn new(declarations: &'d Declarations, stage: Stage, text: &str) -> Self {
+    fn new(declarations: &'d Declarations, stage: Stage, text: &str, emulated: bool) -> Self {
         let mut instances = HashMap::new();
         for block in &declarations.interface_blocks {
             if let Some(instance) = &block.instance {
@@ -577,6 +594,7 @@ impl<'d> BodyContext<'d> {
             layer_extension: super::declarations::find_extensions(text)
                 .iter()
                 .any(|e| LAYER_EXTENSIONS.contains(&e.as_str())),
+            emulated,
         }
     }
 }
@@ -592,7 +610,16 @@ struct BodyWalker<'s, 'a, 'c> {
 }
 
 /// Built-ins renamed in each stage, and what they become.
-fn builtin_replacement(stage: Stage, name: &str) -> Option<&'static str> {
+fn builtin_replacement(stage: Stage, emulated: bool, name: &str) -> Option<&'static str> {
+    if emulated && stage == Stage::Vertex {
+        match name {
+            "gl_VertexID" | "gl_VertexIndex" => return Some("int(_sg_vertex_index)"),
+            "gl_InstanceID" | "gl_InstanceIndex" => return Some("int(_sg_instance_index)"),
+            "gl_Position" => return Some("_sg_gl_Position"),
+            "gl_PointSize" => return Some("_sg_gl_PointSize"),
+            _ => {}
+        }
+    }
     Some(match (stage, name) {
         (_, "gl_VertexID") => "int(gl_VertexIndex)",
         (_, "gl_InstanceID") => "int(gl_InstanceIndex)",
@@ -684,7 +711,7 @@ impl BodyWalker<'_, '_, '_> {
             );
             return;
         }
-        if let Some(replacement) = builtin_replacement(self.context.stage, name) {
+        if let Some(replacement) = builtin_replacement(self.context.stage, self.context.emulated, name) {
             if self.token_at(&range, name) {
                 self.splicer.rewrite(range, replacement);
             }

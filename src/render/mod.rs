@@ -3,6 +3,7 @@
 
 pub mod cube;
 pub mod device;
+pub mod emulate;
 pub mod mesh;
 pub mod passes;
 pub mod program;

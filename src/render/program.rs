@@ -11,7 +11,7 @@ use crate::frontend::declarations::Direction;
 use crate::frontend::reflect::{Reflection, Texture, UniformBlock};
 use crate::frontend::rewrite::assign_locations;
 use crate::frontend::{
-    CompiledShader, Diagnostic, Diagnostics, FrontendError, GeometryForm, LinkPlan, ParsedShader,
+    CompiledShader, Diagnostic, Diagnostics, FrontendError, StageForm, LinkPlan, ParsedShader,
     Stage,
 };
 
@@ -223,7 +223,7 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
 
 /// What one binding of group 0 holds.
 #[derive(Clone, Debug)]
-enum Slot {
+pub(crate) enum Slot {
     Uniform { stage: Stage, block: UniformBlock },
     Texture(Texture, Stage),
     Sampler(Texture, Stage),
@@ -239,13 +239,6 @@ pub struct Program {
     visibility: BTreeMap<u32, wgpu::ShaderStages>,
 }
 
-fn visibility(stage: Stage) -> wgpu::ShaderStages {
-    match stage {
-        Stage::Vertex => wgpu::ShaderStages::VERTEX,
-        Stage::Fragment => wgpu::ShaderStages::FRAGMENT,
-        Stage::Geometry | Stage::Compute => wgpu::ShaderStages::COMPUTE,
-    }
-}
 
 fn view_dimension(sampler_type: &str) -> wgpu::TextureViewDimension {
     let base = sampler_type
@@ -297,12 +290,12 @@ pub fn shader_module(
 
 /// Collects the bindings of group 0 over all stages; the same binding in two stages must
 /// hold the same thing.
-fn collect_slots(
-    reflections: &[&Reflection],
+pub(crate) fn collect_slots(
+    reflections: &[(&Reflection, wgpu::ShaderStages)],
 ) -> (BTreeMap<u32, Slot>, BTreeMap<u32, wgpu::ShaderStages>) {
     let mut slots = BTreeMap::new();
     let mut stages: BTreeMap<u32, wgpu::ShaderStages> = BTreeMap::new();
-    for reflection in reflections {
+    for &(reflection, stage_visibility) in reflections {
         for block in &reflection.uniform_blocks {
             slots.entry(block.binding).or_insert_with(|| Slot::Uniform {
                 stage: reflection.stage,
@@ -310,7 +303,7 @@ fn collect_slots(
             });
             *stages
                 .entry(block.binding)
-                .or_insert(wgpu::ShaderStages::NONE) |= visibility(reflection.stage);
+                .or_insert(wgpu::ShaderStages::NONE) |= stage_visibility;
         }
         for texture in &reflection.textures {
             slots
@@ -320,8 +313,7 @@ fn collect_slots(
                 .entry(texture.sampler_binding)
                 .or_insert_with(|| Slot::Sampler(texture.clone(), reflection.stage));
             for binding in [texture.texture_binding, texture.sampler_binding] {
-                *stages.entry(binding).or_insert(wgpu::ShaderStages::NONE) |=
-                    visibility(reflection.stage);
+                *stages.entry(binding).or_insert(wgpu::ShaderStages::NONE) |= stage_visibility;
             }
         }
     }
@@ -329,7 +321,7 @@ fn collect_slots(
 }
 
 /// The bind group layout of group 0 for the given slots.
-fn layout_for(
+pub(crate) fn layout_for(
     gpu: &Gpu,
     label: &str,
     slots: &BTreeMap<u32, Slot>,
@@ -376,9 +368,12 @@ impl Program {
         fragment: &ParsedShader,
     ) -> Result<Program, ProgramError> {
         let plans = link(&[vertex, fragment])?;
-        let vertex = vertex.compile(&plans[0], &GeometryForm::Validation)?;
-        let fragment = fragment.compile(&plans[1], &GeometryForm::Validation)?;
-        let (slots, stages) = collect_slots(&[&vertex.reflection, &fragment.reflection]);
+        let vertex = vertex.compile(&plans[0], &StageForm::Native)?;
+        let fragment = fragment.compile(&plans[1], &StageForm::Native)?;
+        let (slots, stages) = collect_slots(&[
+            (&vertex.reflection, wgpu::ShaderStages::VERTEX),
+            (&fragment.reflection, wgpu::ShaderStages::FRAGMENT),
+        ]);
         let layout = layout_for(gpu, label, &slots, &stages);
         let pipeline_layout = gpu
             .device
@@ -494,7 +489,7 @@ impl Program {
     }
 }
 
-fn bind_group(
+pub(crate) fn bind_group(
     gpu: &Gpu,
     label: &str,
     layout: &wgpu::BindGroupLayout,

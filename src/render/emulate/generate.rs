@@ -1,0 +1,230 @@
+//! The generated halves of the emulated stages: what is spliced around the student's
+//! vertex or geometry shader so that it runs as a compute shader, and the generated shaders
+//! the emulation adds (primitive assembly without a geometry stage, and the pass-through
+//! vertex shader that rasterises the emitted triangles into one cube face).
+//!
+//! Generated resources live in bind group 1; group 0 stays the student's, exactly as in
+//! the native stages.
+
+use crate::frontend::declarations::{Declarations, Direction};
+use crate::frontend::geometry::GeometryLayout;
+use crate::frontend::reflect::StageVarying;
+
+use super::record::{Field, Record, LAYER_OFFSET, POSITION_OFFSET};
+
+pub const WORKGROUP: u32 = 64;
+
+/// A marker in a triangle slot that no triangle was emitted there.
+pub const UNUSED: u32 = u32::MAX;
+
+/// Where each attribute the scenes offer sits in a vertex of the mesh, in floats.
+pub const ATTRIBUTE_WORDS: [(&str, u32, u32); 3] = [("position", 0, 3), ("normal", 3, 3), ("tex_coord", 6, 2)];
+pub const VERTEX_WORDS: u32 = 8;
+
+/// The vertex shader as compute: one invocation per (instance, vertex), attributes pulled
+/// from the mesh, outputs stored as a [`Record`] at `instance * vertex_count + vertex`.
+pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, String) {
+    let prelude = format!(
+        "layout(local_size_x = {WORKGROUP}) in; \
+         layout(std430, set = 1, binding = 0) readonly buffer _sg_MeshVertices {{ float _sg_mesh[]; }}; \
+         layout(std430, set = 1, binding = 1) buffer _sg_VertexRecords {{ float _sg_vs_out[]; }}; \
+         layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_unused; }}; "
+    );
+    let mut loads = String::new();
+    for input in declarations.varyings(Direction::In) {
+        if let Some((_, offset, words)) = ATTRIBUTE_WORDS.iter().find(|(name, ..)| *name == input.key) {
+            let components: Vec<String> = (0..*words).map(|i| format!("_sg_mesh[_sg_src + {}u]", offset + i)).collect();
+            loads.push_str(&format!("    {} = vec{words}({});\n", input.variable, components.join(", ")));
+        }
+    }
+    let mut stores = String::new();
+    for output in declarations.varyings(Direction::Out) {
+        if let Some(field) = record.field(&output.key) {
+            stores.push_str(&format!("    {}\n", field.store("_sg_vs_out", "_sg_dst", &output.variable)));
+        }
+    }
+    let epilogue = format!(
+        "void main() {{
+    uint _sg_id = gl_GlobalInvocationID.x + _sg_first;
+    if (_sg_id >= _sg_vertex_count * _sg_instance_count) {{ return; }}
+    _sg_vertex_index = _sg_id % _sg_vertex_count;
+    _sg_instance_index = _sg_id / _sg_vertex_count;
+    uint _sg_src = _sg_vertex_index * {VERTEX_WORDS}u;
+{loads}    _sg_student_main();
+    uint _sg_dst = _sg_id * {stride}u;
+    {position}
+    _sg_vs_out[_sg_dst + {LAYER_OFFSET}u] = intBitsToFloat(_sg_gl_Layer);
+{stores}}}
+",
+        stride = record.stride,
+        position = position_store("_sg_vs_out", "_sg_dst"),
+    );
+    (prelude, epilogue)
+}
+
+fn position_store(buffer: &str, base: &str) -> String {
+    ["x", "y", "z", "w"]
+        .iter()
+        .enumerate()
+        .map(|(i, c)| format!("{buffer}[{base} + {}u] = _sg_gl_Position.{c}; ", POSITION_OFFSET + i as u32))
+        .collect()
+}
+
+/// The geometry shader as compute: one invocation per (instance, input primitive, GS
+/// invocation). `EmitVertex()` stores the outputs into this invocation's vertex slots and,
+/// once a strip has three vertices, a triangle into its triangle slots, so GL's order (by
+/// primitive, then invocation, then emission) is the slot order and no atomics are needed.
+pub fn geometry_stage(
+    declarations: &Declarations,
+    layout: &GeometryLayout,
+    upstream: &Record,
+    record: &Record,
+) -> (String, String) {
+    let max_vertices = layout.max_vertices;
+    let max_triangles = max_vertices.saturating_sub(2).max(1);
+    let mut stores = String::new();
+    for output in declarations.varyings(Direction::Out) {
+        if let Some(field) = record.field(&output.key) {
+            stores.push_str(&field.store("_sg_gs_vertices", "_sg_base", &output.variable));
+        }
+    }
+    let prelude = format!(
+        "layout(local_size_x = {WORKGROUP}) in; \
+         layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ float _sg_vs_out[]; }}; \
+         layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }}; \
+         layout(std430, set = 1, binding = 2) buffer _sg_GeometryVertices {{ float _sg_gs_vertices[]; }}; \
+         layout(std430, set = 1, binding = 3) buffer _sg_GeometryTriangles {{ uvec4 _sg_gs_triangles[]; }}; \
+         layout(std430, set = 1, binding = 4) buffer _sg_GeometryCounts {{ uvec4 _sg_gs_counts[]; }}; \
+         layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }}; \
+         uint _sg_slot = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; \
+         void _sg_EmitVertex() {{ \
+           if (_sg_emitted >= {max_vertices}u) {{ _sg_dropped += 1u; return; }} \
+           uint _sg_vertex = _sg_slot * {max_vertices}u + _sg_emitted; \
+           uint _sg_base = _sg_vertex * {stride}u; \
+           {position} \
+           _sg_gs_vertices[_sg_base + {LAYER_OFFSET}u] = intBitsToFloat(_sg_gl_Layer); \
+           {stores} \
+           _sg_emitted += 1u; _sg_strip += 1u; \
+           if (_sg_strip >= 3u && _sg_triangles < {max_triangles}u) {{ \
+             uint _sg_a = _sg_vertex - 2u; uint _sg_b = _sg_vertex - 1u; \
+             if (((_sg_strip - 3u) & 1u) == 1u) {{ _sg_a = _sg_vertex - 1u; _sg_b = _sg_vertex - 2u; }} \
+             _sg_gs_triangles[_sg_slot * {max_triangles}u + _sg_triangles] = uvec4(_sg_vertex, _sg_a, _sg_b, uint(_sg_gl_Layer)); \
+             _sg_triangles += 1u; \
+           }} \
+         }} \
+         void _sg_EndPrimitive() {{ _sg_strip = 0u; }} ",
+        stride = record.stride,
+        position = position_store("_sg_gs_vertices", "_sg_base"),
+    );
+    let corners = layout.input.vertex_count();
+    let mut loads = String::new();
+    for input in declarations.varyings(Direction::In) {
+        if let Some(field) = upstream.field(&input.key) {
+            loads.push_str(&format!(
+                "        {}[_sg_k] = {};\n",
+                input.variable,
+                field.load("_sg_vs_out", "_sg_in_base")
+            ));
+        }
+    }
+    let position_load: Vec<String> = (0..4)
+        .map(|i| format!("_sg_vs_out[_sg_in_base + {}u]", POSITION_OFFSET + i))
+        .collect();
+    let epilogue = format!(
+        "void main() {{
+    uint _sg_id = gl_GlobalInvocationID.x + _sg_first;
+    if (_sg_id >= _sg_total) {{ return; }}
+    _sg_slot = _sg_id - _sg_first;
+    uint _sg_invocation = _sg_id % {invocations}u;
+    uint _sg_primitive_global = _sg_id / {invocations}u;
+    uint _sg_instance = _sg_primitive_global / _sg_primitive_count;
+    uint _sg_primitive = _sg_primitive_global % _sg_primitive_count;
+    _sg_gl_InvocationID = int(_sg_invocation);
+    _sg_gl_PrimitiveIDIn = int(_sg_primitive);
+    for (uint _sg_k = 0u; _sg_k < {corners}u; _sg_k++) {{
+        uint _sg_in_vertex = _sg_instance * _sg_vertex_count + _sg_indices[_sg_primitive * {corners}u + _sg_k];
+        uint _sg_in_base = _sg_in_vertex * {upstream_stride}u;
+        _sg_gl_in_Position[_sg_k] = vec4({position_load});
+{loads}    }}
+    for (uint _sg_t = 0u; _sg_t < {max_triangles}u; _sg_t++) {{
+        _sg_gs_triangles[_sg_slot * {max_triangles}u + _sg_t] = uvec4({UNUSED}u);
+    }}
+    _sg_student_main();
+    _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, 0u);
+}}
+",
+        invocations = layout.invocations,
+        upstream_stride = upstream.stride,
+        position_load = position_load.join(", "),
+    );
+    (prelude, epilogue)
+}
+
+/// Primitive assembly without a geometry stage (the vertex shader wrote `gl_Layer`): one
+/// triangle per (instance, triangle), the provoking (last) vertex first so that flat values
+/// and the layer come from it, as in GL.
+pub fn assembly_shader(record: &Record) -> String {
+    format!(
+        "#version 450 core
+layout(local_size_x = {WORKGROUP}) in;
+layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ float _sg_vs_out[]; }};
+layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }};
+layout(std430, set = 1, binding = 2) buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
+layout(std140, set = 1, binding = 3) uniform _sg_AssemblyDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }};
+void main() {{
+    uint id = gl_GlobalInvocationID.x + _sg_first;
+    if (id >= _sg_total) {{ return; }}
+    uint instance = id / _sg_primitive_count;
+    uint primitive = id % _sg_primitive_count;
+    uint base = instance * _sg_vertex_count;
+    uint a = base + _sg_indices[primitive * 3u];
+    uint b = base + _sg_indices[primitive * 3u + 1u];
+    uint c = base + _sg_indices[primitive * 3u + 2u];
+    uint layer = floatBitsToUint(_sg_vs_out[c * {stride}u + {LAYER_OFFSET}u]);
+    _sg_triangles[id - _sg_first] = uvec4(c, a, b, layer);
+}}
+",
+        stride = record.stride
+    )
+}
+
+/// The pass-through vertex shader of the rasterisation: vertex `3t + k` of the draw is
+/// corner `k` of triangle slot `t`; a triangle of another layer, or an unused slot, is moved
+/// outside the clip volume. Its outputs feed the fragment shader at the fragment shader's
+/// own input locations.
+pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Result<String, String> {
+    let mut declarations = String::new();
+    let mut stores = String::new();
+    for (index, input) in fragment_inputs.iter().enumerate() {
+        let field: &Field = record
+            .field(&input.key)
+            .ok_or_else(|| format!("the fragment shader reads `{}`, which the stage before it does not write", input.key))?;
+        let location = input.location.unwrap_or(index as u32);
+        let flat = if input.integer { "flat " } else { "" };
+        declarations.push_str(&format!("layout(location = {location}) {flat}out {} _sg_out{index};\n", input.ty));
+        stores.push_str(&format!("    _sg_out{index} = {};\n", field.load("_sg_vertices", "base")));
+    }
+    let position: Vec<String> = (0..4).map(|i| format!("_sg_vertices[base + {}u]", POSITION_OFFSET + i)).collect();
+    Ok(format!(
+        "#version 450 core
+layout(std430, set = 1, binding = 0) readonly buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
+layout(std430, set = 1, binding = 1) readonly buffer _sg_Vertices {{ float _sg_vertices[]; }};
+layout(std140, set = 1, binding = 2) uniform _sg_RasterPass {{ uint _sg_layer; uint _sg_u1; uint _sg_u2; uint _sg_u3; }};
+{declarations}
+void main() {{
+    uint triangle = uint(gl_VertexIndex) / 3u;
+    uint corner = uint(gl_VertexIndex) % 3u;
+    uvec4 t = _sg_triangles[triangle];
+    if (t.x == {UNUSED}u || t.w != _sg_layer) {{
+        gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+        return;
+    }}
+    uint v = corner == 0u ? t.x : (corner == 1u ? t.y : t.z);
+    uint base = v * {stride}u;
+    gl_Position = vec4({position});
+{stores}}}
+",
+        stride = record.stride,
+        position = position.join(", "),
+    ))
+}

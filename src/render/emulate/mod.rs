@@ -1,0 +1,667 @@
+//! The emulated geometry stage (and the vertex shader that writes `gl_Layer`), on compute.
+//!
+//! wgpu has no geometry stage and no layer output, so layered rendering runs in three steps
+//! (see `../shared/notes/geometry-stage.md` for the rules):
+//!
+//! 1. the vertex shader as compute: attributes pulled from the mesh, outputs stored as
+//!    [`record::Record`]s, one per (instance, vertex);
+//! 2. the geometry shader as compute, one invocation per (instance, primitive, GS
+//!    invocation), writing its vertices and strip triangles into fixed slots — or, without
+//!    a geometry shader, primitive assembly straight from the vertex records;
+//! 3. rasterisation per cube face: a generated pass-through vertex shader draws the slots,
+//!    moving every triangle of another layer outside the clip volume, and the student's
+//!    fragment shader runs unchanged.
+//!
+//! Memory is bounded: primitives are processed in chunks sized so that no buffer exceeds
+//! the device's storage-binding limit.
+
+pub mod generate;
+pub mod record;
+
+use std::collections::{BTreeMap, HashMap};
+
+use wgpu::util::DeviceExt;
+
+use crate::frontend::declarations::Direction;
+use crate::frontend::geometry::{GeometryLayout, InputPrimitive, OutputPrimitive};
+use crate::frontend::{CompiledShader, Diagnostic, Diagnostics, FrontendError, ParsedShader, StageForm};
+
+use super::device::Gpu;
+use super::program::{bind_group, collect_slots, layout_for, link, shader_module, BindError, BoundTexture, ProgramError, Slot, Values};
+use super::scene::GpuMesh;
+use super::target::{Target, COLOR_FORMAT, DEPTH_FORMAT};
+use generate::{UNUSED, WORKGROUP};
+use record::Record;
+
+/// A compute pipeline with the student's resources in group 0.
+struct ComputeStage {
+    pipeline: wgpu::ComputePipeline,
+    layout0: wgpu::BindGroupLayout,
+    slots0: BTreeMap<u32, Slot>,
+    layout1: wgpu::BindGroupLayout,
+}
+
+/// The kinds of generated bindings of group 1.
+#[derive(Clone, Copy)]
+enum Binding {
+    ReadOnly,
+    ReadWrite,
+    Uniform,
+}
+
+fn generated_layout(gpu: &Gpu, label: &str, bindings: &[Binding], visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayout {
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupLayoutEntry {
+            binding: i as u32,
+            visibility,
+            ty: match b {
+                Binding::ReadOnly | Binding::ReadWrite => wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage {
+                        read_only: matches!(b, Binding::ReadOnly),
+                    },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                Binding::Uniform => wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+            },
+            count: None,
+        })
+        .collect();
+    gpu.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &entries,
+    })
+}
+
+fn device_error(what: &str, error: Option<wgpu::Error>) -> Result<(), ProgramError> {
+    match error {
+        Some(error) => Err(ProgramError::Device {
+            what: what.to_owned(),
+            message: error.to_string(),
+        }),
+        None => Ok(()),
+    }
+}
+
+impl ComputeStage {
+    fn new(gpu: &Gpu, label: &str, shader: Option<&CompiledShader>, module: &naga::Module, bindings: &[Binding]) -> Result<ComputeStage, ProgramError> {
+        let (slots0, stages) = match shader {
+            Some(shader) => collect_slots(&[(&shader.reflection, wgpu::ShaderStages::COMPUTE)]),
+            None => (BTreeMap::new(), BTreeMap::new()),
+        };
+        let layout0 = layout_for(gpu, label, &slots0, &stages);
+        let layout1 = generated_layout(gpu, label, bindings, wgpu::ShaderStages::COMPUTE);
+        let module = shader_module(gpu, label, module)?;
+        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &[Some(&layout0), Some(&layout1)],
+            immediate_size: 0,
+        });
+        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let pipeline = gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(label),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        device_error(&format!("compute pipeline {label}"), pollster::block_on(scope.pop()))?;
+        Ok(ComputeStage {
+            pipeline,
+            layout0,
+            slots0,
+            layout1,
+        })
+    }
+}
+
+/// Parses generated GLSL (ours, never a student's) into naga IR.
+fn generated_module(stage: naga::ShaderStage, text: &str, what: &str) -> Result<naga::Module, ProgramError> {
+    let module = naga::front::glsl::Frontend::default()
+        .parse(&naga::front::glsl::Options::from(stage), text)
+        .map_err(|e| ProgramError::Device {
+            what: format!("generated {what}"),
+            message: e.emit_to_string(text),
+        })?;
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), crate::frontend::validation_capabilities())
+        .validate(&module)
+        .map_err(|e| ProgramError::Device {
+            what: format!("generated {what}"),
+            message: e.emit_to_string(text),
+        })?;
+    Ok(module)
+}
+
+/// What the emulation saw the student's shaders emit; only an emulated stage can say.
+#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct EmissionReport {
+    /// Triangles per cube face, over all draws.
+    pub triangles_per_layer: [u64; 6],
+    /// Triangles whose layer is outside 0..5 (GL drops them).
+    pub out_of_range_layers: u64,
+    /// Primitives whose vertices carry different layers (only the provoking vertex counts).
+    pub mixed_layer_primitives: u64,
+    /// `EmitVertex()` calls past `max_vertices`, dropped as GL drops them.
+    pub dropped_vertices: u64,
+    /// Emitted vertices with a NaN or infinite position.
+    pub non_finite_positions: u64,
+    /// Geometry-shader invocations that emitted nothing.
+    pub silent_invocations: u64,
+    pub invocations: u64,
+}
+
+impl EmissionReport {
+    fn add(&mut self, other: &EmissionReport) {
+        for (a, b) in self.triangles_per_layer.iter_mut().zip(other.triangles_per_layer) {
+            *a += b;
+        }
+        self.out_of_range_layers += other.out_of_range_layers;
+        self.mixed_layer_primitives += other.mixed_layer_primitives;
+        self.dropped_vertices += other.dropped_vertices;
+        self.non_finite_positions += other.non_finite_positions;
+        self.silent_invocations += other.silent_invocations;
+        self.invocations += other.invocations;
+    }
+}
+
+/// One draw through the emulated stages.
+pub struct EmulatedDraw<'a> {
+    pub mesh: &'a GpuMesh,
+    pub vertex_count: u32,
+    pub values: Values,
+    pub textures: HashMap<&'static str, BoundTexture<'a>>,
+}
+
+/// A layered program: vertex (as compute), an optional geometry shader (as compute), and
+/// the fragment shader behind a pass-through rasteriser.
+pub struct EmulatedProgram {
+    pub label: String,
+    pub shaders: Vec<CompiledShader>,
+    pub instances: u32,
+    vertex: ComputeStage,
+    vertex_record: Record,
+    geometry: Option<(ComputeStage, GeometryLayout, Record)>,
+    assembly: Option<ComputeStage>,
+    raster: wgpu::RenderPipeline,
+    raster_layout0: wgpu::BindGroupLayout,
+    raster_slots0: BTreeMap<u32, Slot>,
+    raster_layout1: wgpu::BindGroupLayout,
+    /// Words per vertex of the records the rasteriser reads.
+    raster_stride: u32,
+}
+
+fn unsupported(file: &crate::frontend::SourceFile, message: String) -> ProgramError {
+    ProgramError::Shader(FrontendError::Invalid(Diagnostics {
+        file: file.clone(),
+        items: vec![Diagnostic::error(message)],
+    }))
+}
+
+impl EmulatedProgram {
+    pub fn new(
+        gpu: &Gpu,
+        label: &str,
+        vertex: &ParsedShader,
+        geometry: Option<&ParsedShader>,
+        fragment: &ParsedShader,
+        instances: u32,
+    ) -> Result<EmulatedProgram, ProgramError> {
+        let chain: Vec<&ParsedShader> = std::iter::once(vertex).chain(geometry).chain(std::iter::once(fragment)).collect();
+        let plans = link(&chain)?;
+        let vertex_record = Record::of(&vertex.declarations, Direction::Out)
+            .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
+        let (prelude, epilogue) = generate::vertex_stage(&vertex.declarations, &vertex_record);
+        let vertex_compiled = vertex.compile(&plans[0], &StageForm::Emulated { prelude, epilogue })?;
+        let vertex_stage = ComputeStage::new(
+            gpu,
+            &format!("{label} vertex"),
+            Some(&vertex_compiled),
+            &vertex_compiled.module,
+            &[Binding::ReadOnly, Binding::ReadWrite, Binding::Uniform],
+        )?;
+        let mut shaders = vec![vertex_compiled];
+        let (geometry_stage, assembly, raster_record) = match geometry {
+            Some(geometry) => {
+                let layout = geometry.geometry.clone().expect("a parsed geometry shader has a layout");
+                if layout.input != InputPrimitive::Triangles {
+                    return Err(unsupported(
+                        &geometry.file,
+                        format!("the scenes draw triangles, but this geometry shader takes {:?}", layout.input).to_lowercase(),
+                    ));
+                }
+                if layout.output != OutputPrimitive::TriangleStrip {
+                    return Err(unsupported(
+                        &geometry.file,
+                        "the emulated geometry stage rasterises `triangle_strip` output only; points and line strips are not drawn".into(),
+                    ));
+                }
+                let record = Record::of(&geometry.declarations, Direction::Out)
+                    .map_err(|u| unsupported(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
+                let (prelude, epilogue) = generate::geometry_stage(&geometry.declarations, &layout, &vertex_record, &record);
+                let compiled = geometry.compile(&plans[1], &StageForm::Emulated { prelude, epilogue })?;
+                let stage = ComputeStage::new(
+                    gpu,
+                    &format!("{label} geometry"),
+                    Some(&compiled),
+                    &compiled.module,
+                    &[
+                        Binding::ReadOnly,
+                        Binding::ReadOnly,
+                        Binding::ReadWrite,
+                        Binding::ReadWrite,
+                        Binding::ReadWrite,
+                        Binding::Uniform,
+                    ],
+                )?;
+                shaders.push(compiled);
+                (Some((stage, layout, record.clone())), None, record)
+            }
+            None => {
+                let module = generated_module(naga::ShaderStage::Compute, &generate::assembly_shader(&vertex_record), "primitive assembly")?;
+                let stage = ComputeStage::new(
+                    gpu,
+                    &format!("{label} assembly"),
+                    None,
+                    &module,
+                    &[Binding::ReadOnly, Binding::ReadOnly, Binding::ReadWrite, Binding::Uniform],
+                )?;
+                (None, Some(stage), vertex_record.clone())
+            }
+        };
+        let fragment_compiled = fragment.compile(plans.last().expect("a fragment plan"), &StageForm::Native)?;
+        let raster_text = generate::raster_shader(&raster_record, &fragment_compiled.reflection.inputs)
+            .map_err(|message| unsupported(&fragment.file, message))?;
+        let raster_module = generated_module(naga::ShaderStage::Vertex, &raster_text, "rasteriser")?;
+        let (raster_slots0, stages) = collect_slots(&[(&fragment_compiled.reflection, wgpu::ShaderStages::FRAGMENT)]);
+        let raster_layout0 = layout_for(gpu, label, &raster_slots0, &stages);
+        let raster_layout1 = generated_layout(
+            gpu,
+            label,
+            &[Binding::ReadOnly, Binding::ReadOnly, Binding::Uniform],
+            wgpu::ShaderStages::VERTEX,
+        );
+        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &[Some(&raster_layout0), Some(&raster_layout1)],
+            immediate_size: 0,
+        });
+        let raster_vertex = shader_module(gpu, &format!("{label} rasteriser"), &raster_module)?;
+        let fragment_module = shader_module(gpu, &format!("{label} fragment"), &fragment_compiled.module)?;
+        let targets: Vec<Option<wgpu::ColorTargetState>> = fragment_compiled
+            .reflection
+            .outputs
+            .iter()
+            .map(|_| {
+                Some(wgpu::ColorTargetState {
+                    format: COLOR_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })
+            })
+            .collect();
+        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let raster = gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(label),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &raster_vertex,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &fragment_module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        device_error(&format!("pipeline {label}"), pollster::block_on(scope.pop()))?;
+        shaders.push(fragment_compiled);
+        Ok(EmulatedProgram {
+            label: label.to_owned(),
+            shaders,
+            instances,
+            vertex: vertex_stage,
+            raster_stride: raster_record.stride,
+            vertex_record,
+            geometry: geometry_stage,
+            assembly,
+            raster,
+            raster_layout0,
+            raster_slots0,
+            raster_layout1,
+        })
+    }
+
+    /// Triangle slots produced per input primitive (per instance).
+    fn slots_per_primitive(&self) -> u64 {
+        match &self.geometry {
+            Some((_, layout, _)) => u64::from(layout.invocations) * u64::from(layout.max_vertices.saturating_sub(2).max(1)),
+            None => 1,
+        }
+    }
+
+    /// Bytes of output buffers per input primitive, for sizing the chunks.
+    fn bytes_per_primitive(&self) -> u64 {
+        match &self.geometry {
+            Some((_, layout, record)) => {
+                let invocations = u64::from(layout.invocations);
+                invocations * u64::from(layout.max_vertices) * u64::from(record.stride) * 4 + self.slots_per_primitive() * 16
+            }
+            None => 16,
+        }
+    }
+
+    /// The largest number of input primitives one chunk may hold on this device.
+    pub fn chunk_primitives(&self, gpu: &Gpu) -> u64 {
+        let limit = u64::from(gpu.limits.max_storage_buffer_binding_size).min(gpu.limits.max_buffer_size).min(256 << 20);
+        (limit / self.bytes_per_primitive().max(1)).max(1)
+    }
+
+    fn buffer(gpu: &Gpu, label: &str, size: u64, inspect: bool) -> wgpu::Buffer {
+        let mut usage = wgpu::BufferUsages::STORAGE;
+        if inspect {
+            usage |= wgpu::BufferUsages::COPY_SRC;
+        }
+        gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: size.max(16),
+            usage,
+            mapped_at_creation: false,
+        })
+    }
+
+    fn uniform(gpu: &Gpu, words: &[u32]) -> wgpu::Buffer {
+        let mut padded = words.to_vec();
+        padded.resize(words.len().div_ceil(4) * 4, 0);
+        gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("emulation dispatch"),
+            contents: bytemuck::cast_slice(&padded),
+            usage: wgpu::BufferUsages::UNIFORM,
+        })
+    }
+
+    fn group(gpu: &Gpu, layout: &wgpu::BindGroupLayout, buffers: &[&wgpu::Buffer]) -> wgpu::BindGroup {
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource: b.as_entire_binding(),
+            })
+            .collect();
+        gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout,
+            entries: &entries,
+        })
+    }
+
+    fn dispatch(pass: &mut wgpu::ComputePass<'_>, stage: &ComputeStage, group0: &wgpu::BindGroup, group1: &wgpu::BindGroup, threads: u64) {
+        pass.set_pipeline(&stage.pipeline);
+        pass.set_bind_group(0, group0, &[]);
+        pass.set_bind_group(1, group1, &[]);
+        pass.dispatch_workgroups(threads.div_ceil(u64::from(WORKGROUP)) as u32, 1, 1);
+    }
+
+    /// Clears the six layers of `target`, then draws every draw into them. With `inspect`,
+    /// also reads back what was emitted and returns the report.
+    pub fn encode(&self, gpu: &Gpu, target: &Target, draws: &[EmulatedDraw<'_>], inspect: bool) -> Result<Option<EmissionReport>, BindError> {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        for layer in 0..6 {
+            super::passes::encode_layer(gpu, &mut encoder, target, layer, &[])?;
+        }
+        let raster_uniforms: Vec<wgpu::Buffer> = (0..6).map(|layer| Self::uniform(gpu, &[layer, 0, 0, 0])).collect();
+        let max_threads = u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
+        let mut readbacks: Vec<Readback> = Vec::new();
+        for draw in draws {
+            let instances = self.instances;
+            let vertices = u64::from(draw.vertex_count) * u64::from(instances);
+            let primitives = u64::from(draw.mesh.index_count / 3);
+            let vertex_records = Self::buffer(gpu, "vertex records", vertices * u64::from(self.vertex_record.stride) * 4, inspect);
+            // 1. The vertex shader, in dispatches the device can take.
+            let vertex_group0 = bind_group(gpu, &self.label, &self.vertex.layout0, &self.vertex.slots0, &draw.values, &draw.textures)?;
+            let mut first = 0u64;
+            while first < vertices {
+                let count = (vertices - first).min(max_threads);
+                let uniform = Self::uniform(gpu, &[draw.vertex_count, instances, first as u32, 0]);
+                let group1 = Self::group(gpu, &self.vertex.layout1, &[&draw.mesh.vertices, &vertex_records, &uniform]);
+                let mut pass = encoder.begin_compute_pass(&Default::default());
+                Self::dispatch(&mut pass, &self.vertex, &vertex_group0, &group1, count);
+                drop(pass);
+                first += count;
+            }
+            // 2. The geometry stage (or primitive assembly) and 3. rasterisation, in chunks
+            // of primitives small enough for the device's buffers.
+            let raster_group0 = bind_group(gpu, &self.label, &self.raster_layout0, &self.raster_slots0, &draw.values, &draw.textures)?;
+            let chunk = self.chunk_primitives(gpu).min(max_threads / self.invocations().max(1));
+            let total_primitives = primitives * u64::from(instances);
+            let mut first_primitive = 0u64;
+            while first_primitive < total_primitives {
+                let count = (total_primitives - first_primitive).min(chunk);
+                let slots = count * self.slots_per_primitive();
+                let (triangles, vertex_source) = match (&self.geometry, &self.assembly) {
+                    (Some((stage, layout, record)), _) => {
+                        let invocations = count * u64::from(layout.invocations);
+                        let first_invocation = first_primitive * u64::from(layout.invocations);
+                        let gs_vertices = Self::buffer(gpu, "gs vertices", invocations * u64::from(layout.max_vertices) * u64::from(record.stride) * 4, inspect);
+                        let gs_triangles = Self::buffer(gpu, "gs triangles", slots * 16, inspect);
+                        let gs_counts = Self::buffer(gpu, "gs counts", invocations * 16, inspect);
+                        let uniform = Self::uniform(
+                            gpu,
+                            &[
+                                primitives as u32,
+                                instances,
+                                draw.vertex_count,
+                                first_invocation as u32,
+                                (first_invocation + invocations) as u32,
+                                0,
+                                0,
+                                0,
+                            ],
+                        );
+                        let group0 = bind_group(gpu, &self.label, &stage.layout0, &stage.slots0, &draw.values, &draw.textures)?;
+                        let group1 = Self::group(
+                            gpu,
+                            &stage.layout1,
+                            &[&vertex_records, &draw.mesh.indices, &gs_vertices, &gs_triangles, &gs_counts, &uniform],
+                        );
+                        let mut pass = encoder.begin_compute_pass(&Default::default());
+                        Self::dispatch(&mut pass, stage, &group0, &group1, invocations);
+                        drop(pass);
+                        if inspect {
+                            readbacks.push(Readback::copy(gpu, &mut encoder, ReadbackKind::Counts, &gs_counts));
+                        }
+                        (gs_triangles, gs_vertices)
+                    }
+                    (None, Some(stage)) => {
+                        let triangles = Self::buffer(gpu, "triangles", slots * 16, inspect);
+                        let uniform = Self::uniform(
+                            gpu,
+                            &[
+                                primitives as u32,
+                                instances,
+                                draw.vertex_count,
+                                first_primitive as u32,
+                                (first_primitive + count) as u32,
+                                0,
+                                0,
+                                0,
+                            ],
+                        );
+                        let group0 = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                            label: None,
+                            layout: &stage.layout0,
+                            entries: &[],
+                        });
+                        let group1 = Self::group(gpu, &stage.layout1, &[&vertex_records, &draw.mesh.indices, &triangles, &uniform]);
+                        let mut pass = encoder.begin_compute_pass(&Default::default());
+                        Self::dispatch(&mut pass, stage, &group0, &group1, count);
+                        drop(pass);
+                        (triangles, vertex_records.clone())
+                    }
+                    (None, None) => unreachable!("a program has a geometry stage or primitive assembly"),
+                };
+                if inspect {
+                    readbacks.push(Readback::copy(gpu, &mut encoder, ReadbackKind::Triangles, &triangles));
+                    readbacks.push(Readback::copy(gpu, &mut encoder, ReadbackKind::Vertices(self.raster_stride), &vertex_source));
+                }
+                for (layer, uniform) in raster_uniforms.iter().enumerate() {
+                    let group1 = Self::group(gpu, &self.raster_layout1, &[&triangles, &vertex_source, uniform]);
+                    let color = Target::layer_view(&target.color, layer as u32);
+                    let depth = Target::layer_view(&target.depth, layer as u32);
+                    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                        label: Some("emulated layer"),
+                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                            view: &color,
+                            depth_slice: None,
+                            resolve_target: None,
+                            ops: wgpu::Operations {
+                                load: wgpu::LoadOp::Load,
+                                store: wgpu::StoreOp::Store,
+                            },
+                        })],
+                        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                            view: &depth,
+                            depth_ops: Some(wgpu::Operations {
+                                load: wgpu::LoadOp::Load,
+                                store: wgpu::StoreOp::Store,
+                            }),
+                            stencil_ops: None,
+                        }),
+                        timestamp_writes: None,
+                        occlusion_query_set: None,
+                        multiview_mask: None,
+                    });
+                    pass.set_pipeline(&self.raster);
+                    pass.set_bind_group(0, &raster_group0, &[]);
+                    pass.set_bind_group(1, &group1, &[]);
+                    pass.draw(0..(slots * 3) as u32, 0..1);
+                }
+                first_primitive += count;
+            }
+        }
+        gpu.queue.submit([encoder.finish()]);
+        if !inspect {
+            return Ok(None);
+        }
+        Ok(Some(Readback::report(gpu, &readbacks)))
+    }
+
+    fn invocations(&self) -> u64 {
+        self.geometry.as_ref().map_or(1, |(_, layout, _)| u64::from(layout.invocations))
+    }
+}
+
+#[derive(Clone, Copy)]
+enum ReadbackKind {
+    Counts,
+    Triangles,
+    /// Vertex records of this many words.
+    Vertices(u32),
+}
+
+/// A buffer copied for the CPU to inspect after the submission.
+struct Readback {
+    kind: ReadbackKind,
+    buffer: wgpu::Buffer,
+}
+
+impl Readback {
+    fn copy(gpu: &Gpu, encoder: &mut wgpu::CommandEncoder, kind: ReadbackKind, source: &wgpu::Buffer) -> Readback {
+        let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("emulation readback"),
+            size: source.size(),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, source.size());
+        Readback { kind, buffer }
+    }
+
+    fn words(&self, gpu: &Gpu) -> Vec<u32> {
+        let slice = self.buffer.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        gpu.wait();
+        let data = slice.get_mapped_range().expect("mapped for reading just above");
+        let words = bytemuck::cast_slice(&data).to_vec();
+        drop(data);
+        self.buffer.unmap();
+        words
+    }
+
+    /// Reads triangles, vertices and counts back and counts what matters to a student.
+    fn report(gpu: &Gpu, readbacks: &[Readback]) -> EmissionReport {
+        let mut report = EmissionReport::default();
+        let mut pending_triangles: Option<Vec<u32>> = None;
+        for readback in readbacks {
+            let words = readback.words(gpu);
+            match readback.kind {
+                ReadbackKind::Counts => {
+                    let mut part = EmissionReport::default();
+                    for count in words.chunks_exact(4) {
+                        part.invocations += 1;
+                        part.dropped_vertices += u64::from(count[1]);
+                        if count[0] == 0 {
+                            part.silent_invocations += 1;
+                        }
+                    }
+                    report.add(&part);
+                }
+                ReadbackKind::Triangles => pending_triangles = Some(words),
+                ReadbackKind::Vertices(stride) => {
+                    let triangles = pending_triangles.take().unwrap_or_default();
+                    let vertex = |index: u32| -> Option<&[u32]> {
+                        let start = index as usize * stride as usize;
+                        words.get(start..start + stride as usize)
+                    };
+                    for triangle in triangles.chunks_exact(4) {
+                        if triangle[0] == UNUSED {
+                            continue;
+                        }
+                        let layer = triangle[3] as i32;
+                        if (0..6).contains(&layer) {
+                            report.triangles_per_layer[layer as usize] += 1;
+                        } else {
+                            report.out_of_range_layers += 1;
+                        }
+                        let corners: Vec<&[u32]> = triangle[..3].iter().filter_map(|&i| vertex(i)).collect();
+                        let layers: Vec<u32> = corners.iter().map(|v| v[record::LAYER_OFFSET as usize]).collect();
+                        if layers.windows(2).any(|w| w[0] != w[1]) {
+                            report.mixed_layer_primitives += 1;
+                        }
+                        for corner in &corners {
+                            if corner[..4].iter().any(|&w| !f32::from_bits(w).is_finite()) {
+                                report.non_finite_positions += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        report
+    }
+}

@@ -1,0 +1,139 @@
+//! The vertex record the emulated stages pass between them: one run of 32-bit words per
+//! vertex, `gl_Position` (4), `gl_Layer` (1, as int bits), then each user output in
+//! declaration order. Integers travel as their bits, so nothing is converted.
+
+use crate::frontend::declarations::{Declarations, Direction, Varying};
+use crate::frontend::types::{GlslType, Scalar};
+
+/// One user variable in the record.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Field {
+    pub key: String,
+    pub offset: u32,
+    pub scalar: Scalar,
+    pub components: u32,
+}
+
+impl Field {
+    /// GLSL that reads this field from `buffer[base + offset...]` as its own type.
+    pub fn load(&self, buffer: &str, base: &str) -> String {
+        let word = |i: u32| {
+            let raw = format!("{buffer}[{base} + {}u]", self.offset + i);
+            match self.scalar {
+                Scalar::Int => format!("floatBitsToInt({raw})"),
+                Scalar::UInt => format!("floatBitsToUint({raw})"),
+                _ => raw,
+            }
+        };
+        let words: Vec<String> = (0..self.components).map(word).collect();
+        if self.components == 1 {
+            return words[0].clone();
+        }
+        let constructor = match self.scalar {
+            Scalar::Int => format!("ivec{}", self.components),
+            Scalar::UInt => format!("uvec{}", self.components),
+            _ => format!("vec{}", self.components),
+        };
+        format!("{constructor}({})", words.join(", "))
+    }
+
+    /// GLSL statements that store `value` into `buffer[base + offset...]`.
+    pub fn store(&self, buffer: &str, base: &str, value: &str) -> String {
+        let swizzle = ["x", "y", "z", "w"];
+        (0..self.components)
+            .map(|i| {
+                let component = if self.components == 1 {
+                    value.to_owned()
+                } else {
+                    format!("{value}.{}", swizzle[i as usize])
+                };
+                let bits = match self.scalar {
+                    Scalar::Int => format!("intBitsToFloat({component})"),
+                    Scalar::UInt => format!("uintBitsToFloat({component})"),
+                    _ => component,
+                };
+                format!("{buffer}[{base} + {}u] = {bits}; ", self.offset + i)
+            })
+            .collect()
+    }
+}
+
+/// The record layout of a stage's outputs.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Record {
+    pub fields: Vec<Field>,
+    /// Words per vertex.
+    pub stride: u32,
+}
+
+pub const POSITION_OFFSET: u32 = 0;
+pub const LAYER_OFFSET: u32 = 4;
+const FIRST_FIELD: u32 = 5;
+
+/// Why a varying cannot travel through the emulated stages.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Unsupported {
+    pub key: String,
+    pub reason: String,
+}
+
+fn field_type(v: &Varying) -> Result<(Scalar, u32), Unsupported> {
+    let unsupported = |reason: &str| Unsupported {
+        key: v.key.clone(),
+        reason: reason.to_owned(),
+    };
+    if !v.array_text.is_empty() {
+        return Err(unsupported("arrays between stages are not supported by the emulated stages"));
+    }
+    match v.ty {
+        GlslType::Numeric {
+            scalar: scalar @ (Scalar::Float | Scalar::Int | Scalar::UInt),
+            rows,
+            columns: 1,
+        } => Ok((scalar, u32::from(rows))),
+        GlslType::Numeric { columns, .. } if columns > 1 => {
+            Err(unsupported("matrices between stages are not supported by the emulated stages"))
+        }
+        _ => Err(unsupported("only float, int and uint scalars and vectors can pass between stages")),
+    }
+}
+
+impl Record {
+    /// The layout of a stage's outputs (`Direction::Out`) or inputs (`Direction::In`).
+    pub fn of(declarations: &Declarations, direction: Direction) -> Result<Record, Unsupported> {
+        let mut fields = Vec::new();
+        let mut offset = FIRST_FIELD;
+        for varying in declarations.varyings(direction) {
+            let (scalar, components) = field_type(varying)?;
+            fields.push(Field {
+                key: varying.key.clone(),
+                offset,
+                scalar,
+                components,
+            });
+            offset += components;
+        }
+        Ok(Record { fields, stride: offset })
+    }
+
+    pub fn field(&self, key: &str) -> Option<&Field> {
+        self.fields.iter().find(|f| f.key == key)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn loads_and_stores_keep_integer_bits() {
+        let field = Field {
+            key: "k".into(),
+            offset: 5,
+            scalar: Scalar::Int,
+            components: 2,
+        };
+        assert_eq!(field.load("b", "i"), "ivec2(floatBitsToInt(b[i + 5u]), floatBitsToInt(b[i + 6u]))");
+        assert_eq!(field.store("b", "i", "v"), "b[i + 5u] = intBitsToFloat(v.x); b[i + 6u] = intBitsToFloat(v.y); ");
+    }
+}
