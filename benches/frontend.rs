@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use shadergrade::frontend::{self, StageForm, InputLimits, LinkPlan, Stage};
+use shadergrade::frontend::{self, InputLimits, LinkPlan, Stage, StageForm};
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

@@ -26,7 +26,7 @@ pub use diagnostic::{Diagnostic, Diagnostics, Position};
 pub use geometry::GeometryLayout;
 pub use limits::InputLimits;
 pub use reflect::Reflection;
-pub use rewrite::{StageForm, LinkPlan};
+pub use rewrite::{LinkPlan, StageForm};
 pub use source::SourceFile;
 pub use splice::Spliced;
 pub use stage::Stage;

@@ -476,7 +476,10 @@ pub fn rewrite(
                 Origin::Synthetic,
             ));
             prelude.append(&mut geometry_globals);
-            if let StageForm::Emulated { prelude: generated, .. } = form {
+            if let StageForm::Emulated {
+                prelude: generated, ..
+            } = form
+            {
                 prelude.push((generated.clone(), Origin::Synthetic));
             }
         }
@@ -711,7 +714,9 @@ impl BodyWalker<'_, '_, '_> {
             );
             return;
         }
-        if let Some(replacement) = builtin_replacement(self.context.stage, self.context.emulated, name) {
+        if let Some(replacement) =
+            builtin_replacement(self.context.stage, self.context.emulated, name)
+        {
             if self.token_at(&range, name) {
                 self.splicer.rewrite(range, replacement);
             }

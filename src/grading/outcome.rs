@@ -70,6 +70,29 @@ pub enum ImageKind {
     Face(u32),
 }
 
+/// A finding of the emulated stages, on the student's line where one applies.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Note {
+    pub message: String,
+    pub file: Option<String>,
+    pub line: Option<usize>,
+}
+
+/// The file-name stem of an image: `+X` becomes `posX`, `-X` becomes `negX`.
+pub fn file_stem(name: &str) -> String {
+    name.replace('+', "pos")
+        .replace('-', "neg")
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
 /// One compared image.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct ImageResult {
@@ -109,6 +132,10 @@ pub struct Timings {
     /// The expected images: the reference rendered (once per session) or the goldens read,
     /// and the reference checked against the goldens.
     pub expected_ms: f64,
+    /// Layered tasks: the student's method on its own (no inspection, no read-back) ...
+    pub method_ms: Option<f64>,
+    /// ... and the six-pass update of the same draws on the same device, for comparison.
+    pub six_pass_ms: Option<f64>,
     pub render_ms: f64,
     pub readback_ms: f64,
     pub compare_ms: f64,
@@ -126,6 +153,10 @@ pub struct TaskResult {
     pub adapter: AdapterSummary,
     pub expected_from: String,
     pub problems: Vec<Problem>,
+    /// What the emulated stages saw, said to the student (layered tasks).
+    pub notes: Vec<Note>,
+    pub emission: Option<crate::render::emulate::EmissionReport>,
+    pub expected_emission: Option<crate::render::emulate::EmissionReport>,
     pub images: Vec<ImageResult>,
     pub golden_check: Vec<GoldenCheck>,
     pub timings: Timings,

@@ -9,9 +9,12 @@ use std::time::Instant;
 
 use crate::compare::{self, FloatImage};
 use crate::frontend::{self, FrontendError, InputLimits, ParsedShader, Stage};
+use crate::render::cube::FACE_COUNT;
+use crate::render::emulate::{EmissionReport, EmulatedDraw, EmulatedProgram};
 use crate::render::passes::{
-    encode_layer, scene_textures, six_pass_update, surroundings, Draw, Surroundings,
+    encode_layer, face_camera, scene_textures, six_pass_update, surroundings, Draw, Surroundings,
 };
+use crate::render::scene::cube_values;
 use crate::render::{
     BackendChoice, BindError, DeviceError, Gpu, GpuScene, Program, ProgramError, Target,
 };
@@ -19,7 +22,7 @@ use crate::render::{
 use super::data::GraderData;
 use super::golden;
 use super::outcome::*;
-use super::task::{Method, ProgramSpec, ShaderRef, TaskSpec};
+use super::task::{DrawSet, Method, ProgramSpec, ShaderRef, TaskSpec};
 
 /// Where the expected images come from.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -30,9 +33,6 @@ pub enum Expected {
     Goldens,
 }
 
-/// The expected images of one task, rendered once per session.
-type ExpectedImages = Rc<Vec<Rendered>>;
-
 /// A rendered image of a task, before comparison.
 #[derive(Clone, Debug)]
 pub struct Rendered {
@@ -41,12 +41,30 @@ pub struct Rendered {
     pub image: FloatImage,
 }
 
+/// What one program rendered for a task.
+#[derive(Clone, Debug)]
+pub struct Rendering {
+    pub images: Vec<Rendered>,
+    /// What the emulated stages saw the program emit (layered tasks).
+    pub emission: Option<EmissionReport>,
+    /// Wall time of the method itself, without inspection or read-back (layered tasks).
+    pub method_ms: Option<f64>,
+}
+
+/// A program under test, built for its task's method.
+pub enum Built {
+    Direct(Program),
+    Emulated(EmulatedProgram),
+}
+
 /// Work shared by every grading of the same scene and settings: the scene on the GPU, the
-/// framework programs and the six-pass environment map.
+/// framework programs, the six-pass environment map, and the six-pass update's time for
+/// the layered tasks' comparison of speed.
 struct Prepared {
     scene: GpuScene,
     surroundings: Surroundings,
     environment: Option<wgpu::TextureView>,
+    six_pass_ms: Option<f64>,
 }
 
 /// A grading session on one device. Work that is the same for all students (scenes,
@@ -57,7 +75,7 @@ pub struct Grader {
     pub device_ms: f64,
     pub limits: InputLimits,
     prepared: RefCell<HashMap<String, Rc<Prepared>>>,
-    expected: RefCell<HashMap<(String, String), ExpectedImages>>,
+    expected: RefCell<HashMap<(String, String), Rc<Rendering>>>,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -82,12 +100,9 @@ fn program_problem(error: ProgramError, file: Option<&str>) -> Problem {
                 diagnostics: Some(Box::new(diagnostics)),
             }
         }
-        ProgramError::Shader(error @ FrontendError::TimedOut { .. }) => {
-            Problem::new(ProblemKind::Compile, file, error.to_string())
-        }
-        ProgramError::Shader(error @ FrontendError::UnknownStage { .. }) => {
-            Problem::new(ProblemKind::Compile, file, error.to_string())
-        }
+        ProgramError::Shader(
+            error @ (FrontendError::TimedOut { .. } | FrontendError::UnknownStage { .. }),
+        ) => Problem::new(ProblemKind::Compile, file, error.to_string()),
         ProgramError::Shader(error @ FrontendError::Read { .. }) => {
             Problem::new(ProblemKind::MissingFile, file, error.to_string())
         }
@@ -101,6 +116,10 @@ fn program_problem(error: ProgramError, file: Option<&str>) -> Problem {
 /// Whitespace-insensitive text, to tell an untouched skeleton from an edited file.
 fn normalised(text: &str) -> String {
     text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+fn internal(message: impl Into<String>) -> Problem {
+    Problem::new(ProblemKind::Internal, None, message)
 }
 
 impl Grader {
@@ -137,13 +156,12 @@ impl Grader {
         )?)
     }
 
-    /// Builds a program from its spec, with student files from `student_dir`.
-    pub fn program(
+    /// Parses every stage of a program spec, with student files from `student_dir`.
+    fn parse_program(
         &self,
-        label: &str,
         spec: &ProgramSpec,
         student_dir: &Path,
-    ) -> Result<Program, Problem> {
+    ) -> Result<Vec<ParsedShader>, Problem> {
         let mut parsed = Vec::new();
         for reference in spec.files() {
             let path = self.shader_path(reference, student_dir);
@@ -163,20 +181,69 @@ impl Grader {
                     .map_err(|e| program_problem(e, Some(reference.file_name())))?,
             );
         }
+        Ok(parsed)
+    }
+
+    /// Builds a vertex + fragment program from its spec.
+    pub fn program(
+        &self,
+        label: &str,
+        spec: &ProgramSpec,
+        student_dir: &Path,
+    ) -> Result<Program, Problem> {
         if spec.geometry.is_some() {
-            return Err(Problem::new(
-                ProblemKind::Internal,
-                None,
-                "geometry-shader programs run through the emulated geometry stage, which this task's method does not use",
+            return Err(internal(
+                "a geometry shader runs through the emulated stages: use `method = \"layered\"` for this task",
             ));
         }
+        let parsed = self.parse_program(spec, student_dir)?;
         Program::new(&self.gpu, label, &parsed[0], &parsed[1]).map_err(|e| program_problem(e, None))
+    }
+
+    /// Builds the program under test for the task's method.
+    pub fn build(
+        &self,
+        task: &TaskSpec,
+        label: &str,
+        student_dir: &Path,
+    ) -> Result<Built, Problem> {
+        match task.method {
+            Method::Reflection => Ok(Built::Direct(self.program(
+                label,
+                &task.program,
+                student_dir,
+            )?)),
+            Method::Layered => {
+                let settings = task.layered.as_ref().ok_or_else(|| {
+                    internal(format!(
+                        "task {} is layered but has no [layered] table",
+                        task.name
+                    ))
+                })?;
+                let parsed = self.parse_program(&task.program, student_dir)?;
+                let (vertex, geometry, fragment) = match parsed.as_slice() {
+                    [vertex, geometry, fragment] => (vertex, Some(geometry), fragment),
+                    [vertex, fragment] => (vertex, None, fragment),
+                    _ => return Err(internal("a layered program has a vertex, an optional geometry and a fragment shader")),
+                };
+                EmulatedProgram::new(
+                    &self.gpu,
+                    label,
+                    vertex,
+                    geometry,
+                    fragment,
+                    settings.instances,
+                )
+                .map(Built::Emulated)
+                .map_err(|e| program_problem(e, None))
+            }
+        }
     }
 
     fn prepared(&self, task: &TaskSpec) -> Result<Rc<Prepared>, Problem> {
         let key = format!(
-            "{}|{}|{:?}",
-            task.scene, task.render.cube_size, task.surroundings
+            "{}|{}|{:?}|{:?}",
+            task.scene, task.render.cube_size, task.surroundings, task.layered
         );
         if let Some(prepared) = self.prepared.borrow().get(&key) {
             return Ok(prepared.clone());
@@ -184,28 +251,109 @@ impl Grader {
         let spec = self
             .data
             .scene(&task.scene)
-            .map_err(|e| Problem::new(ProblemKind::Internal, None, e.to_string()))?;
+            .map_err(|e| internal(e.to_string()))?;
         let scene = GpuScene::new(&self.gpu, &spec);
         let framework = self.data.root.join("shaders");
         let surroundings = Surroundings {
             skybox: self.program("skybox", &task.surroundings.skybox, &framework)?,
             object: self.program("object", &task.surroundings.object, &framework)?,
         };
-        let environment = match task.method {
-            Method::Reflection => {
-                let target =
-                    six_pass_update(&self.gpu, &scene, &surroundings, task.render.cube_size)
-                        .map_err(|e| Problem::new(ProblemKind::Internal, None, e.to_string()))?;
-                Some(target.cube_view(&self.gpu))
-            }
-        };
-        let prepared = Rc::new(Prepared {
+        let mut prepared = Prepared {
             scene,
             surroundings,
-            environment,
-        });
+            environment: None,
+            six_pass_ms: None,
+        };
+        match task.method {
+            Method::Reflection => {
+                let target = six_pass_update(
+                    &self.gpu,
+                    &prepared.scene,
+                    &prepared.surroundings,
+                    task.render.cube_size,
+                )
+                .map_err(|e| internal(e.to_string()))?;
+                prepared.environment = Some(target.cube_view(&self.gpu));
+            }
+            Method::Layered => {
+                let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
+                // The baseline the layered methods are compared with: the same draws, six
+                // cameras, six passes. The first run warms the driver; the second is timed.
+                let target = Target::new(
+                    &self.gpu,
+                    "six passes",
+                    task.render.cube_size,
+                    task.render.cube_size,
+                    6,
+                );
+                let mut best = f64::INFINITY;
+                for _ in 0..2 {
+                    let started = Instant::now();
+                    self.six_pass_set(&prepared, draw_set, &target)
+                        .map_err(|e| internal(e.to_string()))?;
+                    self.gpu.wait();
+                    best = best.min(ms(started));
+                }
+                prepared.six_pass_ms = Some(best);
+            }
+        }
+        let prepared = Rc::new(prepared);
         self.prepared.borrow_mut().insert(key, prepared.clone());
         Ok(prepared)
+    }
+
+    /// The six-pass update of one draw set (objects or skybox) into `target`.
+    fn six_pass_set(
+        &self,
+        prepared: &Prepared,
+        draw_set: DrawSet,
+        target: &Target,
+    ) -> Result<(), BindError> {
+        let scene = &prepared.scene;
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        for face in 0..FACE_COUNT {
+            let camera = face_camera(face, scene.cube_center());
+            let draws: Vec<Draw> = match draw_set {
+                DrawSet::Objects => scene
+                    .objects
+                    .iter()
+                    .map(|o| Draw {
+                        program: &prepared.surroundings.object,
+                        mesh: &o.mesh,
+                        values: camera.merged(&o.values),
+                        textures: scene_textures(scene, Some(o), None),
+                        instances: 1,
+                    })
+                    .collect(),
+                DrawSet::Skybox => vec![Draw {
+                    program: &prepared.surroundings.skybox,
+                    mesh: &scene.skybox_mesh,
+                    values: camera.clone(),
+                    textures: scene_textures(scene, None, None),
+                    instances: 1,
+                }],
+            };
+            encode_layer(&self.gpu, &mut encoder, target, face as u32, &draws)?;
+        }
+        self.gpu.queue.submit([encoder.finish()]);
+        Ok(())
+    }
+
+    /// The six faces of the six-pass update of a layered task's draw set (the baseline every
+    /// layered method must agree with).
+    pub fn six_pass_faces(&self, task: &TaskSpec) -> Result<Vec<FloatImage>, Problem> {
+        let prepared = self.prepared(task)?;
+        let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
+        let target = Target::new(
+            &self.gpu,
+            "six passes",
+            task.render.cube_size,
+            task.render.cube_size,
+            6,
+        );
+        self.six_pass_set(&prepared, draw_set, &target)
+            .map_err(|e| internal(e.to_string()))?;
+        Ok(target.read(&self.gpu))
     }
 
     /// Renders the task's images with the program under test.
@@ -213,12 +361,12 @@ impl Grader {
         &self,
         task: &TaskSpec,
         prepared: &Prepared,
-        program: &Program,
+        built: &Built,
         timings: &mut Timings,
-    ) -> Result<Vec<Rendered>, BindError> {
-        match task.method {
-            Method::Reflection => {
-                let scene = &prepared.scene;
+    ) -> Result<Rendering, BindError> {
+        let scene = &prepared.scene;
+        match built {
+            Built::Direct(program) => {
                 let environment = prepared.environment.as_ref();
                 let size = task.render.view_size;
                 let mut targets = Vec::new();
@@ -245,7 +393,7 @@ impl Grader {
                 self.gpu.wait();
                 timings.render_ms += ms(started);
                 let started = Instant::now();
-                let rendered = targets
+                let images = targets
                     .into_iter()
                     .map(|(name, target)| Rendered {
                         name,
@@ -254,7 +402,63 @@ impl Grader {
                     })
                     .collect();
                 timings.readback_ms += ms(started);
-                Ok(rendered)
+                Ok(Rendering {
+                    images,
+                    emission: None,
+                    method_ms: None,
+                })
+            }
+            Built::Emulated(program) => {
+                let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
+                let cube = cube_values(scene.cube_center());
+                let draws: Vec<EmulatedDraw> = match draw_set {
+                    DrawSet::Objects => scene
+                        .objects
+                        .iter()
+                        .map(|o| EmulatedDraw {
+                            mesh: &o.mesh,
+                            values: cube.merged(&o.values),
+                            textures: scene_textures(scene, Some(o), None),
+                        })
+                        .collect(),
+                    DrawSet::Skybox => vec![EmulatedDraw {
+                        mesh: &scene.skybox_mesh,
+                        values: cube.clone(),
+                        textures: scene_textures(scene, None, None),
+                    }],
+                };
+                let size = task.render.cube_size;
+                let target = Target::new(&self.gpu, "layered", size, size, 6);
+                // Timed without inspection, as the six-pass baseline is: the first run warms
+                // the driver up, the second is timed.
+                let mut method_ms = f64::INFINITY;
+                for _ in 0..2 {
+                    let started = Instant::now();
+                    program.encode(&self.gpu, &target, &draws, false)?;
+                    self.gpu.wait();
+                    method_ms = method_ms.min(ms(started));
+                }
+                let started = Instant::now();
+                let emission = program.encode(&self.gpu, &target, &draws, true)?;
+                self.gpu.wait();
+                timings.render_ms += ms(started);
+                let started = Instant::now();
+                let images = target
+                    .read(&self.gpu)
+                    .into_iter()
+                    .enumerate()
+                    .map(|(face, image)| Rendered {
+                        name: compare::FACE_NAMES[face].to_owned(),
+                        kind: ImageKind::Face(face as u32),
+                        image,
+                    })
+                    .collect();
+                timings.readback_ms += ms(started);
+                Ok(Rendering {
+                    images,
+                    emission,
+                    method_ms: Some(method_ms),
+                })
             }
         }
     }
@@ -265,31 +469,25 @@ impl Grader {
         task: &TaskSpec,
         prepared: &Prepared,
         dir: &Path,
-    ) -> Result<Rc<Vec<Rendered>>, Problem> {
+    ) -> Result<Rc<Rendering>, Problem> {
         let key = (task.name.clone(), dir.display().to_string());
-        if let Some(images) = self.expected.borrow().get(&key) {
-            return Ok(images.clone());
+        if let Some(rendering) = self.expected.borrow().get(&key) {
+            return Ok(rendering.clone());
         }
-        let program = self
-            .program(&format!("{} reference", task.name), &task.program, dir)
+        let built = self
+            .build(task, &format!("{} reference", task.name), dir)
             .map_err(|mut p| {
                 // A broken reference is the teacher's problem, never the student's.
                 p.kind = ProblemKind::Internal;
                 p.message = format!("the reference solution does not build: {}", p.message);
                 p
             })?;
-        let images = self
-            .render(task, prepared, &program, &mut Timings::default())
-            .map_err(|e| {
-                Problem::new(
-                    ProblemKind::Internal,
-                    None,
-                    format!("the reference solution does not bind: {e}"),
-                )
-            })?;
-        let images = Rc::new(images);
-        self.expected.borrow_mut().insert(key, images.clone());
-        Ok(images)
+        let rendering = self
+            .render(task, prepared, &built, &mut Timings::default())
+            .map_err(|e| internal(format!("the reference solution does not bind: {e}")))?;
+        let rendering = Rc::new(rendering);
+        self.expected.borrow_mut().insert(key, rendering.clone());
+        Ok(rendering)
     }
 
     /// The names of the images a task produces, in order (for goldens).
@@ -299,28 +497,25 @@ impl Grader {
                 let scene = self
                     .data
                     .scene(&task.scene)
-                    .map_err(|e| Problem::new(ProblemKind::Internal, None, e.to_string()))?;
+                    .map_err(|e| internal(e.to_string()))?;
                 Ok(scene
                     .cameras
                     .iter()
                     .map(|c| (c.name.clone(), ImageKind::View))
                     .collect())
             }
+            Method::Layered => Ok(compare::FACE_NAMES
+                .iter()
+                .enumerate()
+                .map(|(face, name)| (name.to_string(), ImageKind::Face(face as u32)))
+                .collect()),
         }
     }
 
     fn golden_path(&self, task: &TaskSpec, name: &str) -> PathBuf {
-        let file: String = name
-            .chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || c == '-' {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect();
-        self.data.goldens(&task.name).join(format!("{file}.png"))
+        self.data
+            .goldens(&task.name)
+            .join(format!("{}.png", file_stem(name)))
     }
 
     pub fn load_goldens(&self, task: &TaskSpec) -> Result<Vec<Rendered>, Problem> {
@@ -347,15 +542,14 @@ impl Grader {
         reference_dir: &Path,
     ) -> Result<Vec<(String, Option<f32>)>, Problem> {
         let prepared = self.prepared(task)?;
-        let images = self.expected_from_reference(task, &prepared, reference_dir)?;
+        let rendering = self.expected_from_reference(task, &prepared, reference_dir)?;
         let mut changes = Vec::new();
-        for image in images.iter() {
+        for image in &rendering.images {
             let path = self.golden_path(task, &image.name);
             let before = golden::load(&path)
                 .ok()
                 .map(|old| max_abs_error(&old, &image.image));
-            golden::save(&path, &image.image)
-                .map_err(|e| Problem::new(ProblemKind::Internal, None, e.to_string()))?;
+            golden::save(&path, &image.image).map_err(|e| internal(e.to_string()))?;
             changes.push((image.name.clone(), before));
         }
         Ok(changes)
@@ -385,10 +579,11 @@ impl Grader {
         let preparing = Instant::now();
         let prepared = self.prepared(task);
         timings.prepare_ms = ms(preparing);
+        timings.six_pass_ms = prepared.as_ref().ok().and_then(|p| p.six_pass_ms);
         let pipelines = Instant::now();
-        let program = match &prepared {
+        let built = match &prepared {
             Ok(_) => self
-                .program(&task.name, &task.program, student_dir)
+                .build(task, &task.name, student_dir)
                 .map_err(|p| problems.push(p))
                 .ok(),
             Err(problem) => {
@@ -399,13 +594,14 @@ impl Grader {
         timings.pipelines_ms = ms(pipelines);
         let expecting = Instant::now();
         let mut golden_check = Vec::new();
+        let mut expected_emission = None;
         let (expected_images, expected_from) = match (&prepared, expected) {
             (Err(_), _) => (None, "none".to_owned()),
             (Ok(prepared), Expected::Reference(dir)) => {
                 match self.expected_from_reference(task, prepared, dir) {
-                    Ok(images) => {
+                    Ok(rendering) => {
                         if let Ok(goldens) = self.load_goldens(task) {
-                            for (image, golden) in images.iter().zip(&goldens) {
+                            for (image, golden) in rendering.images.iter().zip(&goldens) {
                                 let check =
                                     compare::compare(&image.image, &golden.image, &task.thresholds);
                                 golden_check.push(GoldenCheck {
@@ -415,8 +611,9 @@ impl Grader {
                                 });
                             }
                         }
+                        expected_emission = rendering.emission.clone();
                         (
-                            Some((*images).clone()),
+                            Some(rendering.images.clone()),
                             format!("reference solution in {}", dir.display()),
                         )
                     }
@@ -438,33 +635,42 @@ impl Grader {
             },
         };
         timings.expected_ms = ms(expecting);
-        let actual = match (&prepared, &program) {
-            (Ok(prepared), Some(program)) => {
-                match self.render(task, prepared, program, &mut timings) {
-                    Ok(images) => Some(images),
-                    Err(error) => {
-                        problems.push(Problem::new(ProblemKind::Binding, None, error.to_string()));
-                        None
-                    }
+        let actual = match (&prepared, &built) {
+            (Ok(prepared), Some(built)) => match self.render(task, prepared, built, &mut timings) {
+                Ok(rendering) => Some(rendering),
+                Err(error) => {
+                    problems.push(Problem::new(ProblemKind::Binding, None, error.to_string()));
+                    None
                 }
-            }
+            },
             _ => None,
         };
+        timings.method_ms = actual.as_ref().and_then(|a| a.method_ms);
+        let emission = actual.as_ref().and_then(|a| a.emission.clone());
+        let notes = match (&emission, &built) {
+            (Some(emission), Some(built)) => emission_notes(
+                task,
+                emission,
+                expected_emission.as_ref(),
+                built,
+                student_dir,
+            ),
+            _ => Vec::new(),
+        };
+        let actual = actual.map(|a| a.images);
+
         let compare_started = Instant::now();
         let mut images = Vec::new();
         let mut pictures = Vec::new();
         if let Some(expected) = &expected_images {
-            let expected_faces: Vec<FloatImage> = expected
-                .iter()
-                .filter(|e| matches!(e.kind, ImageKind::Face(_)))
-                .map(|e| e.image.clone())
-                .collect();
-            let actual_faces: Vec<FloatImage> = actual
-                .iter()
-                .flatten()
-                .filter(|e| matches!(e.kind, ImageKind::Face(_)))
-                .map(|e| e.image.clone())
-                .collect();
+            let faces = |set: &[Rendered]| -> Vec<FloatImage> {
+                set.iter()
+                    .filter(|e| matches!(e.kind, ImageKind::Face(_)))
+                    .map(|e| e.image.clone())
+                    .collect()
+            };
+            let expected_faces = faces(expected);
+            let actual_faces = actual.as_deref().map(faces).unwrap_or_default();
             for (index, expected) in expected.iter().enumerate() {
                 let actual = actual
                     .as_ref()
@@ -571,6 +777,9 @@ impl Grader {
             adapter: self.gpu.adapter.clone(),
             expected_from,
             problems,
+            notes,
+            emission,
+            expected_emission,
             images,
             golden_check,
             timings,
@@ -578,6 +787,114 @@ impl Grader {
             pictures,
         }
     }
+}
+
+/// The 1-based line of the first occurrence of `needle` in a student's file, if any.
+fn line_of(student_dir: &Path, file: &str, needle: &str) -> Option<usize> {
+    let text = std::fs::read_to_string(student_dir.join(file)).ok()?;
+    let at = text.find(needle)?;
+    Some(text[..at].matches('\n').count() + 1)
+}
+
+/// What the emulated stages saw, said to the student, on the student's own line where one
+/// applies.
+fn emission_notes(
+    task: &TaskSpec,
+    emission: &EmissionReport,
+    expected: Option<&EmissionReport>,
+    built: &Built,
+    student_dir: &Path,
+) -> Vec<Note> {
+    let Built::Emulated(_) = built else {
+        return Vec::new();
+    };
+    // The student's file that sets the layer: the geometry shader, else the vertex shader.
+    let layer_file = task
+        .program
+        .geometry
+        .as_ref()
+        .or(Some(&task.program.vertex))
+        .and_then(|r| match r {
+            ShaderRef::Student(f) => Some(f.clone()),
+            ShaderRef::Framework(_) => None,
+        });
+    let at = |needle: &str| -> (Option<String>, Option<usize>) {
+        match &layer_file {
+            Some(file) => (Some(file.clone()), line_of(student_dir, file, needle)),
+            None => (None, None),
+        }
+    };
+    let mut notes = Vec::new();
+    let mut note = |message: String, (file, line): (Option<String>, Option<usize>)| {
+        notes.push(Note {
+            message,
+            file,
+            line,
+        })
+    };
+    if let Some(expected) = expected {
+        for face in 0..FACE_COUNT {
+            let (actual, wanted) = (
+                emission.triangles_per_layer[face],
+                expected.triangles_per_layer[face],
+            );
+            if actual != wanted {
+                note(
+                    format!(
+                        "face {}: {actual} triangles, the reference draws {wanted}",
+                        compare::FACE_NAMES[face]
+                    ),
+                    (None, None),
+                );
+            }
+        }
+        if emission.silent_invocations > expected.silent_invocations {
+            note(
+                format!(
+                    "{} of {} geometry-shader invocations emitted no vertex",
+                    emission.silent_invocations, emission.invocations
+                ),
+                at("EmitVertex"),
+            );
+        }
+        if emission.mixed_layer_primitives > expected.mixed_layer_primitives {
+            note(
+                format!(
+                    "{} primitives have vertices with different layers; GL takes the layer of the last (provoking) vertex",
+                    emission.mixed_layer_primitives
+                ),
+                at("gl_Layer"),
+            );
+        }
+    }
+    if emission.out_of_range_layers > 0 {
+        note(
+            format!(
+                "{} triangles have a layer outside 0..5; GL draws them nowhere",
+                emission.out_of_range_layers
+            ),
+            at("gl_Layer"),
+        );
+    }
+    if emission.dropped_vertices > 0 {
+        note(
+            format!(
+                "{} EmitVertex() calls came after max_vertices was reached and were dropped",
+                emission.dropped_vertices
+            ),
+            at("max_vertices"),
+        );
+    }
+    if emission.non_finite_positions > 0 {
+        note(
+            format!(
+                "{} emitted vertices have a NaN or infinite gl_Position",
+                emission.non_finite_positions
+            ),
+            at("gl_Position"),
+        );
+    }
+    notes
 }
 
 /// The largest absolute channel difference between two images of the same size.

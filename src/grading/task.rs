@@ -12,6 +12,33 @@ pub enum Method {
     /// Six-pass cube update of the surroundings, then the main views with the program under
     /// test drawing the central object, sampling the cube map as `environment_map`.
     Reflection,
+    /// One layered pass into the cube map with the program under test (a geometry shader
+    /// writing `gl_Layer`, or a vertex shader writing it), through the emulated stages; the
+    /// six faces are the images.
+    Layered,
+}
+
+/// What a layered task draws into the cube map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DrawSet {
+    /// The textured objects around the centre.
+    Objects,
+    /// The skybox alone.
+    Skybox,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayeredSettings {
+    pub draw: DrawSet,
+    /// Instances per draw (6 for the instancing methods).
+    #[serde(default = "one_instance")]
+    pub instances: u32,
+}
+
+fn one_instance() -> u32 {
+    1
 }
 
 /// Where a shader file comes from.
@@ -109,6 +136,9 @@ pub struct TaskSpec {
     pub surroundings: SurroundingsSpec,
     pub render: RenderSettings,
     pub thresholds: Thresholds,
+    /// For `method = "layered"`.
+    #[serde(default)]
+    pub layered: Option<LayeredSettings>,
 }
 
 fn default_points() -> f32 {

@@ -11,8 +11,8 @@ use crate::frontend::declarations::Direction;
 use crate::frontend::reflect::{Reflection, Texture, UniformBlock};
 use crate::frontend::rewrite::assign_locations;
 use crate::frontend::{
-    CompiledShader, Diagnostic, Diagnostics, FrontendError, StageForm, LinkPlan, ParsedShader,
-    Stage,
+    CompiledShader, Diagnostic, Diagnostics, FrontendError, LinkPlan, ParsedShader, Stage,
+    StageForm,
 };
 
 use super::device::Gpu;
@@ -238,7 +238,6 @@ pub struct Program {
     slots: BTreeMap<u32, Slot>,
     visibility: BTreeMap<u32, wgpu::ShaderStages>,
 }
-
 
 fn view_dimension(sampler_type: &str) -> wgpu::TextureViewDimension {
     let base = sampler_type

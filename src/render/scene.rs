@@ -249,6 +249,7 @@ impl SceneSpec {
 /// A mesh on the GPU.
 pub struct GpuMesh {
     pub vertices: wgpu::Buffer,
+    pub vertex_count: u32,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
 }
@@ -271,6 +272,7 @@ impl GpuMesh {
                     usage: wgpu::BufferUsages::INDEX | wgpu::BufferUsages::STORAGE,
                 }),
             index_count: mesh.indices.len() as u32,
+            vertex_count: mesh.vertices.len() as u32,
         }
     }
 }

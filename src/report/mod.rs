@@ -40,17 +40,7 @@ pub fn write_task_report(
             .get(index)
             .map(|i| i.name.clone())
             .unwrap_or_else(|| format!("image{index}"));
-        let stem: String = name
-            .chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || c == '-' {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect();
-        let stem = stem.replace('+', "pos");
+        let stem = crate::grading::outcome::file_stem(&name);
         let mut files = crate::grading::outcome::ImageFiles::default();
         let save =
             |suffix: &str, image: &crate::compare::FloatImage| -> Result<String, ReportError> {

@@ -57,6 +57,20 @@ pub fn summary(result: &TaskResult, report: Option<&std::path::Path>, color: boo
         }
         out.push('\n');
     }
+    for note in &result.notes {
+        let place = match (&note.file, note.line) {
+            (Some(file), Some(line)) => format!(" ({file}:{line})"),
+            (Some(file), None) => format!(" ({file})"),
+            _ => String::new(),
+        };
+        out.push_str(&format!("  note: {}{place}\n", note.message));
+    }
+    if let (Some(method), Some(six)) = (result.timings.method_ms, result.timings.six_pass_ms) {
+        out.push_str(&format!(
+            "  speed: your method {method:.2} ms, the six-pass update {six:.2} ms on the same scene ({:.2}x)\n",
+            method / six.max(1e-9)
+        ));
+    }
     out.push_str(&format!(
         "  on {} · expected images from {} · {:.0} ms\n",
         result.adapter, result.expected_from, result.timings.total_ms

@@ -18,7 +18,8 @@ pub const WORKGROUP: u32 = 64;
 pub const UNUSED: u32 = u32::MAX;
 
 /// Where each attribute the scenes offer sits in a vertex of the mesh, in floats.
-pub const ATTRIBUTE_WORDS: [(&str, u32, u32); 3] = [("position", 0, 3), ("normal", 3, 3), ("tex_coord", 6, 2)];
+pub const ATTRIBUTE_WORDS: [(&str, u32, u32); 3] =
+    [("position", 0, 3), ("normal", 3, 3), ("tex_coord", 6, 2)];
 pub const VERTEX_WORDS: u32 = 8;
 
 /// The vertex shader as compute: one invocation per (instance, vertex), attributes pulled
@@ -32,15 +33,26 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
     );
     let mut loads = String::new();
     for input in declarations.varyings(Direction::In) {
-        if let Some((_, offset, words)) = ATTRIBUTE_WORDS.iter().find(|(name, ..)| *name == input.key) {
-            let components: Vec<String> = (0..*words).map(|i| format!("_sg_mesh[_sg_src + {}u]", offset + i)).collect();
-            loads.push_str(&format!("    {} = vec{words}({});\n", input.variable, components.join(", ")));
+        if let Some((_, offset, words)) =
+            ATTRIBUTE_WORDS.iter().find(|(name, ..)| *name == input.key)
+        {
+            let components: Vec<String> = (0..*words)
+                .map(|i| format!("_sg_mesh[_sg_src + {}u]", offset + i))
+                .collect();
+            loads.push_str(&format!(
+                "    {} = vec{words}({});\n",
+                input.variable,
+                components.join(", ")
+            ));
         }
     }
     let mut stores = String::new();
     for output in declarations.varyings(Direction::Out) {
         if let Some(field) = record.field(&output.key) {
-            stores.push_str(&format!("    {}\n", field.store("_sg_vs_out", "_sg_dst", &output.variable)));
+            stores.push_str(&format!(
+                "    {}\n",
+                field.store("_sg_vs_out", "_sg_dst", &output.variable)
+            ));
         }
     }
     let epilogue = format!(
@@ -66,7 +78,12 @@ fn position_store(buffer: &str, base: &str) -> String {
     ["x", "y", "z", "w"]
         .iter()
         .enumerate()
-        .map(|(i, c)| format!("{buffer}[{base} + {}u] = _sg_gl_Position.{c}; ", POSITION_OFFSET + i as u32))
+        .map(|(i, c)| {
+            format!(
+                "{buffer}[{base} + {}u] = _sg_gl_Position.{c}; ",
+                POSITION_OFFSET + i as u32
+            )
+        })
         .collect()
 }
 
@@ -196,15 +213,26 @@ pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Resul
     let mut declarations = String::new();
     let mut stores = String::new();
     for (index, input) in fragment_inputs.iter().enumerate() {
-        let field: &Field = record
-            .field(&input.key)
-            .ok_or_else(|| format!("the fragment shader reads `{}`, which the stage before it does not write", input.key))?;
+        let field: &Field = record.field(&input.key).ok_or_else(|| {
+            format!(
+                "the fragment shader reads `{}`, which the stage before it does not write",
+                input.key
+            )
+        })?;
         let location = input.location.unwrap_or(index as u32);
         let flat = if input.integer { "flat " } else { "" };
-        declarations.push_str(&format!("layout(location = {location}) {flat}out {} _sg_out{index};\n", input.ty));
-        stores.push_str(&format!("    _sg_out{index} = {};\n", field.load("_sg_vertices", "base")));
+        declarations.push_str(&format!(
+            "layout(location = {location}) {flat}out {} _sg_out{index};\n",
+            input.ty
+        ));
+        stores.push_str(&format!(
+            "    _sg_out{index} = {};\n",
+            field.load("_sg_vertices", "base")
+        ));
     }
-    let position: Vec<String> = (0..4).map(|i| format!("_sg_vertices[base + {}u]", POSITION_OFFSET + i)).collect();
+    let position: Vec<String> = (0..4)
+        .map(|i| format!("_sg_vertices[base + {}u]", POSITION_OFFSET + i))
+        .collect();
     Ok(format!(
         "#version 450 core
 layout(std430, set = 1, binding = 0) readonly buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};

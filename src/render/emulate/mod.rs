@@ -24,10 +24,15 @@ use wgpu::util::DeviceExt;
 
 use crate::frontend::declarations::Direction;
 use crate::frontend::geometry::{GeometryLayout, InputPrimitive, OutputPrimitive};
-use crate::frontend::{CompiledShader, Diagnostic, Diagnostics, FrontendError, ParsedShader, StageForm};
+use crate::frontend::{
+    CompiledShader, Diagnostic, Diagnostics, FrontendError, ParsedShader, StageForm,
+};
 
 use super::device::Gpu;
-use super::program::{bind_group, collect_slots, layout_for, link, shader_module, BindError, BoundTexture, ProgramError, Slot, Values};
+use super::program::{
+    bind_group, collect_slots, layout_for, link, shader_module, BindError, BoundTexture,
+    ProgramError, Slot, Values,
+};
 use super::scene::GpuMesh;
 use super::target::{Target, COLOR_FORMAT, DEPTH_FORMAT};
 use generate::{UNUSED, WORKGROUP};
@@ -49,7 +54,12 @@ enum Binding {
     Uniform,
 }
 
-fn generated_layout(gpu: &Gpu, label: &str, bindings: &[Binding], visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayout {
+fn generated_layout(
+    gpu: &Gpu,
+    label: &str,
+    bindings: &[Binding],
+    visibility: wgpu::ShaderStages,
+) -> wgpu::BindGroupLayout {
     let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
         .iter()
         .enumerate()
@@ -73,10 +83,11 @@ fn generated_layout(gpu: &Gpu, label: &str, bindings: &[Binding], visibility: wg
             count: None,
         })
         .collect();
-    gpu.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some(label),
-        entries: &entries,
-    })
+    gpu.device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(label),
+            entries: &entries,
+        })
 }
 
 fn device_error(what: &str, error: Option<wgpu::Error>) -> Result<(), ProgramError> {
@@ -90,7 +101,13 @@ fn device_error(what: &str, error: Option<wgpu::Error>) -> Result<(), ProgramErr
 }
 
 impl ComputeStage {
-    fn new(gpu: &Gpu, label: &str, shader: Option<&CompiledShader>, module: &naga::Module, bindings: &[Binding]) -> Result<ComputeStage, ProgramError> {
+    fn new(
+        gpu: &Gpu,
+        label: &str,
+        shader: Option<&CompiledShader>,
+        module: &naga::Module,
+        bindings: &[Binding],
+    ) -> Result<ComputeStage, ProgramError> {
         let (slots0, stages) = match shader {
             Some(shader) => collect_slots(&[(&shader.reflection, wgpu::ShaderStages::COMPUTE)]),
             None => (BTreeMap::new(), BTreeMap::new()),
@@ -98,21 +115,28 @@ impl ComputeStage {
         let layout0 = layout_for(gpu, label, &slots0, &stages);
         let layout1 = generated_layout(gpu, label, bindings, wgpu::ShaderStages::COMPUTE);
         let module = shader_module(gpu, label, module)?;
-        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some(label),
-            bind_group_layouts: &[Some(&layout0), Some(&layout1)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = gpu
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(&layout0), Some(&layout1)],
+                immediate_size: 0,
+            });
         let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let pipeline = gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some(label),
-            layout: Some(&pipeline_layout),
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
-        device_error(&format!("compute pipeline {label}"), pollster::block_on(scope.pop()))?;
+        let pipeline = gpu
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+        device_error(
+            &format!("compute pipeline {label}"),
+            pollster::block_on(scope.pop()),
+        )?;
         Ok(ComputeStage {
             pipeline,
             layout0,
@@ -123,19 +147,26 @@ impl ComputeStage {
 }
 
 /// Parses generated GLSL (ours, never a student's) into naga IR.
-fn generated_module(stage: naga::ShaderStage, text: &str, what: &str) -> Result<naga::Module, ProgramError> {
+fn generated_module(
+    stage: naga::ShaderStage,
+    text: &str,
+    what: &str,
+) -> Result<naga::Module, ProgramError> {
     let module = naga::front::glsl::Frontend::default()
         .parse(&naga::front::glsl::Options::from(stage), text)
         .map_err(|e| ProgramError::Device {
             what: format!("generated {what}"),
             message: e.emit_to_string(text),
         })?;
-    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), crate::frontend::validation_capabilities())
-        .validate(&module)
-        .map_err(|e| ProgramError::Device {
-            what: format!("generated {what}"),
-            message: e.emit_to_string(text),
-        })?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        crate::frontend::validation_capabilities(),
+    )
+    .validate(&module)
+    .map_err(|e| ProgramError::Device {
+        what: format!("generated {what}"),
+        message: e.emit_to_string(text),
+    })?;
     Ok(module)
 }
 
@@ -159,7 +190,11 @@ pub struct EmissionReport {
 
 impl EmissionReport {
     fn add(&mut self, other: &EmissionReport) {
-        for (a, b) in self.triangles_per_layer.iter_mut().zip(other.triangles_per_layer) {
+        for (a, b) in self
+            .triangles_per_layer
+            .iter_mut()
+            .zip(other.triangles_per_layer)
+        {
             *a += b;
         }
         self.out_of_range_layers += other.out_of_range_layers;
@@ -174,7 +209,6 @@ impl EmissionReport {
 /// One draw through the emulated stages.
 pub struct EmulatedDraw<'a> {
     pub mesh: &'a GpuMesh,
-    pub vertex_count: u32,
     pub values: Values,
     pub textures: HashMap<&'static str, BoundTexture<'a>>,
 }
@@ -213,12 +247,16 @@ impl EmulatedProgram {
         fragment: &ParsedShader,
         instances: u32,
     ) -> Result<EmulatedProgram, ProgramError> {
-        let chain: Vec<&ParsedShader> = std::iter::once(vertex).chain(geometry).chain(std::iter::once(fragment)).collect();
+        let chain: Vec<&ParsedShader> = std::iter::once(vertex)
+            .chain(geometry)
+            .chain(std::iter::once(fragment))
+            .collect();
         let plans = link(&chain)?;
         let vertex_record = Record::of(&vertex.declarations, Direction::Out)
             .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
         let (prelude, epilogue) = generate::vertex_stage(&vertex.declarations, &vertex_record);
-        let vertex_compiled = vertex.compile(&plans[0], &StageForm::Emulated { prelude, epilogue })?;
+        let vertex_compiled =
+            vertex.compile(&plans[0], &StageForm::Emulated { prelude, epilogue })?;
         let vertex_stage = ComputeStage::new(
             gpu,
             &format!("{label} vertex"),
@@ -229,11 +267,18 @@ impl EmulatedProgram {
         let mut shaders = vec![vertex_compiled];
         let (geometry_stage, assembly, raster_record) = match geometry {
             Some(geometry) => {
-                let layout = geometry.geometry.clone().expect("a parsed geometry shader has a layout");
+                let layout = geometry
+                    .geometry
+                    .clone()
+                    .expect("a parsed geometry shader has a layout");
                 if layout.input != InputPrimitive::Triangles {
                     return Err(unsupported(
                         &geometry.file,
-                        format!("the scenes draw triangles, but this geometry shader takes {:?}", layout.input).to_lowercase(),
+                        format!(
+                            "the scenes draw triangles, but this geometry shader takes {:?}",
+                            layout.input
+                        )
+                        .to_lowercase(),
                     ));
                 }
                 if layout.output != OutputPrimitive::TriangleStrip {
@@ -242,10 +287,17 @@ impl EmulatedProgram {
                         "the emulated geometry stage rasterises `triangle_strip` output only; points and line strips are not drawn".into(),
                     ));
                 }
-                let record = Record::of(&geometry.declarations, Direction::Out)
-                    .map_err(|u| unsupported(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
-                let (prelude, epilogue) = generate::geometry_stage(&geometry.declarations, &layout, &vertex_record, &record);
-                let compiled = geometry.compile(&plans[1], &StageForm::Emulated { prelude, epilogue })?;
+                let record = Record::of(&geometry.declarations, Direction::Out).map_err(|u| {
+                    unsupported(&geometry.file, format!("`{}`: {}", u.key, u.reason))
+                })?;
+                let (prelude, epilogue) = generate::geometry_stage(
+                    &geometry.declarations,
+                    &layout,
+                    &vertex_record,
+                    &record,
+                );
+                let compiled =
+                    geometry.compile(&plans[1], &StageForm::Emulated { prelude, epilogue })?;
                 let stage = ComputeStage::new(
                     gpu,
                     &format!("{label} geometry"),
@@ -264,22 +316,35 @@ impl EmulatedProgram {
                 (Some((stage, layout, record.clone())), None, record)
             }
             None => {
-                let module = generated_module(naga::ShaderStage::Compute, &generate::assembly_shader(&vertex_record), "primitive assembly")?;
+                let module = generated_module(
+                    naga::ShaderStage::Compute,
+                    &generate::assembly_shader(&vertex_record),
+                    "primitive assembly",
+                )?;
                 let stage = ComputeStage::new(
                     gpu,
                     &format!("{label} assembly"),
                     None,
                     &module,
-                    &[Binding::ReadOnly, Binding::ReadOnly, Binding::ReadWrite, Binding::Uniform],
+                    &[
+                        Binding::ReadOnly,
+                        Binding::ReadOnly,
+                        Binding::ReadWrite,
+                        Binding::Uniform,
+                    ],
                 )?;
                 (None, Some(stage), vertex_record.clone())
             }
         };
-        let fragment_compiled = fragment.compile(plans.last().expect("a fragment plan"), &StageForm::Native)?;
-        let raster_text = generate::raster_shader(&raster_record, &fragment_compiled.reflection.inputs)
-            .map_err(|message| unsupported(&fragment.file, message))?;
-        let raster_module = generated_module(naga::ShaderStage::Vertex, &raster_text, "rasteriser")?;
-        let (raster_slots0, stages) = collect_slots(&[(&fragment_compiled.reflection, wgpu::ShaderStages::FRAGMENT)]);
+        let fragment_compiled =
+            fragment.compile(plans.last().expect("a fragment plan"), &StageForm::Native)?;
+        let raster_text =
+            generate::raster_shader(&raster_record, &fragment_compiled.reflection.inputs)
+                .map_err(|message| unsupported(&fragment.file, message))?;
+        let raster_module =
+            generated_module(naga::ShaderStage::Vertex, &raster_text, "rasteriser")?;
+        let (raster_slots0, stages) =
+            collect_slots(&[(&fragment_compiled.reflection, wgpu::ShaderStages::FRAGMENT)]);
         let raster_layout0 = layout_for(gpu, label, &raster_slots0, &stages);
         let raster_layout1 = generated_layout(
             gpu,
@@ -287,13 +352,16 @@ impl EmulatedProgram {
             &[Binding::ReadOnly, Binding::ReadOnly, Binding::Uniform],
             wgpu::ShaderStages::VERTEX,
         );
-        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some(label),
-            bind_group_layouts: &[Some(&raster_layout0), Some(&raster_layout1)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = gpu
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(&raster_layout0), Some(&raster_layout1)],
+                immediate_size: 0,
+            });
         let raster_vertex = shader_module(gpu, &format!("{label} rasteriser"), &raster_module)?;
-        let fragment_module = shader_module(gpu, &format!("{label} fragment"), &fragment_compiled.module)?;
+        let fragment_module =
+            shader_module(gpu, &format!("{label} fragment"), &fragment_compiled.module)?;
         let targets: Vec<Option<wgpu::ColorTargetState>> = fragment_compiled
             .reflection
             .outputs
@@ -307,38 +375,43 @@ impl EmulatedProgram {
             })
             .collect();
         let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let raster = gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(label),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &raster_vertex,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &fragment_module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                targets: &targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        device_error(&format!("pipeline {label}"), pollster::block_on(scope.pop()))?;
+        let raster = gpu
+            .device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &raster_vertex,
+                    entry_point: Some("main"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &fragment_module,
+                    entry_point: Some("main"),
+                    compilation_options: Default::default(),
+                    targets: &targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+        device_error(
+            &format!("pipeline {label}"),
+            pollster::block_on(scope.pop()),
+        )?;
         shaders.push(fragment_compiled);
         Ok(EmulatedProgram {
             label: label.to_owned(),
@@ -359,7 +432,10 @@ impl EmulatedProgram {
     /// Triangle slots produced per input primitive (per instance).
     fn slots_per_primitive(&self) -> u64 {
         match &self.geometry {
-            Some((_, layout, _)) => u64::from(layout.invocations) * u64::from(layout.max_vertices.saturating_sub(2).max(1)),
+            Some((_, layout, _)) => {
+                u64::from(layout.invocations)
+                    * u64::from(layout.max_vertices.saturating_sub(2).max(1))
+            }
             None => 1,
         }
     }
@@ -369,7 +445,8 @@ impl EmulatedProgram {
         match &self.geometry {
             Some((_, layout, record)) => {
                 let invocations = u64::from(layout.invocations);
-                invocations * u64::from(layout.max_vertices) * u64::from(record.stride) * 4 + self.slots_per_primitive() * 16
+                invocations * u64::from(layout.max_vertices) * u64::from(record.stride) * 4
+                    + self.slots_per_primitive() * 16
             }
             None => 16,
         }
@@ -377,7 +454,9 @@ impl EmulatedProgram {
 
     /// The largest number of input primitives one chunk may hold on this device.
     pub fn chunk_primitives(&self, gpu: &Gpu) -> u64 {
-        let limit = u64::from(gpu.limits.max_storage_buffer_binding_size).min(gpu.limits.max_buffer_size).min(256 << 20);
+        let limit = u64::from(gpu.limits.max_storage_buffer_binding_size)
+            .min(gpu.limits.max_buffer_size)
+            .min(256 << 20);
         (limit / self.bytes_per_primitive().max(1)).max(1)
     }
 
@@ -397,14 +476,19 @@ impl EmulatedProgram {
     fn uniform(gpu: &Gpu, words: &[u32]) -> wgpu::Buffer {
         let mut padded = words.to_vec();
         padded.resize(words.len().div_ceil(4) * 4, 0);
-        gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("emulation dispatch"),
-            contents: bytemuck::cast_slice(&padded),
-            usage: wgpu::BufferUsages::UNIFORM,
-        })
+        gpu.device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("emulation dispatch"),
+                contents: bytemuck::cast_slice(&padded),
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
     }
 
-    fn group(gpu: &Gpu, layout: &wgpu::BindGroupLayout, buffers: &[&wgpu::Buffer]) -> wgpu::BindGroup {
+    fn group(
+        gpu: &Gpu,
+        layout: &wgpu::BindGroupLayout,
+        buffers: &[&wgpu::Buffer],
+    ) -> wgpu::BindGroup {
         let entries: Vec<wgpu::BindGroupEntry> = buffers
             .iter()
             .enumerate()
@@ -420,7 +504,13 @@ impl EmulatedProgram {
         })
     }
 
-    fn dispatch(pass: &mut wgpu::ComputePass<'_>, stage: &ComputeStage, group0: &wgpu::BindGroup, group1: &wgpu::BindGroup, threads: u64) {
+    fn dispatch(
+        pass: &mut wgpu::ComputePass<'_>,
+        stage: &ComputeStage,
+        group0: &wgpu::BindGroup,
+        group1: &wgpu::BindGroup,
+        threads: u64,
+    ) {
         pass.set_pipeline(&stage.pipeline);
         pass.set_bind_group(0, group0, &[]);
         pass.set_bind_group(1, group1, &[]);
@@ -429,26 +519,52 @@ impl EmulatedProgram {
 
     /// Clears the six layers of `target`, then draws every draw into them. With `inspect`,
     /// also reads back what was emitted and returns the report.
-    pub fn encode(&self, gpu: &Gpu, target: &Target, draws: &[EmulatedDraw<'_>], inspect: bool) -> Result<Option<EmissionReport>, BindError> {
+    pub fn encode(
+        &self,
+        gpu: &Gpu,
+        target: &Target,
+        draws: &[EmulatedDraw<'_>],
+        inspect: bool,
+    ) -> Result<Option<EmissionReport>, BindError> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         for layer in 0..6 {
             super::passes::encode_layer(gpu, &mut encoder, target, layer, &[])?;
         }
-        let raster_uniforms: Vec<wgpu::Buffer> = (0..6).map(|layer| Self::uniform(gpu, &[layer, 0, 0, 0])).collect();
-        let max_threads = u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
+        let raster_uniforms: Vec<wgpu::Buffer> = (0..6)
+            .map(|layer| Self::uniform(gpu, &[layer, 0, 0, 0]))
+            .collect();
+        let max_threads =
+            u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
         let mut readbacks: Vec<Readback> = Vec::new();
         for draw in draws {
             let instances = self.instances;
-            let vertices = u64::from(draw.vertex_count) * u64::from(instances);
+            let vertices = u64::from(draw.mesh.vertex_count) * u64::from(instances);
             let primitives = u64::from(draw.mesh.index_count / 3);
-            let vertex_records = Self::buffer(gpu, "vertex records", vertices * u64::from(self.vertex_record.stride) * 4, inspect);
+            let vertex_records = Self::buffer(
+                gpu,
+                "vertex records",
+                vertices * u64::from(self.vertex_record.stride) * 4,
+                inspect,
+            );
             // 1. The vertex shader, in dispatches the device can take.
-            let vertex_group0 = bind_group(gpu, &self.label, &self.vertex.layout0, &self.vertex.slots0, &draw.values, &draw.textures)?;
+            let vertex_group0 = bind_group(
+                gpu,
+                &self.label,
+                &self.vertex.layout0,
+                &self.vertex.slots0,
+                &draw.values,
+                &draw.textures,
+            )?;
             let mut first = 0u64;
             while first < vertices {
                 let count = (vertices - first).min(max_threads);
-                let uniform = Self::uniform(gpu, &[draw.vertex_count, instances, first as u32, 0]);
-                let group1 = Self::group(gpu, &self.vertex.layout1, &[&draw.mesh.vertices, &vertex_records, &uniform]);
+                let uniform =
+                    Self::uniform(gpu, &[draw.mesh.vertex_count, instances, first as u32, 0]);
+                let group1 = Self::group(
+                    gpu,
+                    &self.vertex.layout1,
+                    &[&draw.mesh.vertices, &vertex_records, &uniform],
+                );
                 let mut pass = encoder.begin_compute_pass(&Default::default());
                 Self::dispatch(&mut pass, &self.vertex, &vertex_group0, &group1, count);
                 drop(pass);
@@ -456,8 +572,17 @@ impl EmulatedProgram {
             }
             // 2. The geometry stage (or primitive assembly) and 3. rasterisation, in chunks
             // of primitives small enough for the device's buffers.
-            let raster_group0 = bind_group(gpu, &self.label, &self.raster_layout0, &self.raster_slots0, &draw.values, &draw.textures)?;
-            let chunk = self.chunk_primitives(gpu).min(max_threads / self.invocations().max(1));
+            let raster_group0 = bind_group(
+                gpu,
+                &self.label,
+                &self.raster_layout0,
+                &self.raster_slots0,
+                &draw.values,
+                &draw.textures,
+            )?;
+            let chunk = self
+                .chunk_primitives(gpu)
+                .min(max_threads / self.invocations().max(1));
             let total_primitives = primitives * u64::from(instances);
             let mut first_primitive = 0u64;
             while first_primitive < total_primitives {
@@ -467,7 +592,15 @@ impl EmulatedProgram {
                     (Some((stage, layout, record)), _) => {
                         let invocations = count * u64::from(layout.invocations);
                         let first_invocation = first_primitive * u64::from(layout.invocations);
-                        let gs_vertices = Self::buffer(gpu, "gs vertices", invocations * u64::from(layout.max_vertices) * u64::from(record.stride) * 4, inspect);
+                        let gs_vertices = Self::buffer(
+                            gpu,
+                            "gs vertices",
+                            invocations
+                                * u64::from(layout.max_vertices)
+                                * u64::from(record.stride)
+                                * 4,
+                            inspect,
+                        );
                         let gs_triangles = Self::buffer(gpu, "gs triangles", slots * 16, inspect);
                         let gs_counts = Self::buffer(gpu, "gs counts", invocations * 16, inspect);
                         let uniform = Self::uniform(
@@ -475,7 +608,7 @@ impl EmulatedProgram {
                             &[
                                 primitives as u32,
                                 instances,
-                                draw.vertex_count,
+                                draw.mesh.vertex_count,
                                 first_invocation as u32,
                                 (first_invocation + invocations) as u32,
                                 0,
@@ -483,17 +616,36 @@ impl EmulatedProgram {
                                 0,
                             ],
                         );
-                        let group0 = bind_group(gpu, &self.label, &stage.layout0, &stage.slots0, &draw.values, &draw.textures)?;
+                        let group0 = bind_group(
+                            gpu,
+                            &self.label,
+                            &stage.layout0,
+                            &stage.slots0,
+                            &draw.values,
+                            &draw.textures,
+                        )?;
                         let group1 = Self::group(
                             gpu,
                             &stage.layout1,
-                            &[&vertex_records, &draw.mesh.indices, &gs_vertices, &gs_triangles, &gs_counts, &uniform],
+                            &[
+                                &vertex_records,
+                                &draw.mesh.indices,
+                                &gs_vertices,
+                                &gs_triangles,
+                                &gs_counts,
+                                &uniform,
+                            ],
                         );
                         let mut pass = encoder.begin_compute_pass(&Default::default());
                         Self::dispatch(&mut pass, stage, &group0, &group1, invocations);
                         drop(pass);
                         if inspect {
-                            readbacks.push(Readback::copy(gpu, &mut encoder, ReadbackKind::Counts, &gs_counts));
+                            readbacks.push(Readback::copy(
+                                gpu,
+                                &mut encoder,
+                                ReadbackKind::Counts,
+                                &gs_counts,
+                            ));
                         }
                         (gs_triangles, gs_vertices)
                     }
@@ -504,7 +656,7 @@ impl EmulatedProgram {
                             &[
                                 primitives as u32,
                                 instances,
-                                draw.vertex_count,
+                                draw.mesh.vertex_count,
                                 first_primitive as u32,
                                 (first_primitive + count) as u32,
                                 0,
@@ -517,20 +669,40 @@ impl EmulatedProgram {
                             layout: &stage.layout0,
                             entries: &[],
                         });
-                        let group1 = Self::group(gpu, &stage.layout1, &[&vertex_records, &draw.mesh.indices, &triangles, &uniform]);
+                        let group1 = Self::group(
+                            gpu,
+                            &stage.layout1,
+                            &[&vertex_records, &draw.mesh.indices, &triangles, &uniform],
+                        );
                         let mut pass = encoder.begin_compute_pass(&Default::default());
                         Self::dispatch(&mut pass, stage, &group0, &group1, count);
                         drop(pass);
                         (triangles, vertex_records.clone())
                     }
-                    (None, None) => unreachable!("a program has a geometry stage or primitive assembly"),
+                    (None, None) => {
+                        unreachable!("a program has a geometry stage or primitive assembly")
+                    }
                 };
                 if inspect {
-                    readbacks.push(Readback::copy(gpu, &mut encoder, ReadbackKind::Triangles, &triangles));
-                    readbacks.push(Readback::copy(gpu, &mut encoder, ReadbackKind::Vertices(self.raster_stride), &vertex_source));
+                    readbacks.push(Readback::copy(
+                        gpu,
+                        &mut encoder,
+                        ReadbackKind::Triangles,
+                        &triangles,
+                    ));
+                    readbacks.push(Readback::copy(
+                        gpu,
+                        &mut encoder,
+                        ReadbackKind::Vertices(self.raster_stride),
+                        &vertex_source,
+                    ));
                 }
                 for (layer, uniform) in raster_uniforms.iter().enumerate() {
-                    let group1 = Self::group(gpu, &self.raster_layout1, &[&triangles, &vertex_source, uniform]);
+                    let group1 = Self::group(
+                        gpu,
+                        &self.raster_layout1,
+                        &[&triangles, &vertex_source, uniform],
+                    );
                     let color = Target::layer_view(&target.color, layer as u32);
                     let depth = Target::layer_view(&target.depth, layer as u32);
                     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -572,7 +744,9 @@ impl EmulatedProgram {
     }
 
     fn invocations(&self) -> u64 {
-        self.geometry.as_ref().map_or(1, |(_, layout, _)| u64::from(layout.invocations))
+        self.geometry
+            .as_ref()
+            .map_or(1, |(_, layout, _)| u64::from(layout.invocations))
     }
 }
 
@@ -591,7 +765,12 @@ struct Readback {
 }
 
 impl Readback {
-    fn copy(gpu: &Gpu, encoder: &mut wgpu::CommandEncoder, kind: ReadbackKind, source: &wgpu::Buffer) -> Readback {
+    fn copy(
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        kind: ReadbackKind,
+        source: &wgpu::Buffer,
+    ) -> Readback {
         let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("emulation readback"),
             size: source.size(),
@@ -606,7 +785,9 @@ impl Readback {
         let slice = self.buffer.slice(..);
         slice.map_async(wgpu::MapMode::Read, |_| {});
         gpu.wait();
-        let data = slice.get_mapped_range().expect("mapped for reading just above");
+        let data = slice
+            .get_mapped_range()
+            .expect("mapped for reading just above");
         let words = bytemuck::cast_slice(&data).to_vec();
         drop(data);
         self.buffer.unmap();
@@ -648,8 +829,12 @@ impl Readback {
                         } else {
                             report.out_of_range_layers += 1;
                         }
-                        let corners: Vec<&[u32]> = triangle[..3].iter().filter_map(|&i| vertex(i)).collect();
-                        let layers: Vec<u32> = corners.iter().map(|v| v[record::LAYER_OFFSET as usize]).collect();
+                        let corners: Vec<&[u32]> =
+                            triangle[..3].iter().filter_map(|&i| vertex(i)).collect();
+                        let layers: Vec<u32> = corners
+                            .iter()
+                            .map(|v| v[record::LAYER_OFFSET as usize])
+                            .collect();
                         if layers.windows(2).any(|w| w[0] != w[1]) {
                             report.mixed_layer_primitives += 1;
                         }

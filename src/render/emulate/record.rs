@@ -83,7 +83,9 @@ fn field_type(v: &Varying) -> Result<(Scalar, u32), Unsupported> {
         reason: reason.to_owned(),
     };
     if !v.array_text.is_empty() {
-        return Err(unsupported("arrays between stages are not supported by the emulated stages"));
+        return Err(unsupported(
+            "arrays between stages are not supported by the emulated stages",
+        ));
     }
     match v.ty {
         GlslType::Numeric {
@@ -91,10 +93,12 @@ fn field_type(v: &Varying) -> Result<(Scalar, u32), Unsupported> {
             rows,
             columns: 1,
         } => Ok((scalar, u32::from(rows))),
-        GlslType::Numeric { columns, .. } if columns > 1 => {
-            Err(unsupported("matrices between stages are not supported by the emulated stages"))
-        }
-        _ => Err(unsupported("only float, int and uint scalars and vectors can pass between stages")),
+        GlslType::Numeric { columns, .. } if columns > 1 => Err(unsupported(
+            "matrices between stages are not supported by the emulated stages",
+        )),
+        _ => Err(unsupported(
+            "only float, int and uint scalars and vectors can pass between stages",
+        )),
     }
 }
 
@@ -113,7 +117,10 @@ impl Record {
             });
             offset += components;
         }
-        Ok(Record { fields, stride: offset })
+        Ok(Record {
+            fields,
+            stride: offset,
+        })
     }
 
     pub fn field(&self, key: &str) -> Option<&Field> {
@@ -133,7 +140,13 @@ mod tests {
             scalar: Scalar::Int,
             components: 2,
         };
-        assert_eq!(field.load("b", "i"), "ivec2(floatBitsToInt(b[i + 5u]), floatBitsToInt(b[i + 6u]))");
-        assert_eq!(field.store("b", "i", "v"), "b[i + 5u] = intBitsToFloat(v.x); b[i + 6u] = intBitsToFloat(v.y); ");
+        assert_eq!(
+            field.load("b", "i"),
+            "ivec2(floatBitsToInt(b[i + 5u]), floatBitsToInt(b[i + 6u]))"
+        );
+        assert_eq!(
+            field.store("b", "i", "v"),
+            "b[i + 5u] = intBitsToFloat(v.x); b[i + 6u] = intBitsToFloat(v.y); "
+        );
     }
 }
