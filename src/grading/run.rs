@@ -789,11 +789,31 @@ impl Grader {
     }
 }
 
-/// The 1-based line of the first occurrence of `needle` in a student's file, if any.
-fn line_of(student_dir: &Path, file: &str, needle: &str) -> Option<usize> {
+/// The 1-based line where a student's file first assigns to `name` (or, for a name that is
+/// never assigned, first mentions it), skipping comment lines.
+fn line_of(student_dir: &Path, file: &str, name: &str) -> Option<usize> {
     let text = std::fs::read_to_string(student_dir.join(file)).ok()?;
-    let at = text.find(needle)?;
-    Some(text[..at].matches('\n').count() + 1)
+    let code = |line: &&str| !line.trim_start().starts_with("//");
+    let assigns = |line: &str| {
+        line.match_indices(name).any(|(at, _)| {
+            let rest = line[at + name.len()..].trim_start();
+            rest.starts_with('=') && !rest.starts_with("==")
+        })
+    };
+    let lines: Vec<&str> = text.lines().collect();
+    lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| code(l))
+        .find(|(_, l)| assigns(l))
+        .or_else(|| {
+            lines
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| code(l))
+                .find(|(_, l)| l.contains(name))
+        })
+        .map(|(i, _)| i + 1)
 }
 
 /// What the emulated stages saw, said to the student, on the student's own line where one

@@ -171,7 +171,7 @@ fn generated_module(
 }
 
 /// What the emulation saw the student's shaders emit; only an emulated stage can say.
-#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct EmissionReport {
     /// Triangles per cube face, over all draws.
     pub triangles_per_layer: [u64; 6],
@@ -186,6 +186,18 @@ pub struct EmissionReport {
     /// Geometry-shader invocations that emitted nothing.
     pub silent_invocations: u64,
     pub invocations: u64,
+    /// Every emitted triangle in GL's order, provoking vertex first (for tests and tools).
+    #[serde(skip)]
+    pub triangles: Vec<EmittedTriangle>,
+}
+
+/// One triangle as the rasteriser receives it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EmittedTriangle {
+    pub layer: i32,
+    /// Clip-space positions, the provoking (last emitted) vertex first, then the other two
+    /// in the order that keeps GL's winding.
+    pub positions: [[f32; 4]; 3],
 }
 
 impl EmissionReport {
@@ -203,6 +215,7 @@ impl EmissionReport {
         self.non_finite_positions += other.non_finite_positions;
         self.silent_invocations += other.silent_invocations;
         self.invocations += other.invocations;
+        self.triangles.extend(other.triangles.iter().cloned());
     }
 }
 
@@ -842,6 +855,17 @@ impl Readback {
                             if corner[..4].iter().any(|&w| !f32::from_bits(w).is_finite()) {
                                 report.non_finite_positions += 1;
                             }
+                        }
+                        if corners.len() == 3 {
+                            let position = |v: &[u32]| [0, 1, 2, 3].map(|i| f32::from_bits(v[i]));
+                            report.triangles.push(EmittedTriangle {
+                                layer,
+                                positions: [
+                                    position(corners[0]),
+                                    position(corners[1]),
+                                    position(corners[2]),
+                                ],
+                            });
                         }
                     }
                 }
