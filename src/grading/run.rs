@@ -54,7 +54,7 @@ pub struct Rendering {
 /// A program under test, built for its task's method.
 pub enum Built {
     Direct(Program),
-    Emulated(EmulatedProgram),
+    Emulated(Box<EmulatedProgram>),
 }
 
 /// Work shared by every grading of the same scene and settings: the scene on the GPU, the
@@ -234,7 +234,7 @@ impl Grader {
                     fragment,
                     settings.instances,
                 )
-                .map(Built::Emulated)
+                .map(|p| Built::Emulated(Box::new(p)))
                 .map_err(|e| program_problem(e, None))
             }
         }

@@ -256,3 +256,71 @@ void main() {{
         position = position.join(", "),
     ))
 }
+
+/// Slots each compaction thread walks, in order.
+pub const COMPACTION_RANGE: u32 = 64;
+
+/// The three passes of the order-preserving compaction of triangle slots per layer, so that
+/// each face's pass draws only its own triangles (indirectly):
+///
+/// - `count`: each thread counts, per layer, the triangles in its range of slots;
+/// - `scan`: one thread per layer turns the counts into offsets and writes the layer's draw
+///   (vertex count) into the indirect arguments;
+/// - `scatter`: each thread walks its range again and writes its triangles, in order, at
+///   its offsets in its layer's run; thread 0 writes every layer's first vertex.
+///
+/// Each thread's range is walked serially and ranges are in slot order, so GL's primitive
+/// order survives without atomics.
+pub fn compaction_shader(phase: &str) -> String {
+    let body = match phase {
+        "count" => format!(
+            "    if (t >= _sg_thread_count) {{ return; }}
+    uint c[6] = uint[6](0u, 0u, 0u, 0u, 0u, 0u);
+    uint end = min((t + 1u) * {COMPACTION_RANGE}u, _sg_slot_count);
+    for (uint s = t * {COMPACTION_RANGE}u; s < end; s++) {{
+        uvec4 tri = _sg_slots[s];
+        if (tri.x != {UNUSED}u && tri.w < 6u) {{ c[tri.w] += 1u; }}
+    }}
+    for (uint l = 0u; l < 6u; l++) {{ _sg_counts[t * 6u + l] = c[l]; }}"
+        ),
+        "scan" => "    if (t >= 6u) { return; }
+    uint running = 0u;
+    for (uint i = 0u; i < _sg_thread_count; i++) {
+        uint v = _sg_counts[i * 6u + t];
+        _sg_counts[i * 6u + t] = running;
+        running += v;
+    }
+    _sg_args[t * 4u] = running * 3u;
+    _sg_args[t * 4u + 1u] = 1u;
+    _sg_args[t * 4u + 3u] = 0u;"
+            .to_owned(),
+        _ => format!(
+            "    if (t >= _sg_thread_count) {{ return; }}
+    uint base[6];
+    uint sum = 0u;
+    for (uint l = 0u; l < 6u; l++) {{ base[l] = sum; sum += _sg_args[l * 4u] / 3u; }}
+    if (t == 0u) {{ for (uint l = 0u; l < 6u; l++) {{ _sg_args[l * 4u + 2u] = base[l] * 3u; }} }}
+    uint o[6];
+    for (uint l = 0u; l < 6u; l++) {{ o[l] = base[l] + _sg_counts[t * 6u + l]; }}
+    uint end = min((t + 1u) * {COMPACTION_RANGE}u, _sg_slot_count);
+    for (uint s = t * {COMPACTION_RANGE}u; s < end; s++) {{
+        uvec4 tri = _sg_slots[s];
+        if (tri.x != {UNUSED}u && tri.w < 6u) {{ _sg_compacted[o[tri.w]] = tri; o[tri.w] += 1u; }}
+    }}"
+        ),
+    };
+    format!(
+        "#version 450 core
+layout(local_size_x = {WORKGROUP}) in;
+layout(std430, set = 1, binding = 0) readonly buffer _sg_Slots {{ uvec4 _sg_slots[]; }};
+layout(std430, set = 1, binding = 1) buffer _sg_Counts {{ uint _sg_counts[]; }};
+layout(std430, set = 1, binding = 2) buffer _sg_Compacted {{ uvec4 _sg_compacted[]; }};
+layout(std430, set = 1, binding = 3) buffer _sg_Arguments {{ uint _sg_args[]; }};
+layout(std140, set = 1, binding = 4) uniform _sg_Compaction {{ uint _sg_slot_count; uint _sg_thread_count; uint _sg_u1; uint _sg_u2; }};
+void main() {{
+    uint t = gl_GlobalInvocationID.x;
+{body}
+}}
+"
+    )
+}

@@ -236,6 +236,7 @@ pub struct EmulatedProgram {
     vertex_record: Record,
     geometry: Option<(ComputeStage, GeometryLayout, Record)>,
     assembly: Option<ComputeStage>,
+    compaction: [ComputeStage; 3],
     raster: wgpu::RenderPipeline,
     raster_layout0: wgpu::BindGroupLayout,
     raster_slots0: BTreeMap<u32, Slot>,
@@ -426,6 +427,32 @@ impl EmulatedProgram {
             pollster::block_on(scope.pop()),
         )?;
         shaders.push(fragment_compiled);
+        let compaction_bindings = [
+            Binding::ReadOnly,
+            Binding::ReadWrite,
+            Binding::ReadWrite,
+            Binding::ReadWrite,
+            Binding::Uniform,
+        ];
+        let compaction_stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
+            let module = generated_module(
+                naga::ShaderStage::Compute,
+                &generate::compaction_shader(phase),
+                phase,
+            )?;
+            ComputeStage::new(
+                gpu,
+                &format!("{label} {phase}"),
+                None,
+                &module,
+                &compaction_bindings,
+            )
+        };
+        let compaction = [
+            compaction_stage("count")?,
+            compaction_stage("scan")?,
+            compaction_stage("scatter")?,
+        ];
         Ok(EmulatedProgram {
             label: label.to_owned(),
             shaders,
@@ -435,6 +462,7 @@ impl EmulatedProgram {
             vertex_record,
             geometry: geometry_stage,
             assembly,
+            compaction,
             raster,
             raster_layout0,
             raster_slots0,
@@ -467,7 +495,9 @@ impl EmulatedProgram {
 
     /// The largest number of input primitives one chunk may hold on this device.
     pub fn chunk_primitives(&self, gpu: &Gpu) -> u64 {
-        let limit = u64::from(gpu.limits.max_storage_buffer_binding_size)
+        let limit = gpu
+            .limits
+            .max_storage_buffer_binding_size
             .min(gpu.limits.max_buffer_size)
             .min(256 << 20);
         (limit / self.bytes_per_primitive().max(1)).max(1)
@@ -710,11 +740,46 @@ impl EmulatedProgram {
                         &vertex_source,
                     ));
                 }
+                // Compaction: each face's triangles in one run, in GL's order, and the
+                // indirect draw of each run.
+                let threads = slots.div_ceil(u64::from(generate::COMPACTION_RANGE));
+                let counts = Self::buffer(gpu, "compaction counts", threads * 6 * 4, false);
+                let compacted = Self::buffer(gpu, "compacted triangles", slots * 16, false);
+                let arguments = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("indirect draws"),
+                    size: 6 * 16,
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
+                    mapped_at_creation: false,
+                });
+                let compaction_uniform = Self::uniform(gpu, &[slots as u32, threads as u32, 0, 0]);
+                let empty = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: None,
+                    layout: &self.compaction[0].layout0,
+                    entries: &[],
+                });
+                {
+                    let mut pass = encoder.begin_compute_pass(&Default::default());
+                    for (phase, stage) in self.compaction.iter().enumerate() {
+                        let group1 = Self::group(
+                            gpu,
+                            &stage.layout1,
+                            &[
+                                &triangles,
+                                &counts,
+                                &compacted,
+                                &arguments,
+                                &compaction_uniform,
+                            ],
+                        );
+                        let phase_threads = if phase == 1 { 6 } else { threads };
+                        Self::dispatch(&mut pass, stage, &empty, &group1, phase_threads);
+                    }
+                }
                 for (layer, uniform) in raster_uniforms.iter().enumerate() {
                     let group1 = Self::group(
                         gpu,
                         &self.raster_layout1,
-                        &[&triangles, &vertex_source, uniform],
+                        &[&compacted, &vertex_source, uniform],
                     );
                     let color = Target::layer_view(&target.color, layer as u32);
                     let depth = Target::layer_view(&target.depth, layer as u32);
@@ -744,7 +809,7 @@ impl EmulatedProgram {
                     pass.set_pipeline(&self.raster);
                     pass.set_bind_group(0, &raster_group0, &[]);
                     pass.set_bind_group(1, &group1, &[]);
-                    pass.draw(0..(slots * 3) as u32, 0..1);
+                    pass.draw_indirect(&arguments, layer as u64 * 16);
                 }
                 first_primitive += count;
             }
