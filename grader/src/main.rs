@@ -51,8 +51,42 @@ enum Command {
         #[arg(long, default_value = "reference_shaders")]
         reference: PathBuf,
     },
+    /// Time the five cube-map update methods (a benchmark, not a test).
+    Bench(BenchArgs),
     #[command(external_subcommand)]
     Task(Vec<OsString>),
+}
+
+#[derive(Args, Clone)]
+struct BenchArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Triangles in the scene (six spheres); repeat for several scenes.
+    #[arg(long = "triangles", default_values_t = [6_000u32, 120_000, 1_000_000])]
+    triangles: Vec<u32>,
+    /// Cube face size; repeat for several sizes.
+    #[arg(long = "size", default_values_t = [256u32])]
+    sizes: Vec<u32>,
+    /// Timed runs per measurement, after one warm-up run.
+    #[arg(long, default_value_t = 5)]
+    runs: u32,
+    /// Only these methods (six_passes, gs_18_vertices, gs_invocations, instancing_gs, instancing_vs_layer).
+    #[arg(long = "method")]
+    methods: Vec<String>,
+    /// The shaders to time (default: the reference solutions).
+    #[arg(long, default_value = "reference_shaders")]
+    shaders: PathBuf,
+    #[arg(long, value_enum, default_value = "text")]
+    format: Format,
+    /// Where the plot goes.
+    #[arg(long, default_value = "grade-out/bench.png")]
+    plot: PathBuf,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Format {
+    Text,
+    Json,
 }
 
 #[derive(Args, Clone)]
@@ -140,6 +174,7 @@ fn run(cli: Cli) -> Result<Outcome> {
             tasks,
             reference,
         } => bless(&common, &tasks, &reference),
+        Command::Bench(args) => bench(&args),
         Command::Task(words) => {
             let name = words[0].to_string_lossy().into_owned();
             let mut argv = vec![OsString::from(format!("grade {name}"))];
@@ -265,6 +300,45 @@ fn bless(common: &CommonArgs, names: &[String], reference: &Path) -> Result<Outc
         }
     }
     Ok(outcome)
+}
+
+fn bench(args: &BenchArgs) -> Result<Outcome> {
+    let data = GraderData::locate(args.common.data.data.as_deref())?;
+    let gpu = shadergrade::render::Gpu::open(args.common.backend).context("cannot open a GPU device")?;
+    let mut config = shadergrade::bench::BenchConfig {
+        triangles: args.triangles.clone(),
+        sizes: args.sizes.clone(),
+        runs: args.runs.max(1),
+        ..Default::default()
+    };
+    if !args.methods.is_empty() {
+        config.methods = args.methods.clone();
+    }
+    let text = matches!(args.format, Format::Text);
+    if text {
+        eprintln!("timing on {} ({} runs after a warm-up)", gpu.adapter, config.runs);
+    }
+    let report = shadergrade::bench::run(&gpu, &data, &args.shaders, &config, &mut |run| {
+        if text {
+            eprintln!("  {:<22} {:>9} triangles {:>5}px  median {:8.2} ms", run.method, run.triangles, run.size, run.median_ms);
+        }
+    })?;
+    if let Some(parent) = args.plot.parent() {
+        std::fs::create_dir_all(parent)?;
+    }
+    let labelled = shadergrade::bench::plot::write(&report, &args.plot).map_err(|e| anyhow::anyhow!("cannot draw the plot: {e}"))?;
+    match args.format {
+        Format::Text => {
+            print!("{}", report.table());
+            println!(
+                "plot: {}{}",
+                args.plot.display(),
+                if labelled { "" } else { " (no font found: drawn without labels)" }
+            );
+        }
+        Format::Json => println!("{}", serde_json::to_string_pretty(&report)?),
+    }
+    Ok(Outcome::Passed)
 }
 
 fn validate(files: &[PathBuf], show_generated: bool) -> Outcome {

@@ -179,7 +179,8 @@ impl Gpu {
             // Ask for what the adapter has: big scenes need big buffers, and the benchmark
             // wants timestamps where they exist.
             let limits = adapter.limits();
-            let features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
+            let features = adapter.features()
+                & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS);
             let (device, queue) =
                 pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
                     label: Some("shadergrade"),

@@ -243,6 +243,9 @@ pub struct EmulatedProgram {
     raster_layout1: wgpu::BindGroupLayout,
     /// Words per vertex of the records the rasteriser reads.
     raster_stride: u32,
+    /// An upper bound on the primitives per chunk below the device's own (for tests of
+    /// the chunked path on small scenes).
+    pub chunk_limit: Option<u64>,
 }
 
 fn unsupported(file: &crate::frontend::SourceFile, message: String) -> ProgramError {
@@ -467,6 +470,7 @@ impl EmulatedProgram {
             raster_layout0,
             raster_slots0,
             raster_layout1,
+            chunk_limit: None,
         })
     }
 
@@ -495,6 +499,9 @@ impl EmulatedProgram {
 
     /// The largest number of input primitives one chunk may hold on this device.
     pub fn chunk_primitives(&self, gpu: &Gpu) -> u64 {
+        if let Some(limit) = self.chunk_limit {
+            return limit.max(1);
+        }
         let limit = gpu
             .limits
             .max_storage_buffer_binding_size
@@ -560,8 +567,8 @@ impl EmulatedProgram {
         pass.dispatch_workgroups(threads.div_ceil(u64::from(WORKGROUP)) as u32, 1, 1);
     }
 
-    /// Clears the six layers of `target`, then draws every draw into them. With `inspect`,
-    /// also reads back what was emitted and returns the report.
+    /// Clears the six layers of `target`, then draws every draw into them, and submits. With
+    /// `inspect`, also reads back what was emitted and returns the report.
     pub fn encode(
         &self,
         gpu: &Gpu,
@@ -570,82 +577,91 @@ impl EmulatedProgram {
         inspect: bool,
     ) -> Result<Option<EmissionReport>, BindError> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        for layer in 0..6 {
-            super::passes::encode_layer(gpu, &mut encoder, target, layer, &[])?;
+        let readbacks = self.encode_into(gpu, &mut encoder, target, draws, inspect)?;
+        gpu.queue.submit([encoder.finish()]);
+        if !inspect {
+            return Ok(None);
         }
-        let raster_uniforms: Vec<wgpu::Buffer> = (0..6)
-            .map(|layer| Self::uniform(gpu, &[layer, 0, 0, 0]))
-            .collect();
-        let max_threads =
-            u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
+        Ok(Some(Readback::report(gpu, &readbacks)))
+    }
+
+    /// Records the whole layered update into `encoder` (for timing around it).
+    pub fn encode_into(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &Target,
+        draws: &[EmulatedDraw<'_>],
+        inspect: bool,
+    ) -> Result<Vec<Readback>, BindError> {
+        for layer in 0..6 {
+            super::passes::encode_layer(gpu, encoder, target, layer, &[])?;
+        }
+        let raster_uniforms: Vec<wgpu::Buffer> = (0..6).map(|layer| Self::uniform(gpu, &[layer, 0, 0, 0])).collect();
+        let max_threads = u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
         let mut readbacks: Vec<Readback> = Vec::new();
         for draw in draws {
             let instances = self.instances;
             let vertices = u64::from(draw.mesh.vertex_count) * u64::from(instances);
             let primitives = u64::from(draw.mesh.index_count / 3);
-            let vertex_records = Self::buffer(
-                gpu,
-                "vertex records",
-                vertices * u64::from(self.vertex_record.stride) * 4,
-                inspect,
-            );
+            let vertex_records = Self::buffer(gpu, "vertex records", vertices * u64::from(self.vertex_record.stride) * 4, inspect);
             // 1. The vertex shader, in dispatches the device can take.
-            let vertex_group0 = bind_group(
-                gpu,
-                &self.label,
-                &self.vertex.layout0,
-                &self.vertex.slots0,
-                &draw.values,
-                &draw.textures,
-            )?;
+            let vertex_group0 = bind_group(gpu, &self.label, &self.vertex.layout0, &self.vertex.slots0, &draw.values, &draw.textures)?;
             let mut first = 0u64;
             while first < vertices {
                 let count = (vertices - first).min(max_threads);
-                let uniform =
-                    Self::uniform(gpu, &[draw.mesh.vertex_count, instances, first as u32, 0]);
-                let group1 = Self::group(
-                    gpu,
-                    &self.vertex.layout1,
-                    &[&draw.mesh.vertices, &vertex_records, &uniform],
-                );
+                let uniform = Self::uniform(gpu, &[draw.mesh.vertex_count, instances, first as u32, 0]);
+                let group1 = Self::group(gpu, &self.vertex.layout1, &[&draw.mesh.vertices, &vertex_records, &uniform]);
                 let mut pass = encoder.begin_compute_pass(&Default::default());
                 Self::dispatch(&mut pass, &self.vertex, &vertex_group0, &group1, count);
                 drop(pass);
                 first += count;
             }
-            // 2. The geometry stage (or primitive assembly) and 3. rasterisation, in chunks
-            // of primitives small enough for the device's buffers.
-            let raster_group0 = bind_group(
-                gpu,
-                &self.label,
-                &self.raster_layout0,
-                &self.raster_slots0,
-                &draw.values,
-                &draw.textures,
-            )?;
+            // 2. The geometry stage (or primitive assembly), compaction and 3. rasterisation,
+            // in chunks of primitives small enough for the device's buffers. The chunk's
+            // buffers are allocated once and reused, so memory stays bounded by one chunk.
+            let raster_group0 = bind_group(gpu, &self.label, &self.raster_layout0, &self.raster_slots0, &draw.values, &draw.textures)?;
+            let total_primitives = primitives * u64::from(instances);
             let chunk = self
                 .chunk_primitives(gpu)
-                .min(max_threads / self.invocations().max(1));
-            let total_primitives = primitives * u64::from(instances);
+                .min(max_threads / self.invocations().max(1))
+                .min(total_primitives.max(1));
+            let chunk_slots = chunk * self.slots_per_primitive();
+            let chunk_invocations = chunk * self.invocations();
+            let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
+                (
+                    Self::buffer(
+                        gpu,
+                        "gs vertices",
+                        chunk_invocations * u64::from(layout.max_vertices) * u64::from(record.stride) * 4,
+                        inspect,
+                    ),
+                    Self::buffer(gpu, "gs counts", chunk_invocations * 16, inspect),
+                )
+            });
+            let triangles = Self::buffer(gpu, "triangle slots", chunk_slots * 16, inspect);
+            let threads = chunk_slots.div_ceil(u64::from(generate::COMPACTION_RANGE));
+            let counts = Self::buffer(gpu, "compaction counts", threads * 6 * 4, false);
+            let compacted = Self::buffer(gpu, "compacted triangles", chunk_slots * 16, false);
+            let arguments = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("indirect draws"),
+                size: 6 * 16,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
+                mapped_at_creation: false,
+            });
+            let empty = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: None,
+                layout: &self.compaction[0].layout0,
+                entries: &[],
+            });
             let mut first_primitive = 0u64;
             while first_primitive < total_primitives {
                 let count = (total_primitives - first_primitive).min(chunk);
                 let slots = count * self.slots_per_primitive();
-                let (triangles, vertex_source) = match (&self.geometry, &self.assembly) {
-                    (Some((stage, layout, record)), _) => {
+                let vertex_source = match (&self.geometry, &self.assembly, &geometry_buffers) {
+                    (Some((stage, layout, _)), _, Some((gs_vertices, gs_counts))) => {
                         let invocations = count * u64::from(layout.invocations);
                         let first_invocation = first_primitive * u64::from(layout.invocations);
-                        let gs_vertices = Self::buffer(
-                            gpu,
-                            "gs vertices",
-                            invocations
-                                * u64::from(layout.max_vertices)
-                                * u64::from(record.stride)
-                                * 4,
-                            inspect,
-                        );
-                        let gs_triangles = Self::buffer(gpu, "gs triangles", slots * 16, inspect);
-                        let gs_counts = Self::buffer(gpu, "gs counts", invocations * 16, inspect);
                         let uniform = Self::uniform(
                             gpu,
                             &[
@@ -659,41 +675,21 @@ impl EmulatedProgram {
                                 0,
                             ],
                         );
-                        let group0 = bind_group(
-                            gpu,
-                            &self.label,
-                            &stage.layout0,
-                            &stage.slots0,
-                            &draw.values,
-                            &draw.textures,
-                        )?;
+                        let group0 = bind_group(gpu, &self.label, &stage.layout0, &stage.slots0, &draw.values, &draw.textures)?;
                         let group1 = Self::group(
                             gpu,
                             &stage.layout1,
-                            &[
-                                &vertex_records,
-                                &draw.mesh.indices,
-                                &gs_vertices,
-                                &gs_triangles,
-                                &gs_counts,
-                                &uniform,
-                            ],
+                            &[&vertex_records, &draw.mesh.indices, gs_vertices, &triangles, gs_counts, &uniform],
                         );
                         let mut pass = encoder.begin_compute_pass(&Default::default());
                         Self::dispatch(&mut pass, stage, &group0, &group1, invocations);
                         drop(pass);
                         if inspect {
-                            readbacks.push(Readback::copy(
-                                gpu,
-                                &mut encoder,
-                                ReadbackKind::Counts,
-                                &gs_counts,
-                            ));
+                            readbacks.push(Readback::copy(gpu, encoder, ReadbackKind::Counts, gs_counts, invocations * 16));
                         }
-                        (gs_triangles, gs_vertices)
+                        gs_vertices
                     }
-                    (None, Some(stage)) => {
-                        let triangles = Self::buffer(gpu, "triangles", slots * 16, inspect);
+                    (None, Some(stage), _) => {
                         let uniform = Self::uniform(
                             gpu,
                             &[
@@ -707,80 +703,38 @@ impl EmulatedProgram {
                                 0,
                             ],
                         );
-                        let group0 = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                            label: None,
-                            layout: &stage.layout0,
-                            entries: &[],
-                        });
-                        let group1 = Self::group(
-                            gpu,
-                            &stage.layout1,
-                            &[&vertex_records, &draw.mesh.indices, &triangles, &uniform],
-                        );
+                        let group1 = Self::group(gpu, &stage.layout1, &[&vertex_records, &draw.mesh.indices, &triangles, &uniform]);
                         let mut pass = encoder.begin_compute_pass(&Default::default());
-                        Self::dispatch(&mut pass, stage, &group0, &group1, count);
+                        Self::dispatch(&mut pass, stage, &empty, &group1, count);
                         drop(pass);
-                        (triangles, vertex_records.clone())
+                        &vertex_records
                     }
-                    (None, None) => {
-                        unreachable!("a program has a geometry stage or primitive assembly")
-                    }
+                    _ => unreachable!("a program has a geometry stage or primitive assembly"),
                 };
                 if inspect {
+                    readbacks.push(Readback::copy(gpu, encoder, ReadbackKind::Triangles, &triangles, slots * 16));
                     readbacks.push(Readback::copy(
                         gpu,
-                        &mut encoder,
-                        ReadbackKind::Triangles,
-                        &triangles,
-                    ));
-                    readbacks.push(Readback::copy(
-                        gpu,
-                        &mut encoder,
+                        encoder,
                         ReadbackKind::Vertices(self.raster_stride),
-                        &vertex_source,
+                        vertex_source,
+                        vertex_source.size(),
                     ));
                 }
                 // Compaction: each face's triangles in one run, in GL's order, and the
                 // indirect draw of each run.
-                let threads = slots.div_ceil(u64::from(generate::COMPACTION_RANGE));
-                let counts = Self::buffer(gpu, "compaction counts", threads * 6 * 4, false);
-                let compacted = Self::buffer(gpu, "compacted triangles", slots * 16, false);
-                let arguments = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("indirect draws"),
-                    size: 6 * 16,
-                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
-                    mapped_at_creation: false,
-                });
-                let compaction_uniform = Self::uniform(gpu, &[slots as u32, threads as u32, 0, 0]);
-                let empty = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: None,
-                    layout: &self.compaction[0].layout0,
-                    entries: &[],
-                });
+                let chunk_threads = slots.div_ceil(u64::from(generate::COMPACTION_RANGE));
+                let compaction_uniform = Self::uniform(gpu, &[slots as u32, chunk_threads as u32, 0, 0]);
                 {
                     let mut pass = encoder.begin_compute_pass(&Default::default());
                     for (phase, stage) in self.compaction.iter().enumerate() {
-                        let group1 = Self::group(
-                            gpu,
-                            &stage.layout1,
-                            &[
-                                &triangles,
-                                &counts,
-                                &compacted,
-                                &arguments,
-                                &compaction_uniform,
-                            ],
-                        );
-                        let phase_threads = if phase == 1 { 6 } else { threads };
+                        let group1 = Self::group(gpu, &stage.layout1, &[&triangles, &counts, &compacted, &arguments, &compaction_uniform]);
+                        let phase_threads = if phase == 1 { 6 } else { chunk_threads };
                         Self::dispatch(&mut pass, stage, &empty, &group1, phase_threads);
                     }
                 }
                 for (layer, uniform) in raster_uniforms.iter().enumerate() {
-                    let group1 = Self::group(
-                        gpu,
-                        &self.raster_layout1,
-                        &[&compacted, &vertex_source, uniform],
-                    );
+                    let group1 = Self::group(gpu, &self.raster_layout1, &[&compacted, vertex_source, uniform]);
                     let color = Target::layer_view(&target.color, layer as u32);
                     let depth = Target::layer_view(&target.depth, layer as u32);
                     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -814,11 +768,7 @@ impl EmulatedProgram {
                 first_primitive += count;
             }
         }
-        gpu.queue.submit([encoder.finish()]);
-        if !inspect {
-            return Ok(None);
-        }
-        Ok(Some(Readback::report(gpu, &readbacks)))
+        Ok(readbacks)
     }
 
     fn invocations(&self) -> u64 {
@@ -837,7 +787,7 @@ enum ReadbackKind {
 }
 
 /// A buffer copied for the CPU to inspect after the submission.
-struct Readback {
+pub struct Readback {
     kind: ReadbackKind,
     buffer: wgpu::Buffer,
 }
@@ -848,14 +798,16 @@ impl Readback {
         encoder: &mut wgpu::CommandEncoder,
         kind: ReadbackKind,
         source: &wgpu::Buffer,
+        size: u64,
     ) -> Readback {
+        let size = size.clamp(16, source.size());
         let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("emulation readback"),
-            size: source.size(),
+            size,
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, source.size());
+        encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, size);
         Readback { kind, buffer }
     }
 

@@ -1,0 +1,333 @@
+//! `grade bench`: the five cube-map update methods of the lab, timed on this device.
+//!
+//! The scene mirrors the native-GL anchor (`../shared/tools/native_gl_methods.py`): six
+//! UV spheres on the axes around the centre, merged into one mesh and drawn with one draw
+//! call, so the figures compare with native OpenGL on the same machine. Each method runs
+//! once to warm up, then `runs` times; the median, minimum and maximum are reported, in
+//! wall time and, where the device has in-encoder timestamps, in GPU time.
+
+pub mod plot;
+
+use std::path::Path;
+use std::time::Instant;
+
+use glam::{Mat4, Vec3};
+
+use crate::frontend::{self, InputLimits, ParsedShader, Stage};
+use crate::grading::GraderData;
+use crate::render::emulate::{EmulatedDraw, EmulatedProgram};
+use crate::render::mesh::Mesh;
+use crate::render::passes::{encode_layer, face_camera, Draw};
+use crate::render::program::{BoundTexture, Value, Values};
+use crate::render::scene::{cube_values, GpuMesh};
+use crate::render::target::upload;
+use crate::render::textures::checker;
+use crate::render::{Gpu, Program, ProgramError, Target};
+
+/// The methods, in the lab's order, with their names in the JSON.
+pub const METHODS: [&str; 5] = ["six_passes", "gs_18_vertices", "gs_invocations", "instancing_gs", "instancing_vs_layer"];
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BenchConfig {
+    pub triangles: Vec<u32>,
+    pub sizes: Vec<u32>,
+    pub runs: u32,
+    pub methods: Vec<String>,
+}
+
+impl Default for BenchConfig {
+    fn default() -> Self {
+        BenchConfig {
+            triangles: vec![6_000, 120_000, 1_000_000],
+            sizes: vec![256],
+            runs: 5,
+            methods: METHODS.iter().map(|m| m.to_string()).collect(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct BenchRun {
+    pub method: String,
+    pub triangles: u64,
+    pub size: u32,
+    pub median_ms: f64,
+    pub min_ms: f64,
+    pub max_ms: f64,
+    /// GPU time between timestamps around the whole update, where the device has them.
+    pub gpu_median_ms: Option<f64>,
+    pub emulated: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct BenchReport {
+    pub device: String,
+    pub backend: String,
+    pub runs: Vec<BenchRun>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    #[error("cannot build {method}: {source}")]
+    Program {
+        method: String,
+        #[source]
+        source: ProgramError,
+    },
+    #[error("cannot read {path}: {message}")]
+    Shader { path: String, message: String },
+    #[error("unknown method `{name}`; the methods are {known}")]
+    UnknownMethod { name: String, known: String },
+    #[error("{0}")]
+    Bind(#[from] crate::render::program::BindError),
+}
+
+/// Six spheres with about `triangles` triangles in all, merged into one mesh.
+pub fn six_spheres(triangles: u32) -> Mesh {
+    let sphere = Mesh::sphere_with_triangles((triangles / 6).max(8));
+    let offsets = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z].map(|d| d * 3.0);
+    let mut mesh = Mesh::default();
+    for offset in offsets {
+        let base = mesh.vertices.len() as u32;
+        mesh.vertices.extend(sphere.vertices.iter().map(|v| {
+            let mut v = *v;
+            v.position = (Vec3::from(v.position) * 0.8 + offset).to_array();
+            v
+        }));
+        mesh.indices.extend(sphere.indices.iter().map(|i| i + base));
+    }
+    mesh
+}
+
+fn parse(path: &Path) -> Result<ParsedShader, BenchError> {
+    let limits = InputLimits::default();
+    let error = |message: String| BenchError::Shader {
+        path: path.display().to_string(),
+        message,
+    };
+    let stage = Stage::from_path(path).ok_or_else(|| error("no stage in the file name".into()))?;
+    let file = frontend::read_source(path, &limits).map_err(|e| error(e.to_string()))?;
+    frontend::parse_shader(file, stage, &limits).map_err(|e| error(e.to_string()))
+}
+
+enum Built {
+    SixPasses(Program),
+    Layered(Box<EmulatedProgram>),
+}
+
+fn build(gpu: &Gpu, data: &GraderData, shaders: &Path, method: &str) -> Result<Built, BenchError> {
+    let framework = |f: &str| parse(&data.framework_shader(f));
+    let student = |f: &str| parse(&shaders.join(f));
+    let program_error = |source| BenchError::Program {
+        method: method.to_owned(),
+        source,
+    };
+    let layered = |vertex: ParsedShader, geometry: Option<ParsedShader>, instances: u32| -> Result<Built, BenchError> {
+        let fragment = framework("texture_to_cube_fragment.glsl")?;
+        EmulatedProgram::new(gpu, method, &vertex, geometry.as_ref(), &fragment, instances)
+            .map(|p| Built::Layered(Box::new(p)))
+            .map_err(program_error)
+    };
+    match method {
+        "six_passes" => Program::new(gpu, method, &framework("object_vertex.glsl")?, &framework("object_fragment.glsl")?)
+            .map(Built::SixPasses)
+            .map_err(program_error),
+        "gs_18_vertices" => layered(
+            framework("texture_to_cube_vertex.glsl")?,
+            Some(student("texture_to_cube_geometry.glsl")?),
+            1,
+        ),
+        "gs_invocations" => layered(
+            framework("texture_to_cube_vertex.glsl")?,
+            Some(student("texture_to_cube_invocations_geometry.glsl")?),
+            1,
+        ),
+        "instancing_gs" => layered(
+            student("texture_to_cube_instancing_vertex.glsl")?,
+            Some(student("texture_to_cube_instancing_geometry.glsl")?),
+            6,
+        ),
+        "instancing_vs_layer" => layered(student("texture_to_cube_instancing_no_gs_vertex.glsl")?, None, 6),
+        other => Err(BenchError::UnknownMethod {
+            name: other.to_owned(),
+            known: METHODS.join(", "),
+        }),
+    }
+}
+
+fn statistics(mut samples: Vec<f64>) -> (f64, f64, f64) {
+    samples.sort_by(f64::total_cmp);
+    let median = samples[samples.len() / 2];
+    (median, samples[0], samples[samples.len() - 1])
+}
+
+/// Runs the benchmark; `progress` hears one line per measurement.
+pub fn run(
+    gpu: &Gpu,
+    data: &GraderData,
+    shaders: &Path,
+    config: &BenchConfig,
+    progress: &mut dyn FnMut(&BenchRun),
+) -> Result<BenchReport, BenchError> {
+    let programs = config
+        .methods
+        .iter()
+        .map(|m| Ok((m.clone(), build(gpu, data, shaders, m)?)))
+        .collect::<Result<Vec<_>, BenchError>>()?;
+    let texture = upload(gpu, "bench texture", &[checker(64, 8, [0.9, 0.6, 0.2], [0.2, 0.3, 0.8])]).create_view(&Default::default());
+    let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    });
+    let timestamps = gpu.features.contains(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS);
+    let mut runs = Vec::new();
+    for &triangles in &config.triangles {
+        let mesh = six_spheres(triangles);
+        let gpu_mesh = GpuMesh::new(gpu, "six spheres", &mesh);
+        let mut object = Values::default();
+        object
+            .set("model", Value::Mat4(Mat4::IDENTITY))
+            .set("normal_matrix", Value::Mat4(Mat4::IDENTITY))
+            .set("material_color", Value::Vec3(Vec3::ONE))
+            .set("use_texture", Value::Bool(true));
+        for &size in &config.sizes {
+            let target = Target::new(gpu, "bench", size, size, 6);
+            for (method, built) in &programs {
+                let mut wall = Vec::new();
+                let mut gpu_times = Vec::new();
+                for iteration in 0..=config.runs {
+                    let textures = || {
+                        let mut map = std::collections::HashMap::new();
+                        map.insert(
+                            "object_texture",
+                            BoundTexture {
+                                view: &texture,
+                                sampler: &sampler,
+                            },
+                        );
+                        map
+                    };
+                    let queries = timestamps.then(|| {
+                        gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+                            label: None,
+                            ty: wgpu::QueryType::Timestamp,
+                            count: 2,
+                        })
+                    });
+                    let started = Instant::now();
+                    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+                    if let Some(queries) = &queries {
+                        encoder.write_timestamp(queries, 0);
+                    }
+                    match built {
+                        Built::SixPasses(program) => {
+                            for face in 0..6 {
+                                let draw = Draw {
+                                    program,
+                                    mesh: &gpu_mesh,
+                                    values: face_camera(face, Vec3::ZERO).merged(&object),
+                                    textures: textures(),
+                                    instances: 1,
+                                };
+                                encode_layer(gpu, &mut encoder, &target, face as u32, &[draw])?;
+                            }
+                        }
+                        Built::Layered(program) => {
+                            let draw = EmulatedDraw {
+                                mesh: &gpu_mesh,
+                                values: cube_values(Vec3::ZERO).merged(&object),
+                                textures: textures(),
+                            };
+                            program.encode_into(gpu, &mut encoder, &target, &[draw], false)?;
+                        }
+                    }
+                    let resolved = queries.as_ref().map(|queries| {
+                        encoder.write_timestamp(queries, 1);
+                        let resolve = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                            label: None,
+                            size: 16,
+                            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                            mapped_at_creation: false,
+                        });
+                        let read = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                            label: None,
+                            size: 16,
+                            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                            mapped_at_creation: false,
+                        });
+                        encoder.resolve_query_set(queries, 0..2, &resolve, 0);
+                        encoder.copy_buffer_to_buffer(&resolve, 0, &read, 0, 16);
+                        read
+                    });
+                    gpu.queue.submit([encoder.finish()]);
+                    gpu.wait();
+                    let elapsed = started.elapsed().as_secs_f64() * 1000.0;
+                    let gpu_ms = resolved.and_then(|read| {
+                        let slice = read.slice(..);
+                        slice.map_async(wgpu::MapMode::Read, |_| {});
+                        gpu.wait();
+                        let data = slice.get_mapped_range().ok()?;
+                        let stamps: &[u64] = bytemuck::cast_slice(&data);
+                        let ticks = stamps[1].saturating_sub(stamps[0]);
+                        Some(ticks as f64 * f64::from(gpu.queue.get_timestamp_period()) / 1e6)
+                    });
+                    // Iteration 0 warms the driver up and is not counted.
+                    if iteration > 0 {
+                        wall.push(elapsed);
+                        gpu_times.extend(gpu_ms.filter(|t| *t > 0.0));
+                    }
+                }
+                let (median_ms, min_ms, max_ms) = statistics(wall);
+                let run = BenchRun {
+                    method: method.clone(),
+                    triangles: mesh.triangle_count() as u64,
+                    size,
+                    median_ms,
+                    min_ms,
+                    max_ms,
+                    gpu_median_ms: (!gpu_times.is_empty()).then(|| statistics(gpu_times).0),
+                    emulated: matches!(built, Built::Layered(_)),
+                };
+                progress(&run);
+                runs.push(run);
+            }
+        }
+    }
+    Ok(BenchReport {
+        device: gpu.adapter.to_string(),
+        backend: gpu.adapter.backend.clone(),
+        runs,
+    })
+}
+
+impl BenchReport {
+    /// The table `grade bench` prints: one row per run, with the ratio to the six-pass
+    /// update of the same scene and size.
+    pub fn table(&self) -> String {
+        let mut out = format!("device: {}\n", self.device);
+        out.push_str(&format!(
+            "{:<22} {:>10} {:>6} {:>11} {:>9} {:>9} {:>9} {:>10}\n",
+            "method", "triangles", "size", "median ms", "min ms", "max ms", "gpu ms", "vs six"
+        ));
+        for run in &self.runs {
+            let six = self
+                .runs
+                .iter()
+                .find(|r| r.method == "six_passes" && r.triangles == run.triangles && r.size == run.size)
+                .map(|r| r.median_ms);
+            out.push_str(&format!(
+                "{:<22} {:>10} {:>6} {:>11.2} {:>9.2} {:>9.2} {:>9} {:>10}\n",
+                run.method,
+                run.triangles,
+                run.size,
+                run.median_ms,
+                run.min_ms,
+                run.max_ms,
+                run.gpu_median_ms.map_or("-".into(), |t| format!("{t:.2}")),
+                six.map_or("-".into(), |s| format!("{:.2}x", run.median_ms / s)),
+            ));
+        }
+        out
+    }
+}

@@ -1,0 +1,97 @@
+//! The benchmark's plot: time against triangles, one line per method, per face size.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::BenchReport;
+
+/// Fonts tried for the labels; without one the plot is drawn without text.
+const FONTS: [&str; 4] = [
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/System/Library/Fonts/Supplemental/Arial.ttf",
+    "C:\\Windows\\Fonts\\arial.ttf",
+];
+
+fn register_font() -> bool {
+    FONTS.iter().any(|path| {
+        std::fs::read(path).is_ok_and(|bytes| {
+            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+            plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok()
+        })
+    })
+}
+
+const COLORS: [RGBColor; 5] = [
+    RGBColor(30, 30, 30),
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+];
+
+/// Writes the plot as PNG; returns whether it has labels (a font was found).
+pub fn write(report: &BenchReport, path: &Path) -> Result<bool, Box<dyn std::error::Error>> {
+    let labelled = register_font();
+    let sizes: Vec<u32> = {
+        let mut s: Vec<u32> = report.runs.iter().map(|r| r.size).collect();
+        s.sort_unstable();
+        s.dedup();
+        s
+    };
+    let root = BitMapBackend::new(path, (900, 420 * sizes.len().max(1) as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((sizes.len().max(1), 1));
+    for (panel, size) in panels.iter().zip(&sizes) {
+        let runs: Vec<_> = report.runs.iter().filter(|r| r.size == *size).collect();
+        let max_t = runs.iter().map(|r| r.triangles).max().unwrap_or(1) as f64;
+        let min_t = runs.iter().map(|r| r.triangles).min().unwrap_or(1).max(1) as f64;
+        let max_ms = runs.iter().map(|r| r.median_ms).fold(1.0, f64::max);
+        let min_ms = runs.iter().map(|r| r.median_ms).fold(f64::INFINITY, f64::min).max(0.01);
+        let mut builder = ChartBuilder::on(panel);
+        builder.margin(16).x_label_area_size(if labelled { 40 } else { 8 }).y_label_area_size(if labelled { 60 } else { 8 });
+        if labelled {
+            builder.caption(format!("cube-map update, {size}x{size} faces — {}", report.device), ("sans-serif", 16));
+        }
+        let mut chart = builder.build_cartesian_2d(
+            (min_t * 0.8..max_t * 1.25).log_scale(),
+            (min_ms * 0.8..max_ms * 1.25).log_scale(),
+        )?;
+        let mut mesh = chart.configure_mesh();
+        if labelled {
+            mesh.x_desc("triangles").y_desc("median ms");
+        } else {
+            mesh.disable_x_axis().disable_y_axis();
+        }
+        mesh.draw()?;
+        for (index, method) in super::METHODS.iter().enumerate() {
+            let mut points: Vec<(f64, f64)> = runs
+                .iter()
+                .filter(|r| r.method == *method)
+                .map(|r| (r.triangles as f64, r.median_ms))
+                .collect();
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            if points.is_empty() {
+                continue;
+            }
+            let color = COLORS[index % COLORS.len()];
+            let series = chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?;
+            if labelled {
+                series.label(*method).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            }
+            chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+        }
+        if labelled {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperLeft)
+                .label_font(("sans-serif", 13))
+                .draw()?;
+        }
+    }
+    root.present()?;
+    Ok(labelled)
+}
