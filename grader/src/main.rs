@@ -304,7 +304,8 @@ fn bless(common: &CommonArgs, names: &[String], reference: &Path) -> Result<Outc
 
 fn bench(args: &BenchArgs) -> Result<Outcome> {
     let data = GraderData::locate(args.common.data.data.as_deref())?;
-    let gpu = shadergrade::render::Gpu::open(args.common.backend).context("cannot open a GPU device")?;
+    let gpu =
+        shadergrade::render::Gpu::open(args.common.backend).context("cannot open a GPU device")?;
     let mut config = shadergrade::bench::BenchConfig {
         triangles: args.triangles.clone(),
         sizes: args.sizes.clone(),
@@ -316,24 +317,35 @@ fn bench(args: &BenchArgs) -> Result<Outcome> {
     }
     let text = matches!(args.format, Format::Text);
     if text {
-        eprintln!("timing on {} ({} runs after a warm-up)", gpu.adapter, config.runs);
+        eprintln!(
+            "timing on {} ({} runs after a warm-up)",
+            gpu.adapter, config.runs
+        );
     }
     let report = shadergrade::bench::run(&gpu, &data, &args.shaders, &config, &mut |run| {
         if text {
-            eprintln!("  {:<22} {:>9} triangles {:>5}px  median {:8.2} ms", run.method, run.triangles, run.size, run.median_ms);
+            eprintln!(
+                "  {:<22} {:>9} triangles {:>5}px  median {:8.2} ms",
+                run.method, run.triangles, run.size, run.median_ms
+            );
         }
     })?;
     if let Some(parent) = args.plot.parent() {
         std::fs::create_dir_all(parent)?;
     }
-    let labelled = shadergrade::bench::plot::write(&report, &args.plot).map_err(|e| anyhow::anyhow!("cannot draw the plot: {e}"))?;
+    let labelled = shadergrade::bench::plot::write(&report, &args.plot)
+        .map_err(|e| anyhow::anyhow!("cannot draw the plot: {e}"))?;
     match args.format {
         Format::Text => {
             print!("{}", report.table());
             println!(
                 "plot: {}{}",
                 args.plot.display(),
-                if labelled { "" } else { " (no font found: drawn without labels)" }
+                if labelled {
+                    ""
+                } else {
+                    " (no font found: drawn without labels)"
+                }
             );
         }
         Format::Json => println!("{}", serde_json::to_string_pretty(&report)?),

@@ -25,7 +25,13 @@ use crate::render::textures::checker;
 use crate::render::{Gpu, Program, ProgramError, Target};
 
 /// The methods, in the lab's order, with their names in the JSON.
-pub const METHODS: [&str; 5] = ["six_passes", "gs_18_vertices", "gs_invocations", "instancing_gs", "instancing_vs_layer"];
+pub const METHODS: [&str; 5] = [
+    "six_passes",
+    "gs_18_vertices",
+    "gs_invocations",
+    "instancing_gs",
+    "instancing_vs_layer",
+];
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct BenchConfig {
@@ -85,7 +91,15 @@ pub enum BenchError {
 /// Six spheres with about `triangles` triangles in all, merged into one mesh.
 pub fn six_spheres(triangles: u32) -> Mesh {
     let sphere = Mesh::sphere_with_triangles((triangles / 6).max(8));
-    let offsets = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z].map(|d| d * 3.0);
+    let offsets = [
+        Vec3::X,
+        Vec3::NEG_X,
+        Vec3::Y,
+        Vec3::NEG_Y,
+        Vec3::Z,
+        Vec3::NEG_Z,
+    ]
+    .map(|d| d * 3.0);
     let mut mesh = Mesh::default();
     for offset in offsets {
         let base = mesh.vertices.len() as u32;
@@ -122,16 +136,31 @@ fn build(gpu: &Gpu, data: &GraderData, shaders: &Path, method: &str) -> Result<B
         method: method.to_owned(),
         source,
     };
-    let layered = |vertex: ParsedShader, geometry: Option<ParsedShader>, instances: u32| -> Result<Built, BenchError> {
+    let layered = |vertex: ParsedShader,
+                   geometry: Option<ParsedShader>,
+                   instances: u32|
+     -> Result<Built, BenchError> {
         let fragment = framework("texture_to_cube_fragment.glsl")?;
-        EmulatedProgram::new(gpu, method, &vertex, geometry.as_ref(), &fragment, instances)
-            .map(|p| Built::Layered(Box::new(p)))
-            .map_err(program_error)
+        EmulatedProgram::new(
+            gpu,
+            method,
+            &vertex,
+            geometry.as_ref(),
+            &fragment,
+            instances,
+        )
+        .map(|p| Built::Layered(Box::new(p)))
+        .map_err(program_error)
     };
     match method {
-        "six_passes" => Program::new(gpu, method, &framework("object_vertex.glsl")?, &framework("object_fragment.glsl")?)
-            .map(Built::SixPasses)
-            .map_err(program_error),
+        "six_passes" => Program::new(
+            gpu,
+            method,
+            &framework("object_vertex.glsl")?,
+            &framework("object_fragment.glsl")?,
+        )
+        .map(Built::SixPasses)
+        .map_err(program_error),
         "gs_18_vertices" => layered(
             framework("texture_to_cube_vertex.glsl")?,
             Some(student("texture_to_cube_geometry.glsl")?),
@@ -147,7 +176,11 @@ fn build(gpu: &Gpu, data: &GraderData, shaders: &Path, method: &str) -> Result<B
             Some(student("texture_to_cube_instancing_geometry.glsl")?),
             6,
         ),
-        "instancing_vs_layer" => layered(student("texture_to_cube_instancing_no_gs_vertex.glsl")?, None, 6),
+        "instancing_vs_layer" => layered(
+            student("texture_to_cube_instancing_no_gs_vertex.glsl")?,
+            None,
+            6,
+        ),
         other => Err(BenchError::UnknownMethod {
             name: other.to_owned(),
             known: METHODS.join(", "),
@@ -174,13 +207,20 @@ pub fn run(
         .iter()
         .map(|m| Ok((m.clone(), build(gpu, data, shaders, m)?)))
         .collect::<Result<Vec<_>, BenchError>>()?;
-    let texture = upload(gpu, "bench texture", &[checker(64, 8, [0.9, 0.6, 0.2], [0.2, 0.3, 0.8])]).create_view(&Default::default());
+    let texture = upload(
+        gpu,
+        "bench texture",
+        &[checker(64, 8, [0.9, 0.6, 0.2], [0.2, 0.3, 0.8])],
+    )
+    .create_view(&Default::default());
     let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
         mag_filter: wgpu::FilterMode::Linear,
         min_filter: wgpu::FilterMode::Linear,
         ..Default::default()
     });
-    let timestamps = gpu.features.contains(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS);
+    let timestamps = gpu
+        .features
+        .contains(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS);
     let mut runs = Vec::new();
     for &triangles in &config.triangles {
         let mesh = six_spheres(triangles);
@@ -314,7 +354,9 @@ impl BenchReport {
             let six = self
                 .runs
                 .iter()
-                .find(|r| r.method == "six_passes" && r.triangles == run.triangles && r.size == run.size)
+                .find(|r| {
+                    r.method == "six_passes" && r.triangles == run.triangles && r.size == run.size
+                })
                 .map(|r| r.median_ms);
             out.push_str(&format!(
                 "{:<22} {:>10} {:>6} {:>11.2} {:>9.2} {:>9.2} {:>9} {:>10}\n",

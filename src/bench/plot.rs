@@ -48,11 +48,21 @@ pub fn write(report: &BenchReport, path: &Path) -> Result<bool, Box<dyn std::err
         let max_t = runs.iter().map(|r| r.triangles).max().unwrap_or(1) as f64;
         let min_t = runs.iter().map(|r| r.triangles).min().unwrap_or(1).max(1) as f64;
         let max_ms = runs.iter().map(|r| r.median_ms).fold(1.0, f64::max);
-        let min_ms = runs.iter().map(|r| r.median_ms).fold(f64::INFINITY, f64::min).max(0.01);
+        let min_ms = runs
+            .iter()
+            .map(|r| r.median_ms)
+            .fold(f64::INFINITY, f64::min)
+            .max(0.01);
         let mut builder = ChartBuilder::on(panel);
-        builder.margin(16).x_label_area_size(if labelled { 40 } else { 8 }).y_label_area_size(if labelled { 60 } else { 8 });
+        builder
+            .margin(16)
+            .x_label_area_size(if labelled { 40 } else { 8 })
+            .y_label_area_size(if labelled { 60 } else { 8 });
         if labelled {
-            builder.caption(format!("cube-map update, {size}x{size} faces — {}", report.device), ("sans-serif", 16));
+            builder.caption(
+                format!("cube-map update, {size}x{size} faces — {}", report.device),
+                ("sans-serif", 16),
+            );
         }
         let mut chart = builder.build_cartesian_2d(
             (min_t * 0.8..max_t * 1.25).log_scale(),
@@ -76,9 +86,12 @@ pub fn write(report: &BenchReport, path: &Path) -> Result<bool, Box<dyn std::err
                 continue;
             }
             let color = COLORS[index % COLORS.len()];
-            let series = chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?;
+            let series =
+                chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?;
             if labelled {
-                series.label(*method).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                series.label(*method).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
             }
             chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
         }

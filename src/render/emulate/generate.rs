@@ -163,9 +163,6 @@ pub fn geometry_stage(
         uint _sg_in_base = _sg_in_vertex * {upstream_stride}u;
         _sg_gl_in_Position[_sg_k] = vec4({position_load});
 {loads}    }}
-    for (uint _sg_t = 0u; _sg_t < {max_triangles}u; _sg_t++) {{
-        _sg_gs_triangles[_sg_slot * {max_triangles}u + _sg_t] = uvec4({UNUSED}u);
-    }}
     _sg_student_main();
     _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, 0u);
 }}
@@ -205,10 +202,10 @@ void main() {{
     )
 }
 
-/// The pass-through vertex shader of the rasterisation: vertex `3t + k` of the draw is
-/// corner `k` of triangle slot `t`; a triangle of another layer, or an unused slot, is moved
-/// outside the clip volume. Its outputs feed the fragment shader at the fragment shader's
-/// own input locations.
+/// The pass-through vertex shader of the rasterisation. The compaction wrote each face's
+/// triangles as an index list into the vertex records, so vertex `i` of the indexed draw is
+/// record `i`, and the rasteriser's vertex cache shares vertices as it would natively. Its
+/// outputs feed the fragment shader at the fragment shader's own input locations.
 pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Result<String, String> {
     let mut declarations = String::new();
     let mut stores = String::new();
@@ -227,61 +224,64 @@ pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Resul
         ));
         stores.push_str(&format!(
             "    _sg_out{index} = {};\n",
-            field.load("_sg_vertices", "base")
+            field.load_vec4("_sg_vertices", "base")
         ));
     }
-    let position: Vec<String> = (0..4)
-        .map(|i| format!("_sg_vertices[base + {}u]", POSITION_OFFSET + i))
-        .collect();
     Ok(format!(
         "#version 450 core
-layout(std430, set = 1, binding = 0) readonly buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
-layout(std430, set = 1, binding = 1) readonly buffer _sg_Vertices {{ float _sg_vertices[]; }};
-layout(std140, set = 1, binding = 2) uniform _sg_RasterPass {{ uint _sg_layer; uint _sg_u1; uint _sg_u2; uint _sg_u3; }};
+layout(std430, set = 1, binding = 0) readonly buffer _sg_Vertices {{ vec4 _sg_vertices[]; }};
 {declarations}
 void main() {{
-    uint triangle = uint(gl_VertexIndex) / 3u;
-    uint corner = uint(gl_VertexIndex) % 3u;
-    uvec4 t = _sg_triangles[triangle];
-    if (t.x == {UNUSED}u || t.w != _sg_layer) {{
-        gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
-        return;
-    }}
-    uint v = corner == 0u ? t.x : (corner == 1u ? t.y : t.z);
-    uint base = v * {stride}u;
-    gl_Position = vec4({position});
+    uint base = uint(gl_VertexIndex) * {stride4}u;
+    gl_Position = _sg_vertices[base + {position}u];
 {stores}}}
 ",
-        stride = record.stride,
-        position = position.join(", "),
+        stride4 = record.stride / 4,
+        position = POSITION_OFFSET / 4,
     ))
 }
 
-/// Slots each compaction thread walks, in order.
+/// Groups (geometry-shader invocations, or primitives) each compaction thread walks.
 pub const COMPACTION_RANGE: u32 = 64;
 
 /// The three passes of the order-preserving compaction of triangle slots per layer, so that
-/// each face's pass draws only its own triangles (indirectly):
+/// each face's pass draws only its own triangles (indexed and indirect):
 ///
-/// - `count`: each thread counts, per layer, the triangles in its range of slots;
-/// - `scan`: one thread per layer turns the counts into offsets and writes the layer's draw
-///   (vertex count) into the indirect arguments;
-/// - `scatter`: each thread walks its range again and writes its triangles, in order, at
-///   its offsets in its layer's run; thread 0 writes every layer's first vertex.
+/// - `count`: each thread counts, per layer, the triangles of its range of groups (a group
+///   is one geometry-shader invocation's slots, of which the invocation's count are used,
+///   or one primitive's single slot);
+/// - `scan`: one thread per layer turns the counts into offsets and writes the layer's
+///   indexed draw into the indirect arguments;
+/// - `scatter`: each thread walks its range again and writes its triangles' vertex indices,
+///   in order, at its offsets in its layer's run; thread 0 writes every layer's first index.
 ///
 /// Each thread's range is walked serially and ranges are in slot order, so GL's primitive
 /// order survives without atomics.
-pub fn compaction_shader(phase: &str) -> String {
+pub fn compaction_shader(phase: &str, group_size: u32, counted: bool) -> String {
+    let used = if counted {
+        "_sg_group_counts[g].z".to_owned()
+    } else {
+        "1u".to_owned()
+    };
+    let walk = |action: &str| {
+        format!(
+            "    uint end = min((t + 1u) * {COMPACTION_RANGE}u, _sg_group_count);
+    for (uint g = t * {COMPACTION_RANGE}u; g < end; g++) {{
+        uint used = min({used}, {group_size}u);
+        for (uint k = 0u; k < used; k++) {{
+            uvec4 tri = _sg_slots[g * {group_size}u + k];
+            if (tri.x != {UNUSED}u && tri.w < 6u) {{ {action} }}
+        }}
+    }}"
+        )
+    };
     let body = match phase {
         "count" => format!(
             "    if (t >= _sg_thread_count) {{ return; }}
     uint c[6] = uint[6](0u, 0u, 0u, 0u, 0u, 0u);
-    uint end = min((t + 1u) * {COMPACTION_RANGE}u, _sg_slot_count);
-    for (uint s = t * {COMPACTION_RANGE}u; s < end; s++) {{
-        uvec4 tri = _sg_slots[s];
-        if (tri.x != {UNUSED}u && tri.w < 6u) {{ c[tri.w] += 1u; }}
-    }}
-    for (uint l = 0u; l < 6u; l++) {{ _sg_counts[t * 6u + l] = c[l]; }}"
+{}
+    for (uint l = 0u; l < 6u; l++) {{ _sg_counts[t * 6u + l] = c[l]; }}",
+            walk("c[tri.w] += 1u;")
         ),
         "scan" => "    if (t >= 6u) { return; }
     uint running = 0u;
@@ -290,33 +290,32 @@ pub fn compaction_shader(phase: &str) -> String {
         _sg_counts[i * 6u + t] = running;
         running += v;
     }
-    _sg_args[t * 4u] = running * 3u;
-    _sg_args[t * 4u + 1u] = 1u;
-    _sg_args[t * 4u + 3u] = 0u;"
+    _sg_args[t * 5u] = running * 3u;
+    _sg_args[t * 5u + 1u] = 1u;
+    _sg_args[t * 5u + 3u] = 0u;
+    _sg_args[t * 5u + 4u] = 0u;"
             .to_owned(),
         _ => format!(
             "    if (t >= _sg_thread_count) {{ return; }}
     uint base[6];
     uint sum = 0u;
-    for (uint l = 0u; l < 6u; l++) {{ base[l] = sum; sum += _sg_args[l * 4u] / 3u; }}
-    if (t == 0u) {{ for (uint l = 0u; l < 6u; l++) {{ _sg_args[l * 4u + 2u] = base[l] * 3u; }} }}
+    for (uint l = 0u; l < 6u; l++) {{ base[l] = sum; sum += _sg_args[l * 5u] / 3u; }}
+    if (t == 0u) {{ for (uint l = 0u; l < 6u; l++) {{ _sg_args[l * 5u + 2u] = base[l] * 3u; }} }}
     uint o[6];
     for (uint l = 0u; l < 6u; l++) {{ o[l] = base[l] + _sg_counts[t * 6u + l]; }}
-    uint end = min((t + 1u) * {COMPACTION_RANGE}u, _sg_slot_count);
-    for (uint s = t * {COMPACTION_RANGE}u; s < end; s++) {{
-        uvec4 tri = _sg_slots[s];
-        if (tri.x != {UNUSED}u && tri.w < 6u) {{ _sg_compacted[o[tri.w]] = tri; o[tri.w] += 1u; }}
-    }}"
+{}",
+            walk("uint at = o[tri.w] * 3u; _sg_indices[at] = tri.x; _sg_indices[at + 1u] = tri.y; _sg_indices[at + 2u] = tri.z; o[tri.w] += 1u;")
         ),
     };
     format!(
         "#version 450 core
 layout(local_size_x = {WORKGROUP}) in;
 layout(std430, set = 1, binding = 0) readonly buffer _sg_Slots {{ uvec4 _sg_slots[]; }};
-layout(std430, set = 1, binding = 1) buffer _sg_Counts {{ uint _sg_counts[]; }};
-layout(std430, set = 1, binding = 2) buffer _sg_Compacted {{ uvec4 _sg_compacted[]; }};
-layout(std430, set = 1, binding = 3) buffer _sg_Arguments {{ uint _sg_args[]; }};
-layout(std140, set = 1, binding = 4) uniform _sg_Compaction {{ uint _sg_slot_count; uint _sg_thread_count; uint _sg_u1; uint _sg_u2; }};
+layout(std430, set = 1, binding = 1) readonly buffer _sg_GroupCounts {{ uvec4 _sg_group_counts[]; }};
+layout(std430, set = 1, binding = 2) buffer _sg_Counts {{ uint _sg_counts[]; }};
+layout(std430, set = 1, binding = 3) buffer _sg_Indices {{ uint _sg_indices[]; }};
+layout(std430, set = 1, binding = 4) buffer _sg_Arguments {{ uint _sg_args[]; }};
+layout(std140, set = 1, binding = 5) uniform _sg_Compaction {{ uint _sg_group_count; uint _sg_thread_count; uint _sg_u1; uint _sg_u2; }};
 void main() {{
     uint t = gl_GlobalInvocationID.x;
 {body}

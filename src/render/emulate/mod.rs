@@ -18,6 +18,7 @@
 pub mod generate;
 pub mod record;
 
+use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
 
 use wgpu::util::DeviceExt;
@@ -246,6 +247,9 @@ pub struct EmulatedProgram {
     /// An upper bound on the primitives per chunk below the device's own (for tests of
     /// the chunked path on small scenes).
     pub chunk_limit: Option<u64>,
+    /// Scratch buffers kept between updates: allocating (and zero-filling) hundreds of
+    /// megabytes for every update would cost more than the update.
+    scratch: RefCell<HashMap<&'static str, wgpu::Buffer>>,
 }
 
 fn unsupported(file: &crate::frontend::SourceFile, message: String) -> ProgramError {
@@ -363,12 +367,8 @@ impl EmulatedProgram {
         let (raster_slots0, stages) =
             collect_slots(&[(&fragment_compiled.reflection, wgpu::ShaderStages::FRAGMENT)]);
         let raster_layout0 = layout_for(gpu, label, &raster_slots0, &stages);
-        let raster_layout1 = generated_layout(
-            gpu,
-            label,
-            &[Binding::ReadOnly, Binding::ReadOnly, Binding::Uniform],
-            wgpu::ShaderStages::VERTEX,
-        );
+        let raster_layout1 =
+            generated_layout(gpu, label, &[Binding::ReadOnly], wgpu::ShaderStages::VERTEX);
         let pipeline_layout = gpu
             .device
             .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -432,15 +432,22 @@ impl EmulatedProgram {
         shaders.push(fragment_compiled);
         let compaction_bindings = [
             Binding::ReadOnly,
+            Binding::ReadOnly,
             Binding::ReadWrite,
             Binding::ReadWrite,
             Binding::ReadWrite,
             Binding::Uniform,
         ];
+        // A geometry shader's slots come in groups of its triangle capacity, of which its
+        // counts say how many are used; primitive assembly fills one slot per primitive.
+        let (group_size, counted) = match &geometry_stage {
+            Some((_, layout, _)) => (layout.max_vertices.saturating_sub(2).max(1), true),
+            None => (1, false),
+        };
         let compaction_stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
             let module = generated_module(
                 naga::ShaderStage::Compute,
-                &generate::compaction_shader(phase),
+                &generate::compaction_shader(phase, group_size, counted),
                 phase,
             )?;
             ComputeStage::new(
@@ -471,6 +478,7 @@ impl EmulatedProgram {
             raster_slots0,
             raster_layout1,
             chunk_limit: None,
+            scratch: RefCell::new(HashMap::new()),
         })
     }
 
@@ -510,17 +518,30 @@ impl EmulatedProgram {
         (limit / self.bytes_per_primitive().max(1)).max(1)
     }
 
-    fn buffer(gpu: &Gpu, label: &str, size: u64, inspect: bool) -> wgpu::Buffer {
-        let mut usage = wgpu::BufferUsages::STORAGE;
-        if inspect {
-            usage |= wgpu::BufferUsages::COPY_SRC;
+    /// A scratch buffer of at least `size` bytes, reused from earlier updates when one is
+    /// big enough. Every scratch buffer can be copied from, for inspection.
+    fn scratch(
+        &self,
+        gpu: &Gpu,
+        label: &'static str,
+        size: u64,
+        extra: wgpu::BufferUsages,
+    ) -> wgpu::Buffer {
+        let size = size.max(16).next_multiple_of(16);
+        let mut cache = self.scratch.borrow_mut();
+        if let Some(buffer) = cache.get(label) {
+            if buffer.size() >= size {
+                return buffer.clone();
+            }
         }
-        gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),
-            size: size.max(16),
-            usage,
+            size,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | extra,
             mapped_at_creation: false,
-        })
+        });
+        cache.insert(label, buffer.clone());
+        buffer
     }
 
     fn uniform(gpu: &Gpu, words: &[u32]) -> wgpu::Buffer {
@@ -597,21 +618,39 @@ impl EmulatedProgram {
         for layer in 0..6 {
             super::passes::encode_layer(gpu, encoder, target, layer, &[])?;
         }
-        let raster_uniforms: Vec<wgpu::Buffer> = (0..6).map(|layer| Self::uniform(gpu, &[layer, 0, 0, 0])).collect();
-        let max_threads = u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
+
+        let max_threads =
+            u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
         let mut readbacks: Vec<Readback> = Vec::new();
         for draw in draws {
             let instances = self.instances;
             let vertices = u64::from(draw.mesh.vertex_count) * u64::from(instances);
             let primitives = u64::from(draw.mesh.index_count / 3);
-            let vertex_records = Self::buffer(gpu, "vertex records", vertices * u64::from(self.vertex_record.stride) * 4, inspect);
+            let vertex_records = self.scratch(
+                gpu,
+                "vertex records",
+                vertices * u64::from(self.vertex_record.stride) * 4,
+                wgpu::BufferUsages::empty(),
+            );
             // 1. The vertex shader, in dispatches the device can take.
-            let vertex_group0 = bind_group(gpu, &self.label, &self.vertex.layout0, &self.vertex.slots0, &draw.values, &draw.textures)?;
+            let vertex_group0 = bind_group(
+                gpu,
+                &self.label,
+                &self.vertex.layout0,
+                &self.vertex.slots0,
+                &draw.values,
+                &draw.textures,
+            )?;
             let mut first = 0u64;
             while first < vertices {
                 let count = (vertices - first).min(max_threads);
-                let uniform = Self::uniform(gpu, &[draw.mesh.vertex_count, instances, first as u32, 0]);
-                let group1 = Self::group(gpu, &self.vertex.layout1, &[&draw.mesh.vertices, &vertex_records, &uniform]);
+                let uniform =
+                    Self::uniform(gpu, &[draw.mesh.vertex_count, instances, first as u32, 0]);
+                let group1 = Self::group(
+                    gpu,
+                    &self.vertex.layout1,
+                    &[&draw.mesh.vertices, &vertex_records, &uniform],
+                );
                 let mut pass = encoder.begin_compute_pass(&Default::default());
                 Self::dispatch(&mut pass, &self.vertex, &vertex_group0, &group1, count);
                 drop(pass);
@@ -620,7 +659,14 @@ impl EmulatedProgram {
             // 2. The geometry stage (or primitive assembly), compaction and 3. rasterisation,
             // in chunks of primitives small enough for the device's buffers. The chunk's
             // buffers are allocated once and reused, so memory stays bounded by one chunk.
-            let raster_group0 = bind_group(gpu, &self.label, &self.raster_layout0, &self.raster_slots0, &draw.values, &draw.textures)?;
+            let raster_group0 = bind_group(
+                gpu,
+                &self.label,
+                &self.raster_layout0,
+                &self.raster_slots0,
+                &draw.values,
+                &draw.textures,
+            )?;
             let total_primitives = primitives * u64::from(instances);
             let chunk = self
                 .chunk_primitives(gpu)
@@ -630,25 +676,51 @@ impl EmulatedProgram {
             let chunk_invocations = chunk * self.invocations();
             let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
                 (
-                    Self::buffer(
+                    self.scratch(
                         gpu,
                         "gs vertices",
-                        chunk_invocations * u64::from(layout.max_vertices) * u64::from(record.stride) * 4,
-                        inspect,
+                        chunk_invocations
+                            * u64::from(layout.max_vertices)
+                            * u64::from(record.stride)
+                            * 4,
+                        wgpu::BufferUsages::empty(),
                     ),
-                    Self::buffer(gpu, "gs counts", chunk_invocations * 16, inspect),
+                    self.scratch(
+                        gpu,
+                        "gs counts",
+                        chunk_invocations * 16,
+                        wgpu::BufferUsages::empty(),
+                    ),
                 )
             });
-            let triangles = Self::buffer(gpu, "triangle slots", chunk_slots * 16, inspect);
-            let threads = chunk_slots.div_ceil(u64::from(generate::COMPACTION_RANGE));
-            let counts = Self::buffer(gpu, "compaction counts", threads * 6 * 4, false);
-            let compacted = Self::buffer(gpu, "compacted triangles", chunk_slots * 16, false);
-            let arguments = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("indirect draws"),
-                size: 6 * 16,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
-                mapped_at_creation: false,
-            });
+            let triangles = self.scratch(
+                gpu,
+                "triangle slots",
+                chunk_slots * 16,
+                wgpu::BufferUsages::empty(),
+            );
+            // Compaction walks groups: geometry-shader invocations, or primitives.
+            let chunk_groups = if self.geometry.is_some() {
+                chunk_invocations
+            } else {
+                chunk
+            };
+            let threads = chunk_groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
+            let counts = self.scratch(
+                gpu,
+                "compaction counts",
+                threads * 6 * 4,
+                wgpu::BufferUsages::empty(),
+            );
+            let indices = self.scratch(
+                gpu,
+                "face indices",
+                chunk_slots * 12,
+                wgpu::BufferUsages::INDEX,
+            );
+            let arguments =
+                self.scratch(gpu, "indirect draws", 6 * 20, wgpu::BufferUsages::INDIRECT);
+            let no_counts = self.scratch(gpu, "no group counts", 16, wgpu::BufferUsages::empty());
             let empty = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: None,
                 layout: &self.compaction[0].layout0,
@@ -658,61 +730,93 @@ impl EmulatedProgram {
             while first_primitive < total_primitives {
                 let count = (total_primitives - first_primitive).min(chunk);
                 let slots = count * self.slots_per_primitive();
-                let vertex_source = match (&self.geometry, &self.assembly, &geometry_buffers) {
-                    (Some((stage, layout, _)), _, Some((gs_vertices, gs_counts))) => {
-                        let invocations = count * u64::from(layout.invocations);
-                        let first_invocation = first_primitive * u64::from(layout.invocations);
-                        let uniform = Self::uniform(
-                            gpu,
-                            &[
-                                primitives as u32,
-                                instances,
-                                draw.mesh.vertex_count,
-                                first_invocation as u32,
-                                (first_invocation + invocations) as u32,
-                                0,
-                                0,
-                                0,
-                            ],
-                        );
-                        let group0 = bind_group(gpu, &self.label, &stage.layout0, &stage.slots0, &draw.values, &draw.textures)?;
-                        let group1 = Self::group(
-                            gpu,
-                            &stage.layout1,
-                            &[&vertex_records, &draw.mesh.indices, gs_vertices, &triangles, gs_counts, &uniform],
-                        );
-                        let mut pass = encoder.begin_compute_pass(&Default::default());
-                        Self::dispatch(&mut pass, stage, &group0, &group1, invocations);
-                        drop(pass);
-                        if inspect {
-                            readbacks.push(Readback::copy(gpu, encoder, ReadbackKind::Counts, gs_counts, invocations * 16));
+                let (vertex_source, group_counts, groups) =
+                    match (&self.geometry, &self.assembly, &geometry_buffers) {
+                        (Some((stage, layout, _)), _, Some((gs_vertices, gs_counts))) => {
+                            let invocations = count * u64::from(layout.invocations);
+                            let first_invocation = first_primitive * u64::from(layout.invocations);
+                            let uniform = Self::uniform(
+                                gpu,
+                                &[
+                                    primitives as u32,
+                                    instances,
+                                    draw.mesh.vertex_count,
+                                    first_invocation as u32,
+                                    (first_invocation + invocations) as u32,
+                                    0,
+                                    0,
+                                    0,
+                                ],
+                            );
+                            let group0 = bind_group(
+                                gpu,
+                                &self.label,
+                                &stage.layout0,
+                                &stage.slots0,
+                                &draw.values,
+                                &draw.textures,
+                            )?;
+                            let group1 = Self::group(
+                                gpu,
+                                &stage.layout1,
+                                &[
+                                    &vertex_records,
+                                    &draw.mesh.indices,
+                                    gs_vertices,
+                                    &triangles,
+                                    gs_counts,
+                                    &uniform,
+                                ],
+                            );
+                            let mut pass = encoder.begin_compute_pass(&Default::default());
+                            Self::dispatch(&mut pass, stage, &group0, &group1, invocations);
+                            drop(pass);
+                            if inspect {
+                                readbacks.push(Readback::copy(
+                                    gpu,
+                                    encoder,
+                                    ReadbackKind::Counts,
+                                    gs_counts,
+                                    invocations * 16,
+                                ));
+                            }
+                            (gs_vertices, gs_counts, invocations)
                         }
-                        gs_vertices
-                    }
-                    (None, Some(stage), _) => {
-                        let uniform = Self::uniform(
-                            gpu,
-                            &[
-                                primitives as u32,
-                                instances,
-                                draw.mesh.vertex_count,
-                                first_primitive as u32,
-                                (first_primitive + count) as u32,
-                                0,
-                                0,
-                                0,
-                            ],
-                        );
-                        let group1 = Self::group(gpu, &stage.layout1, &[&vertex_records, &draw.mesh.indices, &triangles, &uniform]);
-                        let mut pass = encoder.begin_compute_pass(&Default::default());
-                        Self::dispatch(&mut pass, stage, &empty, &group1, count);
-                        drop(pass);
-                        &vertex_records
-                    }
-                    _ => unreachable!("a program has a geometry stage or primitive assembly"),
-                };
+                        (None, Some(stage), _) => {
+                            let uniform = Self::uniform(
+                                gpu,
+                                &[
+                                    primitives as u32,
+                                    instances,
+                                    draw.mesh.vertex_count,
+                                    first_primitive as u32,
+                                    (first_primitive + count) as u32,
+                                    0,
+                                    0,
+                                    0,
+                                ],
+                            );
+                            let group1 = Self::group(
+                                gpu,
+                                &stage.layout1,
+                                &[&vertex_records, &draw.mesh.indices, &triangles, &uniform],
+                            );
+                            let mut pass = encoder.begin_compute_pass(&Default::default());
+                            Self::dispatch(&mut pass, stage, &empty, &group1, count);
+                            drop(pass);
+                            (&vertex_records, &no_counts, count)
+                        }
+                        _ => unreachable!("a program has a geometry stage or primitive assembly"),
+                    };
                 if inspect {
-                    readbacks.push(Readback::copy(gpu, encoder, ReadbackKind::Triangles, &triangles, slots * 16));
+                    let group_size = (slots / groups.max(1)) as u32;
+                    readbacks.push(Readback::copy(
+                        gpu,
+                        encoder,
+                        ReadbackKind::Triangles { group_size },
+                        &triangles,
+                        slots * 16,
+                    ));
                     readbacks.push(Readback::copy(
                         gpu,
                         encoder,
@@ -721,22 +825,34 @@ impl EmulatedProgram {
                         vertex_source.size(),
                     ));
                 }
-                // Compaction: each face's triangles in one run, in GL's order, and the
-                // indirect draw of each run.
-                let chunk_threads = slots.div_ceil(u64::from(generate::COMPACTION_RANGE));
-                let compaction_uniform = Self::uniform(gpu, &[slots as u32, chunk_threads as u32, 0, 0]);
+                // Compaction: each face's triangles as one run of indices, in GL's order, and
+                // the indexed indirect draw of each run.
+                let chunk_threads = groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
+                let compaction_uniform =
+                    Self::uniform(gpu, &[groups as u32, chunk_threads as u32, 0, 0]);
                 {
                     let mut pass = encoder.begin_compute_pass(&Default::default());
                     for (phase, stage) in self.compaction.iter().enumerate() {
-                        let group1 = Self::group(gpu, &stage.layout1, &[&triangles, &counts, &compacted, &arguments, &compaction_uniform]);
+                        let group1 = Self::group(
+                            gpu,
+                            &stage.layout1,
+                            &[
+                                &triangles,
+                                group_counts,
+                                &counts,
+                                &indices,
+                                &arguments,
+                                &compaction_uniform,
+                            ],
+                        );
                         let phase_threads = if phase == 1 { 6 } else { chunk_threads };
                         Self::dispatch(&mut pass, stage, &empty, &group1, phase_threads);
                     }
                 }
-                for (layer, uniform) in raster_uniforms.iter().enumerate() {
-                    let group1 = Self::group(gpu, &self.raster_layout1, &[&compacted, vertex_source, uniform]);
-                    let color = Target::layer_view(&target.color, layer as u32);
-                    let depth = Target::layer_view(&target.depth, layer as u32);
+                let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
+                for layer in 0..6u32 {
+                    let color = Target::layer_view(&target.color, layer);
+                    let depth = Target::layer_view(&target.depth, layer);
                     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                         label: Some("emulated layer"),
                         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -763,7 +879,8 @@ impl EmulatedProgram {
                     pass.set_pipeline(&self.raster);
                     pass.set_bind_group(0, &raster_group0, &[]);
                     pass.set_bind_group(1, &group1, &[]);
-                    pass.draw_indirect(&arguments, layer as u64 * 16);
+                    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed_indirect(&arguments, u64::from(layer) * 20);
                 }
                 first_primitive += count;
             }
@@ -781,7 +898,10 @@ impl EmulatedProgram {
 #[derive(Clone, Copy)]
 enum ReadbackKind {
     Counts,
-    Triangles,
+    /// Triangle slots in groups of this size, of which the last counts say how many are used.
+    Triangles {
+        group_size: u32,
+    },
     /// Vertex records of this many words.
     Vertices(u32),
 }
@@ -828,6 +948,7 @@ impl Readback {
     fn report(gpu: &Gpu, readbacks: &[Readback]) -> EmissionReport {
         let mut report = EmissionReport::default();
         let mut pending_triangles: Option<Vec<u32>> = None;
+        let mut last_counts: Option<Vec<u32>> = None;
         for readback in readbacks {
             let words = readback.words(gpu);
             match readback.kind {
@@ -841,8 +962,22 @@ impl Readback {
                         }
                     }
                     report.add(&part);
+                    last_counts = Some(words);
                 }
-                ReadbackKind::Triangles => pending_triangles = Some(words),
+                ReadbackKind::Triangles { group_size } => {
+                    // Keep only the used slots of each group, in order.
+                    let used: Vec<u32> = match last_counts.take() {
+                        Some(counts) if group_size > 1 || !counts.is_empty() => words
+                            .chunks_exact(4 * group_size as usize)
+                            .zip(counts.chunks_exact(4))
+                            .flat_map(|(slots, count)| {
+                                slots[..4 * (count[2].min(group_size) as usize)].to_vec()
+                            })
+                            .collect(),
+                        _ => words,
+                    };
+                    pending_triangles = Some(used);
+                }
                 ReadbackKind::Vertices(stride) => {
                     let triangles = pending_triangles.take().unwrap_or_default();
                     let vertex = |index: u32| -> Option<&[u32]> {

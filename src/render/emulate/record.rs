@@ -15,6 +15,35 @@ pub struct Field {
 }
 
 impl Field {
+    /// GLSL that reads this field from a `vec4` array, `buffer[base4 + ...]`, where the
+    /// record starts at vec4 `base4`.
+    pub fn load_vec4(&self, buffer: &str, base4: &str) -> String {
+        let swizzle = ["x", "y", "z", "w"];
+        let word = |i: u32| {
+            let at = self.offset + i;
+            let raw = format!(
+                "{buffer}[{base4} + {}u].{}",
+                at / 4,
+                swizzle[(at % 4) as usize]
+            );
+            match self.scalar {
+                Scalar::Int => format!("floatBitsToInt({raw})"),
+                Scalar::UInt => format!("floatBitsToUint({raw})"),
+                _ => raw,
+            }
+        };
+        let words: Vec<String> = (0..self.components).map(word).collect();
+        if self.components == 1 {
+            return words[0].clone();
+        }
+        let constructor = match self.scalar {
+            Scalar::Int => format!("ivec{}", self.components),
+            Scalar::UInt => format!("uvec{}", self.components),
+            _ => format!("vec{}", self.components),
+        };
+        format!("{constructor}({})", words.join(", "))
+    }
+
     /// GLSL that reads this field from `buffer[base + offset...]` as its own type.
     pub fn load(&self, buffer: &str, base: &str) -> String {
         let word = |i: u32| {
@@ -117,9 +146,10 @@ impl Record {
             });
             offset += components;
         }
+        // Whole vec4s per vertex, so the rasteriser reads a vertex in a few wide loads.
         Ok(Record {
             fields,
-            stride: offset,
+            stride: offset.next_multiple_of(4),
         })
     }
 
