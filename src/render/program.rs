@@ -68,6 +68,8 @@ pub struct BoundTexture<'a> {
 
 #[derive(Debug, thiserror::Error)]
 pub enum BindError {
+    #[error("{what} exceed the device's storage-binding limit of {limit} MiB; the scene is too large for this device")]
+    TooLarge { what: String, limit: u64 },
     #[error("the {stage} shader declares the uniform `{name}`, which the scene does not provide; it provides {offered}")]
     MissingUniform {
         stage: Stage,

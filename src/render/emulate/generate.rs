@@ -29,7 +29,7 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
         "layout(local_size_x = {WORKGROUP}) in; \
          layout(std430, set = 1, binding = 0) readonly buffer _sg_MeshVertices {{ float _sg_mesh[]; }}; \
          layout(std430, set = 1, binding = 1) buffer _sg_VertexRecords {{ float _sg_vs_out[]; }}; \
-         layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_unused; }}; "
+         layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_instance_base; }}; "
     );
     let mut loads = String::new();
     for input in declarations.varyings(Direction::In) {
@@ -60,7 +60,7 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
     uint _sg_id = gl_GlobalInvocationID.x + _sg_first;
     if (_sg_id >= _sg_vertex_count * _sg_instance_count) {{ return; }}
     _sg_vertex_index = _sg_id % _sg_vertex_count;
-    _sg_instance_index = _sg_id / _sg_vertex_count;
+    _sg_instance_index = _sg_instance_base + _sg_id / _sg_vertex_count;
     uint _sg_src = _sg_vertex_index * {VERTEX_WORDS}u;
 {loads}    _sg_student_main();
     uint _sg_dst = _sg_id * {stride}u;

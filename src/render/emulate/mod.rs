@@ -622,267 +622,301 @@ impl EmulatedProgram {
         let max_threads =
             u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
         let mut readbacks: Vec<Readback> = Vec::new();
+        let binding_limit = gpu
+            .limits
+            .max_storage_buffer_binding_size
+            .min(gpu.limits.max_buffer_size);
         for draw in draws {
-            let instances = self.instances;
-            let vertices = u64::from(draw.mesh.vertex_count) * u64::from(instances);
-            let primitives = u64::from(draw.mesh.index_count / 3);
-            let vertex_records = self.scratch(
-                gpu,
-                "vertex records",
-                vertices * u64::from(self.vertex_record.stride) * 4,
-                wgpu::BufferUsages::empty(),
-            );
-            // 1. The vertex shader, in dispatches the device can take.
-            let vertex_group0 = bind_group(
-                gpu,
-                &self.label,
-                &self.vertex.layout0,
-                &self.vertex.slots0,
-                &draw.values,
-                &draw.textures,
-            )?;
-            let mut first = 0u64;
-            while first < vertices {
-                let count = (vertices - first).min(max_threads);
-                let uniform =
-                    Self::uniform(gpu, &[draw.mesh.vertex_count, instances, first as u32, 0]);
-                let group1 = Self::group(
-                    gpu,
-                    &self.vertex.layout1,
-                    &[&draw.mesh.vertices, &vertex_records, &uniform],
-                );
-                let mut pass = encoder.begin_compute_pass(&Default::default());
-                Self::dispatch(&mut pass, &self.vertex, &vertex_group0, &group1, count);
-                drop(pass);
-                first += count;
+            // Instances are processed in groups whose vertex records fit one binding: each
+            // instance's primitives read only that instance's vertices.
+            let instance_bytes =
+                u64::from(draw.mesh.vertex_count) * u64::from(self.vertex_record.stride) * 4;
+            if instance_bytes > binding_limit {
+                return Err(BindError::TooLarge {
+                    what: format!(
+                        "the vertex records of one instance ({} MiB)",
+                        instance_bytes >> 20
+                    ),
+                    limit: binding_limit >> 20,
+                });
             }
-            // 2. The geometry stage (or primitive assembly), compaction and 3. rasterisation,
-            // in chunks of primitives small enough for the device's buffers. The chunk's
-            // buffers are allocated once and reused, so memory stays bounded by one chunk.
-            let raster_group0 = bind_group(
-                gpu,
-                &self.label,
-                &self.raster_layout0,
-                &self.raster_slots0,
-                &draw.values,
-                &draw.textures,
-            )?;
-            let total_primitives = primitives * u64::from(instances);
-            let chunk = self
-                .chunk_primitives(gpu)
-                .min(max_threads / self.invocations().max(1))
-                .min(total_primitives.max(1));
-            let chunk_slots = chunk * self.slots_per_primitive();
-            let chunk_invocations = chunk * self.invocations();
-            let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
-                (
-                    self.scratch(
+            let group =
+                (binding_limit / instance_bytes.max(1)).clamp(1, u64::from(self.instances)) as u32;
+            for instance_base in (0..self.instances).step_by(group as usize) {
+                let instances = group.min(self.instances - instance_base);
+                let vertices = u64::from(draw.mesh.vertex_count) * u64::from(instances);
+                let primitives = u64::from(draw.mesh.index_count / 3);
+                let vertex_records = self.scratch(
+                    gpu,
+                    "vertex records",
+                    vertices * u64::from(self.vertex_record.stride) * 4,
+                    wgpu::BufferUsages::empty(),
+                );
+                // 1. The vertex shader, in dispatches the device can take.
+                let vertex_group0 = bind_group(
+                    gpu,
+                    &self.label,
+                    &self.vertex.layout0,
+                    &self.vertex.slots0,
+                    &draw.values,
+                    &draw.textures,
+                )?;
+                let mut first = 0u64;
+                while first < vertices {
+                    let count = (vertices - first).min(max_threads);
+                    let uniform = Self::uniform(
                         gpu,
-                        "gs vertices",
-                        chunk_invocations
-                            * u64::from(layout.max_vertices)
-                            * u64::from(record.stride)
-                            * 4,
-                        wgpu::BufferUsages::empty(),
-                    ),
-                    self.scratch(
+                        &[
+                            draw.mesh.vertex_count,
+                            instances,
+                            first as u32,
+                            instance_base,
+                        ],
+                    );
+                    let group1 = Self::group(
                         gpu,
-                        "gs counts",
-                        chunk_invocations * 16,
-                        wgpu::BufferUsages::empty(),
-                    ),
-                )
-            });
-            let triangles = self.scratch(
-                gpu,
-                "triangle slots",
-                chunk_slots * 16,
-                wgpu::BufferUsages::empty(),
-            );
-            // Compaction walks groups: geometry-shader invocations, or primitives.
-            let chunk_groups = if self.geometry.is_some() {
-                chunk_invocations
-            } else {
-                chunk
-            };
-            let threads = chunk_groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
-            let counts = self.scratch(
-                gpu,
-                "compaction counts",
-                threads * 6 * 4,
-                wgpu::BufferUsages::empty(),
-            );
-            let indices = self.scratch(
-                gpu,
-                "face indices",
-                chunk_slots * 12,
-                wgpu::BufferUsages::INDEX,
-            );
-            let arguments =
-                self.scratch(gpu, "indirect draws", 6 * 20, wgpu::BufferUsages::INDIRECT);
-            let no_counts = self.scratch(gpu, "no group counts", 16, wgpu::BufferUsages::empty());
-            let empty = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: None,
-                layout: &self.compaction[0].layout0,
-                entries: &[],
-            });
-            let mut first_primitive = 0u64;
-            while first_primitive < total_primitives {
-                let count = (total_primitives - first_primitive).min(chunk);
-                let slots = count * self.slots_per_primitive();
-                let (vertex_source, group_counts, groups) =
-                    match (&self.geometry, &self.assembly, &geometry_buffers) {
-                        (Some((stage, layout, _)), _, Some((gs_vertices, gs_counts))) => {
-                            let invocations = count * u64::from(layout.invocations);
-                            let first_invocation = first_primitive * u64::from(layout.invocations);
-                            let uniform = Self::uniform(
-                                gpu,
-                                &[
-                                    primitives as u32,
-                                    instances,
-                                    draw.mesh.vertex_count,
-                                    first_invocation as u32,
-                                    (first_invocation + invocations) as u32,
-                                    0,
-                                    0,
-                                    0,
-                                ],
-                            );
-                            let group0 = bind_group(
-                                gpu,
-                                &self.label,
-                                &stage.layout0,
-                                &stage.slots0,
-                                &draw.values,
-                                &draw.textures,
-                            )?;
-                            let group1 = Self::group(
-                                gpu,
-                                &stage.layout1,
-                                &[
-                                    &vertex_records,
-                                    &draw.mesh.indices,
-                                    gs_vertices,
-                                    &triangles,
-                                    gs_counts,
-                                    &uniform,
-                                ],
-                            );
-                            let mut pass = encoder.begin_compute_pass(&Default::default());
-                            Self::dispatch(&mut pass, stage, &group0, &group1, invocations);
-                            drop(pass);
-                            if inspect {
-                                readbacks.push(Readback::copy(
-                                    gpu,
-                                    encoder,
-                                    ReadbackKind::Counts,
-                                    gs_counts,
-                                    invocations * 16,
-                                ));
-                            }
-                            (gs_vertices, gs_counts, invocations)
-                        }
-                        (None, Some(stage), _) => {
-                            let uniform = Self::uniform(
-                                gpu,
-                                &[
-                                    primitives as u32,
-                                    instances,
-                                    draw.mesh.vertex_count,
-                                    first_primitive as u32,
-                                    (first_primitive + count) as u32,
-                                    0,
-                                    0,
-                                    0,
-                                ],
-                            );
-                            let group1 = Self::group(
-                                gpu,
-                                &stage.layout1,
-                                &[&vertex_records, &draw.mesh.indices, &triangles, &uniform],
-                            );
-                            let mut pass = encoder.begin_compute_pass(&Default::default());
-                            Self::dispatch(&mut pass, stage, &empty, &group1, count);
-                            drop(pass);
-                            (&vertex_records, &no_counts, count)
-                        }
-                        _ => unreachable!("a program has a geometry stage or primitive assembly"),
-                    };
-                if inspect {
-                    let group_size = (slots / groups.max(1)) as u32;
-                    readbacks.push(Readback::copy(
-                        gpu,
-                        encoder,
-                        ReadbackKind::Triangles { group_size },
-                        &triangles,
-                        slots * 16,
-                    ));
-                    readbacks.push(Readback::copy(
-                        gpu,
-                        encoder,
-                        ReadbackKind::Vertices(self.raster_stride),
-                        vertex_source,
-                        vertex_source.size(),
-                    ));
-                }
-                // Compaction: each face's triangles as one run of indices, in GL's order, and
-                // the indexed indirect draw of each run.
-                let chunk_threads = groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
-                let compaction_uniform =
-                    Self::uniform(gpu, &[groups as u32, chunk_threads as u32, 0, 0]);
-                {
+                        &self.vertex.layout1,
+                        &[&draw.mesh.vertices, &vertex_records, &uniform],
+                    );
                     let mut pass = encoder.begin_compute_pass(&Default::default());
-                    for (phase, stage) in self.compaction.iter().enumerate() {
-                        let group1 = Self::group(
+                    Self::dispatch(&mut pass, &self.vertex, &vertex_group0, &group1, count);
+                    drop(pass);
+                    first += count;
+                }
+                // 2. The geometry stage (or primitive assembly), compaction and 3. rasterisation,
+                // in chunks of primitives small enough for the device's buffers. The chunk's
+                // buffers are allocated once and reused, so memory stays bounded by one chunk.
+                let raster_group0 = bind_group(
+                    gpu,
+                    &self.label,
+                    &self.raster_layout0,
+                    &self.raster_slots0,
+                    &draw.values,
+                    &draw.textures,
+                )?;
+                let total_primitives = primitives * u64::from(instances);
+                let chunk = self
+                    .chunk_primitives(gpu)
+                    .min(max_threads / self.invocations().max(1))
+                    .min(total_primitives.max(1));
+                let chunk_slots = chunk * self.slots_per_primitive();
+                let chunk_invocations = chunk * self.invocations();
+                let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
+                    (
+                        self.scratch(
                             gpu,
-                            &stage.layout1,
-                            &[
-                                &triangles,
-                                group_counts,
-                                &counts,
-                                &indices,
-                                &arguments,
-                                &compaction_uniform,
-                            ],
-                        );
-                        let phase_threads = if phase == 1 { 6 } else { chunk_threads };
-                        Self::dispatch(&mut pass, stage, &empty, &group1, phase_threads);
+                            "gs vertices",
+                            chunk_invocations
+                                * u64::from(layout.max_vertices)
+                                * u64::from(record.stride)
+                                * 4,
+                            wgpu::BufferUsages::empty(),
+                        ),
+                        self.scratch(
+                            gpu,
+                            "gs counts",
+                            chunk_invocations * 16,
+                            wgpu::BufferUsages::empty(),
+                        ),
+                    )
+                });
+                let triangles = self.scratch(
+                    gpu,
+                    "triangle slots",
+                    chunk_slots * 16,
+                    wgpu::BufferUsages::empty(),
+                );
+                // Compaction walks groups: geometry-shader invocations, or primitives.
+                let chunk_groups = if self.geometry.is_some() {
+                    chunk_invocations
+                } else {
+                    chunk
+                };
+                let threads = chunk_groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
+                let counts = self.scratch(
+                    gpu,
+                    "compaction counts",
+                    threads * 6 * 4,
+                    wgpu::BufferUsages::empty(),
+                );
+                let indices = self.scratch(
+                    gpu,
+                    "face indices",
+                    chunk_slots * 12,
+                    wgpu::BufferUsages::INDEX,
+                );
+                let arguments =
+                    self.scratch(gpu, "indirect draws", 6 * 20, wgpu::BufferUsages::INDIRECT);
+                let no_counts =
+                    self.scratch(gpu, "no group counts", 16, wgpu::BufferUsages::empty());
+                let empty = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: None,
+                    layout: &self.compaction[0].layout0,
+                    entries: &[],
+                });
+                let mut first_primitive = 0u64;
+                while first_primitive < total_primitives {
+                    let count = (total_primitives - first_primitive).min(chunk);
+                    let slots = count * self.slots_per_primitive();
+                    let (vertex_source, group_counts, groups) =
+                        match (&self.geometry, &self.assembly, &geometry_buffers) {
+                            (Some((stage, layout, _)), _, Some((gs_vertices, gs_counts))) => {
+                                let invocations = count * u64::from(layout.invocations);
+                                let first_invocation =
+                                    first_primitive * u64::from(layout.invocations);
+                                let uniform = Self::uniform(
+                                    gpu,
+                                    &[
+                                        primitives as u32,
+                                        instances,
+                                        draw.mesh.vertex_count,
+                                        first_invocation as u32,
+                                        (first_invocation + invocations) as u32,
+                                        0,
+                                        0,
+                                        0,
+                                    ],
+                                );
+                                let group0 = bind_group(
+                                    gpu,
+                                    &self.label,
+                                    &stage.layout0,
+                                    &stage.slots0,
+                                    &draw.values,
+                                    &draw.textures,
+                                )?;
+                                let group1 = Self::group(
+                                    gpu,
+                                    &stage.layout1,
+                                    &[
+                                        &vertex_records,
+                                        &draw.mesh.indices,
+                                        gs_vertices,
+                                        &triangles,
+                                        gs_counts,
+                                        &uniform,
+                                    ],
+                                );
+                                let mut pass = encoder.begin_compute_pass(&Default::default());
+                                Self::dispatch(&mut pass, stage, &group0, &group1, invocations);
+                                drop(pass);
+                                if inspect {
+                                    readbacks.push(Readback::copy(
+                                        gpu,
+                                        encoder,
+                                        ReadbackKind::Counts,
+                                        gs_counts,
+                                        invocations * 16,
+                                    ));
+                                }
+                                (gs_vertices, gs_counts, invocations)
+                            }
+                            (None, Some(stage), _) => {
+                                let uniform = Self::uniform(
+                                    gpu,
+                                    &[
+                                        primitives as u32,
+                                        instances,
+                                        draw.mesh.vertex_count,
+                                        first_primitive as u32,
+                                        (first_primitive + count) as u32,
+                                        0,
+                                        0,
+                                        0,
+                                    ],
+                                );
+                                let group1 = Self::group(
+                                    gpu,
+                                    &stage.layout1,
+                                    &[&vertex_records, &draw.mesh.indices, &triangles, &uniform],
+                                );
+                                let mut pass = encoder.begin_compute_pass(&Default::default());
+                                Self::dispatch(&mut pass, stage, &empty, &group1, count);
+                                drop(pass);
+                                (&vertex_records, &no_counts, count)
+                            }
+                            _ => {
+                                unreachable!("a program has a geometry stage or primitive assembly")
+                            }
+                        };
+                    if inspect {
+                        let group_size = (slots / groups.max(1)) as u32;
+                        readbacks.push(Readback::copy(
+                            gpu,
+                            encoder,
+                            ReadbackKind::Triangles { group_size },
+                            &triangles,
+                            slots * 16,
+                        ));
+                        readbacks.push(Readback::copy(
+                            gpu,
+                            encoder,
+                            ReadbackKind::Vertices(self.raster_stride),
+                            vertex_source,
+                            vertex_source.size(),
+                        ));
                     }
+                    // Compaction: each face's triangles as one run of indices, in GL's order, and
+                    // the indexed indirect draw of each run.
+                    let chunk_threads = groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
+                    let compaction_uniform =
+                        Self::uniform(gpu, &[groups as u32, chunk_threads as u32, 0, 0]);
+                    {
+                        let mut pass = encoder.begin_compute_pass(&Default::default());
+                        for (phase, stage) in self.compaction.iter().enumerate() {
+                            let group1 = Self::group(
+                                gpu,
+                                &stage.layout1,
+                                &[
+                                    &triangles,
+                                    group_counts,
+                                    &counts,
+                                    &indices,
+                                    &arguments,
+                                    &compaction_uniform,
+                                ],
+                            );
+                            let phase_threads = if phase == 1 { 6 } else { chunk_threads };
+                            Self::dispatch(&mut pass, stage, &empty, &group1, phase_threads);
+                        }
+                    }
+                    let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
+                    for layer in 0..6u32 {
+                        let color = Target::layer_view(&target.color, layer);
+                        let depth = Target::layer_view(&target.depth, layer);
+                        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                            label: Some("emulated layer"),
+                            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                                view: &color,
+                                depth_slice: None,
+                                resolve_target: None,
+                                ops: wgpu::Operations {
+                                    load: wgpu::LoadOp::Load,
+                                    store: wgpu::StoreOp::Store,
+                                },
+                            })],
+                            depth_stencil_attachment: Some(
+                                wgpu::RenderPassDepthStencilAttachment {
+                                    view: &depth,
+                                    depth_ops: Some(wgpu::Operations {
+                                        load: wgpu::LoadOp::Load,
+                                        store: wgpu::StoreOp::Store,
+                                    }),
+                                    stencil_ops: None,
+                                },
+                            ),
+                            timestamp_writes: None,
+                            occlusion_query_set: None,
+                            multiview_mask: None,
+                        });
+                        pass.set_pipeline(&self.raster);
+                        pass.set_bind_group(0, &raster_group0, &[]);
+                        pass.set_bind_group(1, &group1, &[]);
+                        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                        pass.draw_indexed_indirect(&arguments, u64::from(layer) * 20);
+                    }
+                    first_primitive += count;
                 }
-                let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
-                for layer in 0..6u32 {
-                    let color = Target::layer_view(&target.color, layer);
-                    let depth = Target::layer_view(&target.depth, layer);
-                    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: Some("emulated layer"),
-                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                            view: &color,
-                            depth_slice: None,
-                            resolve_target: None,
-                            ops: wgpu::Operations {
-                                load: wgpu::LoadOp::Load,
-                                store: wgpu::StoreOp::Store,
-                            },
-                        })],
-                        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                            view: &depth,
-                            depth_ops: Some(wgpu::Operations {
-                                load: wgpu::LoadOp::Load,
-                                store: wgpu::StoreOp::Store,
-                            }),
-                            stencil_ops: None,
-                        }),
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    });
-                    pass.set_pipeline(&self.raster);
-                    pass.set_bind_group(0, &raster_group0, &[]);
-                    pass.set_bind_group(1, &group1, &[]);
-                    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed_indirect(&arguments, u64::from(layer) * 20);
-                }
-                first_primitive += count;
             }
         }
         Ok(readbacks)

@@ -1,0 +1,181 @@
+//! Bounded memory: a scene of a million triangles goes through the emulated geometry stage
+//! in chunks and comes out as the six-pass update draws it; small chunks change nothing.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use glam::{Mat4, Vec3};
+use shadergrade::bench::six_spheres;
+use shadergrade::compare::{self, FloatImage, Thresholds};
+use shadergrade::frontend::{self, InputLimits, Stage};
+use shadergrade::render::emulate::{EmulatedDraw, EmulatedProgram};
+use shadergrade::render::passes::{encode_layer, face_camera, Draw};
+use shadergrade::render::program::BoundTexture;
+use shadergrade::render::scene::{cube_values, GpuMesh};
+use shadergrade::render::target::upload;
+use shadergrade::render::textures::checker;
+use shadergrade::render::{BackendChoice, Gpu, Program, Target, Value, Values};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn parsed(path: &Path) -> frontend::ParsedShader {
+    let limits = InputLimits::default();
+    let file = frontend::read_source(path, &limits).unwrap();
+    frontend::parse_shader(file, Stage::from_path(path).unwrap(), &limits).unwrap()
+}
+
+fn thresholds() -> Thresholds {
+    Thresholds {
+        pixel_error: 0.04,
+        position_tolerance_px: 1,
+        max_bad_share: 0.002,
+        max_bad_cluster_px: 8,
+        max_mean_error: 0.004,
+        max_flip_mean: 0.02,
+        note: String::new(),
+    }
+}
+
+struct Fixture {
+    gpu: Gpu,
+    texture: wgpu::TextureView,
+    sampler: wgpu::Sampler,
+    object: Values,
+}
+
+impl Fixture {
+    fn new(backend: BackendChoice) -> Fixture {
+        let gpu = Gpu::open(backend).unwrap();
+        let texture = upload(
+            &gpu,
+            "t",
+            &[checker(32, 4, [0.9, 0.5, 0.1], [0.1, 0.2, 0.9])],
+        )
+        .create_view(&Default::default());
+        let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let mut object = Values::default();
+        object
+            .set("model", Value::Mat4(Mat4::IDENTITY))
+            .set("normal_matrix", Value::Mat4(Mat4::IDENTITY))
+            .set("material_color", Value::Vec3(Vec3::ONE))
+            .set("use_texture", Value::Bool(true));
+        Fixture {
+            gpu,
+            texture,
+            sampler,
+            object,
+        }
+    }
+
+    fn textures(&self) -> HashMap<&'static str, BoundTexture<'_>> {
+        let mut map = HashMap::new();
+        map.insert(
+            "object_texture",
+            BoundTexture {
+                view: &self.texture,
+                sampler: &self.sampler,
+            },
+        );
+        map
+    }
+
+    fn six_passes(&self, mesh: &GpuMesh, size: u32) -> Vec<FloatImage> {
+        let shaders = root().join("grader/shaders");
+        let program = Program::new(
+            &self.gpu,
+            "six",
+            &parsed(&shaders.join("object_vertex.glsl")),
+            &parsed(&shaders.join("object_fragment.glsl")),
+        )
+        .unwrap();
+        let target = Target::new(&self.gpu, "six", size, size, 6);
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        for face in 0..6 {
+            let draw = Draw {
+                program: &program,
+                mesh,
+                values: face_camera(face, Vec3::ZERO).merged(&self.object),
+                textures: self.textures(),
+                instances: 1,
+            };
+            encode_layer(&self.gpu, &mut encoder, &target, face as u32, &[draw]).unwrap();
+        }
+        self.gpu.queue.submit([encoder.finish()]);
+        target.read(&self.gpu)
+    }
+
+    fn layered(&self, mesh: &GpuMesh, size: u32, chunk_limit: Option<u64>) -> Vec<FloatImage> {
+        let mut program = EmulatedProgram::new(
+            &self.gpu,
+            "gs18",
+            &parsed(&root().join("grader/shaders/texture_to_cube_vertex.glsl")),
+            Some(&parsed(
+                &root().join("reference_shaders/texture_to_cube_geometry.glsl"),
+            )),
+            &parsed(&root().join("grader/shaders/texture_to_cube_fragment.glsl")),
+            1,
+        )
+        .unwrap();
+        program.chunk_limit = chunk_limit;
+        let target = Target::new(&self.gpu, "layered", size, size, 6);
+        let draw = EmulatedDraw {
+            mesh,
+            values: cube_values(Vec3::ZERO).merged(&self.object),
+            textures: self.textures(),
+        };
+        program.encode(&self.gpu, &target, &[draw], false).unwrap();
+        target.read(&self.gpu)
+    }
+}
+
+fn assert_faces_match(actual: &[FloatImage], expected: &[FloatImage], what: &str) {
+    for (face, (a, e)) in actual.iter().zip(expected).enumerate() {
+        let comparison = compare::compare(a, e, &thresholds());
+        assert!(
+            comparison.verdict.passed,
+            "{what}: face {face}: {}",
+            comparison.verdict.reason
+        );
+    }
+}
+
+#[test]
+fn a_million_triangles_through_the_geometry_stage() {
+    let fixture = Fixture::new(BackendChoice::Vulkan);
+    let mesh = six_spheres(1_000_000);
+    assert!(mesh.triangle_count() >= 990_000);
+    let gpu_mesh = GpuMesh::new(&fixture.gpu, "million", &mesh);
+    let expected = fixture.six_passes(&gpu_mesh, 64);
+    let actual = fixture.layered(&gpu_mesh, 64, None);
+    assert_faces_match(
+        &actual,
+        &expected,
+        "1M triangles, 18-vertex geometry shader",
+    );
+}
+
+fn small_chunks(backend: BackendChoice) {
+    let fixture = Fixture::new(backend);
+    let gpu_mesh = GpuMesh::new(&fixture.gpu, "small", &six_spheres(3_000));
+    let whole = fixture.layered(&gpu_mesh, 48, None);
+    let chunked = fixture.layered(&gpu_mesh, 48, Some(97));
+    // The same triangles in the same order: the same pixels.
+    assert_eq!(whole, chunked, "{}", fixture.gpu.adapter);
+    assert_faces_match(&whole, &fixture.six_passes(&gpu_mesh, 48), "3k triangles");
+}
+
+#[test]
+fn chunks_change_nothing_on_vulkan() {
+    small_chunks(BackendChoice::Vulkan);
+}
+
+#[test]
+fn chunks_change_nothing_on_gl() {
+    small_chunks(BackendChoice::Gl);
+}
