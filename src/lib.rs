@@ -3,6 +3,7 @@
 //! The pipeline is laid out by stage: [`frontend`] reads the lab's OpenGL GLSL and
 //! validates it with naga; [`compare`] diffs rendered faces on the CPU.
 
+pub mod batch;
 pub mod bench;
 pub mod compare;
 pub mod frontend;

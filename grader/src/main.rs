@@ -53,6 +53,18 @@ enum Command {
     },
     /// Time the five cube-map update methods (a benchmark, not a test).
     Bench(BenchArgs),
+    /// (Teachers) Grade a folder of submissions, one subfolder each; exit 0 when the batch completed.
+    Batch(BatchArgs),
+    /// (Teachers) Write the folder to hand to students: skeletons, framework shaders, goldens, no solutions.
+    Kit {
+        /// The folder to create.
+        out: PathBuf,
+        #[command(flatten)]
+        data: DataArgs,
+    },
+    /// (Internal) Grade one submission-task for `grade batch`, in a process of its own.
+    #[command(hide = true)]
+    Worker(WorkerArgs),
     #[command(external_subcommand)]
     Task(Vec<OsString>),
 }
@@ -81,6 +93,60 @@ struct BenchArgs {
     /// Where the plot goes.
     #[arg(long, default_value = "grade-out/bench.png")]
     plot: PathBuf,
+}
+
+#[derive(Args, Clone)]
+struct BatchArgs {
+    /// The class folder: one subfolder per submission.
+    submissions: PathBuf,
+    /// Where results, reports and exports go.
+    #[arg(long)]
+    out: PathBuf,
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Only these tasks (comma-separated; default: all).
+    #[arg(long, value_delimiter = ',')]
+    tasks: Vec<String>,
+    /// Submission-tasks graded at once.
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
+    /// Seconds one submission-task may take before it is cut off.
+    #[arg(long, default_value_t = 60)]
+    timeout: u64,
+    /// Address-space bound of each grading process, in MiB.
+    #[arg(long, default_value_t = 8192)]
+    memory_mb: u64,
+    /// Continue a batch that was killed: keep the results already in OUT/results.jsonl.
+    #[arg(long)]
+    resume: bool,
+    /// Points per task and per image (see src/batch/rubric.rs; default: the task files' points, split equally).
+    #[arg(long)]
+    rubric: Option<PathBuf>,
+    /// Render the expected images from these reference solutions (default: reference_shaders/, else the goldens).
+    #[arg(long)]
+    reference: Option<PathBuf>,
+}
+
+#[derive(Args, Clone)]
+struct WorkerArgs {
+    #[arg(long)]
+    task: String,
+    #[arg(long)]
+    shaders: PathBuf,
+    #[arg(long)]
+    expected: PathBuf,
+    #[arg(long)]
+    report: PathBuf,
+    #[arg(long)]
+    result: PathBuf,
+    #[arg(long)]
+    submission: String,
+    #[arg(long)]
+    id: String,
+    #[arg(long)]
+    rubric: Option<PathBuf>,
+    #[command(flatten)]
+    common: CommonArgs,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -175,6 +241,9 @@ fn run(cli: Cli) -> Result<Outcome> {
             reference,
         } => bless(&common, &tasks, &reference),
         Command::Bench(args) => bench(&args),
+        Command::Batch(args) => batch(&args),
+        Command::Worker(args) => worker(&args),
+        Command::Kit { out, data } => kit(&out, &data),
         Command::Task(words) => {
             let name = words[0].to_string_lossy().into_owned();
             let mut argv = vec![OsString::from(format!("grade {name}"))];
@@ -351,6 +420,190 @@ fn bench(args: &BenchArgs) -> Result<Outcome> {
         Format::Json => println!("{}", serde_json::to_string_pretty(&report)?),
     }
     Ok(Outcome::Passed)
+}
+
+fn load_rubric(path: Option<&Path>) -> Result<shadergrade::batch::rubric::Rubric> {
+    Ok(match path {
+        Some(path) => shadergrade::batch::rubric::Rubric::load(path)?,
+        None => Default::default(),
+    })
+}
+
+fn batch(args: &BatchArgs) -> Result<Outcome> {
+    use shadergrade::batch::{self, BatchConfig, Progress};
+    let data = GraderData::locate(args.common.data.data.as_deref())?;
+    let all = data.tasks()?;
+    let tasks: Vec<TaskSpec> = if args.tasks.is_empty() {
+        all
+    } else {
+        args.tasks
+            .iter()
+            .map(|n| data.task(n))
+            .collect::<Result<_, _>>()?
+    };
+    let rubric = load_rubric(args.rubric.as_deref())?;
+    std::fs::create_dir_all(&args.out)?;
+    let out = args.out.canonicalize()?;
+    // The expected images, once for the whole class: rendered from the reference where
+    // there is one, else the committed goldens.
+    let reference = args
+        .reference
+        .clone()
+        .or_else(|| data.default_reference_dir());
+    let expected = match &reference {
+        Some(reference) => {
+            let grader = Grader::new(args.common.backend, data.clone())
+                .context("cannot open a GPU device")?;
+            let dir = out.join(".work").join("expected");
+            for task in &tasks {
+                grader
+                    .bless_into(&rubric.apply(task), reference, &dir)
+                    .map_err(|p| {
+                        anyhow::anyhow!(
+                            "{}: the reference does not render: {}",
+                            task.name,
+                            p.message
+                        )
+                    })?;
+            }
+            dir
+        }
+        None => data.root.join("goldens"),
+    };
+    let mut worker_args = vec![
+        "--data".to_owned(),
+        data.root.display().to_string(),
+        "--backend".to_owned(),
+        args.common.backend.to_string(),
+    ];
+    if let Some(rubric) = &args.rubric {
+        worker_args.push("--rubric".into());
+        worker_args.push(rubric.canonicalize()?.display().to_string());
+    }
+    let config = BatchConfig {
+        class: args.submissions.clone(),
+        out: out.clone(),
+        tasks,
+        jobs: args.jobs.max(1),
+        timeout: std::time::Duration::from_secs(args.timeout.max(1)),
+        memory_mb: args.memory_mb,
+        resume: args.resume,
+        worker: std::env::current_exe()?,
+        worker_args,
+        expected,
+        rubric,
+        max_file_bytes: InputLimits::default().max_file_bytes as u64,
+        class_template: std::fs::read_to_string(data.template("class.html"))?,
+    };
+    // A bar on a terminal; nothing in CI or when the output is not a terminal.
+    let interactive = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    let bar = indicatif::ProgressBar::hidden();
+    if interactive {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    }
+    let records = batch::run(&config, &mut |event| match event {
+        Progress::Started { total, skipped } => {
+            bar.set_length(total as u64);
+            bar.set_position(skipped as u64);
+        }
+        Progress::Finished(record) => {
+            bar.inc(1);
+            bar.set_message(format!("{} {}", record.submission, record.task));
+        }
+    })?;
+    bar.finish_and_clear();
+    let submissions: std::collections::BTreeSet<&str> =
+        records.iter().map(|r| r.submission.as_str()).collect();
+    println!(
+        "graded {} submission-tasks of {} submissions into {}",
+        records.len(),
+        submissions.len(),
+        out.display()
+    );
+    println!("grades: {}", out.join("grades.csv").display());
+    println!("overview: {}", out.join("index.html").display());
+    Ok(Outcome::Passed)
+}
+
+fn worker(args: &WorkerArgs) -> Result<Outcome> {
+    let data = GraderData::locate(args.common.data.data.as_deref())?;
+    let rubric = load_rubric(args.rubric.as_deref())?;
+    let task = data.task(&args.task)?;
+    let graded = rubric.apply(&task);
+    let grader =
+        Grader::new(args.common.backend, data.clone()).context("cannot open a GPU device")?;
+    let started = std::time::Instant::now();
+    let mut result = grader.grade(
+        &graded,
+        &args.shaders,
+        &Expected::GoldensIn(args.expected.clone()),
+    );
+    let template = std::fs::read_to_string(data.template("report.html"))?;
+    report::write_task_report(&mut result, &args.report, &template)?;
+    let record = shadergrade::batch::record_from_result(
+        (&args.submission, &args.id),
+        &result,
+        &task,
+        &rubric,
+        None,
+        started.elapsed().as_secs_f64(),
+    );
+    let temporary = args.result.with_extension("partial");
+    std::fs::write(&temporary, serde_json::to_string(&record)?)?;
+    std::fs::rename(&temporary, &args.result)?;
+    Ok(Outcome::Passed)
+}
+
+fn kit(out: &Path, data: &DataArgs) -> Result<Outcome> {
+    let data = GraderData::locate(data.data.as_deref())?;
+    // The student's folder starts as the skeletons, with the interface description.
+    copy_tree(&data.root.join("skeletons"), &out.join("student_shaders"))?;
+    if let Some(readme) = data
+        .root
+        .parent()
+        .map(|p| p.join("student_shaders/README.md"))
+        .filter(|p| p.is_file())
+    {
+        std::fs::copy(readme, out.join("student_shaders/README.md"))?;
+    }
+    // The grader's data, without reference solutions (they were never in it).
+    for part in [
+        "tasks",
+        "scenes",
+        "shaders",
+        "skeletons",
+        "goldens",
+        "templates",
+    ] {
+        copy_tree(&data.root.join(part), &out.join("grader").join(part))?;
+    }
+    std::fs::write(
+        out.join("README.md"),
+        "# Lab kit
+
+Your shaders are in `student_shaders/`. Grade them with `grade TASK --data grader` (`grade list` names the tasks).
+The expected images are the golden images in `grader/goldens/`.
+",
+    )?;
+    println!(
+        "kit written to {} (skeletons, framework shaders, goldens; no reference solutions)",
+        out.display()
+    );
+    Ok(Outcome::Passed)
+}
+
+fn copy_tree(from: &Path, to: &Path) -> Result<()> {
+    std::fs::create_dir_all(to)?;
+    for entry in std::fs::read_dir(from)? {
+        let path = entry?.path();
+        let target = to.join(path.file_name().expect("a name"));
+        if path.is_dir() {
+            copy_tree(&path, &target)?;
+        } else {
+            std::fs::copy(&path, &target)?;
+        }
+    }
+    Ok(())
 }
 
 fn validate(files: &[PathBuf], show_generated: bool) -> Outcome {

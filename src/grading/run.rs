@@ -31,6 +31,9 @@ pub enum Expected {
     Reference(PathBuf),
     /// Read the committed goldens.
     Goldens,
+    /// Read goldens from this folder (one subfolder per task), as `grade batch` renders
+    /// them once for the whole class.
+    GoldensIn(PathBuf),
 }
 
 /// A rendered image of a task, before comparison.
@@ -512,16 +515,28 @@ impl Grader {
         }
     }
 
-    fn golden_path(&self, task: &TaskSpec, name: &str) -> PathBuf {
-        self.data
-            .goldens(&task.name)
+    fn golden_path(&self, root: &Path, task: &TaskSpec, name: &str) -> PathBuf {
+        root.join(&task.name)
             .join(format!("{}.png", file_stem(name)))
     }
 
+    /// The committed goldens' folder (one subfolder per task).
+    pub fn goldens_root(&self) -> PathBuf {
+        self.data.root.join("goldens")
+    }
+
     pub fn load_goldens(&self, task: &TaskSpec) -> Result<Vec<Rendered>, Problem> {
+        self.load_goldens_from(&self.goldens_root(), task)
+    }
+
+    pub fn load_goldens_from(
+        &self,
+        root: &Path,
+        task: &TaskSpec,
+    ) -> Result<Vec<Rendered>, Problem> {
         let mut images = Vec::new();
         for (name, kind) in self.image_names(task)? {
-            let path = self.golden_path(task, &name);
+            let path = self.golden_path(root, task, &name);
             let image = golden::load(&path).map_err(|e| {
                 Problem::new(
                     ProblemKind::NoExpectedImages,
@@ -541,11 +556,21 @@ impl Grader {
         task: &TaskSpec,
         reference_dir: &Path,
     ) -> Result<Vec<(String, Option<f32>)>, Problem> {
+        self.bless_into(task, reference_dir, &self.goldens_root())
+    }
+
+    /// Renders the reference into goldens under `root` (one subfolder per task).
+    pub fn bless_into(
+        &self,
+        task: &TaskSpec,
+        reference_dir: &Path,
+        root: &Path,
+    ) -> Result<Vec<(String, Option<f32>)>, Problem> {
         let prepared = self.prepared(task)?;
         let rendering = self.expected_from_reference(task, &prepared, reference_dir)?;
         let mut changes = Vec::new();
         for image in &rendering.images {
-            let path = self.golden_path(task, &image.name);
+            let path = self.golden_path(root, task, &image.name);
             let before = golden::load(&path)
                 .ok()
                 .map(|old| max_abs_error(&old, &image.image));
@@ -623,16 +648,22 @@ impl Grader {
                     }
                 }
             }
-            (Ok(_), Expected::Goldens) => match self.load_goldens(task) {
-                Ok(images) => (
-                    Some(images),
-                    format!("goldens in {}", self.data.goldens(&task.name).display()),
-                ),
-                Err(problem) => {
-                    problems.push(problem);
-                    (None, "none".to_owned())
+            (Ok(_), Expected::Goldens | Expected::GoldensIn(_)) => {
+                let root = match expected {
+                    Expected::GoldensIn(root) => root.clone(),
+                    _ => self.goldens_root(),
+                };
+                match self.load_goldens_from(&root, task) {
+                    Ok(images) => (
+                        Some(images),
+                        format!("goldens in {}", root.join(&task.name).display()),
+                    ),
+                    Err(problem) => {
+                        problems.push(problem);
+                        (None, "none".to_owned())
+                    }
                 }
-            },
+            }
         };
         timings.expected_ms = ms(expecting);
         let actual = match (&prepared, &built) {

@@ -1,0 +1,277 @@
+//! `grade batch` on a hostile class folder: every submission gets a row, the honest copy
+//! gets full marks, the hang is cut off, the symlink's target is never read, and a killed
+//! batch resumes.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadergrade-batch-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn copy_shaders(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "glsl") {
+            std::fs::copy(&path, to.join(path.file_name().unwrap())).unwrap();
+        }
+    }
+}
+
+/// The class of the issue: an honest copy of the reference, the untouched skeletons, an
+/// empty folder, a hanging shader, a garbage file, a symlink to a file outside, a 40 MB
+/// file, a macro bomb, and an odd folder name.
+fn hostile_class(base: &Path) -> (PathBuf, PathBuf) {
+    let class = base.join("class");
+    let reference =
+        std::fs::read_to_string(root().join("reference_shaders/reflection_fragment.glsl")).unwrap();
+    copy_shaders(&root().join("reference_shaders"), &class.join("honest"));
+    copy_shaders(&root().join("student_shaders"), &class.join("skeleton"));
+    std::fs::create_dir_all(class.join("empty")).unwrap();
+    let hang = reference.replace(
+        "    vec3 R = reflect(I, N);",
+        "    vec3 R = reflect(I, N);\n    for (int i = 0; i < 2000000000; i++) {\n        R = normalize(R + vec3(1.0e-7) * float(i & 1));\n    }",
+    );
+    assert_ne!(hang, reference);
+    std::fs::create_dir_all(class.join("hang")).unwrap();
+    std::fs::write(class.join("hang/reflection_fragment.glsl"), hang).unwrap();
+    std::fs::create_dir_all(class.join("garbage")).unwrap();
+    let garbage: Vec<u8> = (0..3000u32)
+        .map(|i| (i.wrapping_mul(2654435761) >> 13) as u8)
+        .collect();
+    std::fs::write(class.join("garbage/reflection_fragment.glsl"), garbage).unwrap();
+    std::fs::write(class.join("garbage/notes.txt"), "not a shader").unwrap();
+    // The symlink's target is a correct solution: were it read, the task would pass.
+    let outside = base.join("outside");
+    std::fs::create_dir_all(&outside).unwrap();
+    std::fs::write(outside.join("secret_fragment.glsl"), &reference).unwrap();
+    std::fs::create_dir_all(class.join("symlink")).unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(
+        outside.join("secret_fragment.glsl"),
+        class.join("symlink/reflection_fragment.glsl"),
+    )
+    .unwrap();
+    std::fs::create_dir_all(class.join("huge")).unwrap();
+    std::fs::write(
+        class.join("huge/reflection_fragment.glsl"),
+        vec![b' '; 40 << 20],
+    )
+    .unwrap();
+    let mut bomb = String::from("#version 450 core\n#define A0 1.0\n");
+    for level in 1..=40 {
+        bomb.push_str(&format!(
+            "#define A{level} A{} + A{}\n",
+            level - 1,
+            level - 1
+        ));
+    }
+    bomb.push_str("out vec4 final_color;\nvoid main() { final_color = vec4(A40); }\n");
+    std::fs::create_dir_all(class.join("bomb")).unwrap();
+    std::fs::write(class.join("bomb/reflection_fragment.glsl"), bomb).unwrap();
+    std::fs::create_dir_all(class.join("Odd Name é")).unwrap();
+    std::fs::write(
+        class.join("Odd Name é/reflection_fragment.glsl"),
+        &reference,
+    )
+    .unwrap();
+    (class, outside)
+}
+
+fn batch(class: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_grade"))
+        .current_dir(root())
+        .args(["batch"])
+        .arg(class)
+        .arg("--out")
+        .arg(out)
+        .args(["--tasks", "task1", "--timeout", "2", "--jobs", "2"])
+        .args(extra)
+        .env_remove("WGPU_BACKEND")
+        .output()
+        .unwrap()
+}
+
+#[derive(serde::Deserialize)]
+struct Line {
+    submission: String,
+    status: String,
+    points: f32,
+    reason: String,
+}
+
+fn records(out: &Path) -> Vec<Line> {
+    std::fs::read_to_string(out.join("results.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+#[test]
+fn a_hostile_class_is_graded_to_the_end() {
+    let base = scratch("class");
+    let (class, _outside) = hostile_class(&base);
+    let out = base.join("out");
+    let started = Instant::now();
+    let output = batch(&class, &out, &[]);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    // Nine submissions, two at a time, one of them cut off after 2 s.
+    assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
+
+    let lines = records(&out);
+    let by = |name: &str| {
+        lines
+            .iter()
+            .find(|l| l.submission == name)
+            .unwrap_or_else(|| panic!("no record for {name}"))
+    };
+    assert_eq!(lines.len(), 9);
+    assert_eq!(
+        (by("honest").status.as_str(), by("honest").points),
+        ("passed", 10.0)
+    );
+    assert_eq!(by("Odd Name é").points, 10.0);
+    assert_eq!(by("hang").status, "timed_out", "{}", by("hang").reason);
+    assert_eq!(by("empty").status, "missing");
+    assert_eq!(by("skeleton").status, "failed");
+    assert!(by("skeleton").reason.contains("skeleton"));
+    assert_eq!(by("garbage").status, "failed");
+    assert!(by("bomb").reason.contains("macro"), "{}", by("bomb").reason);
+    assert!(
+        by("huge").reason.contains("refused"),
+        "{}",
+        by("huge").reason
+    );
+    let symlink = by("symlink");
+    assert_eq!((symlink.status.as_str(), symlink.points), ("missing", 0.0));
+    assert!(
+        symlink.reason.contains("symbolic link"),
+        "{}",
+        symlink.reason
+    );
+    assert!(
+        !out.join(".work/staging/symlink/reflection_fragment.glsl")
+            .exists(),
+        "the target was copied"
+    );
+
+    // Every submission has a row; the exports are there and well formed.
+    let grades = std::fs::read_to_string(out.join("grades.csv")).unwrap();
+    assert!(
+        grades.starts_with("submission,total,max_total,task1,reason\n"),
+        "{grades}"
+    );
+    assert_eq!(grades.lines().count(), 10);
+    assert!(grades.contains("honest,10.00,10.00,10.00,"));
+    let long = std::fs::read_to_string(out.join("grades-long.csv")).unwrap();
+    assert!(
+        long.lines()
+            .any(|l| l.starts_with("honest,task1,front,passed,")),
+        "{long}"
+    );
+    let gradescope: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("gradescope/honest/results.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(gradescope["tests"].as_array().unwrap().len(), 3);
+    let prairielearn =
+        std::fs::read_to_string(out.join("prairielearn/honest/results.json")).unwrap();
+    assert!(prairielearn.len() < 1_000_000);
+    let prairielearn: serde_json::Value = serde_json::from_str(&prairielearn).unwrap();
+    assert_eq!(prairielearn["gradable"], true);
+    assert_eq!(prairielearn["score"], 1.0);
+    assert!(prairielearn["images"][0]["url"]
+        .as_str()
+        .unwrap()
+        .starts_with("data:image/png;base64,"));
+    let junit = std::fs::read_to_string(out.join("junit.xml")).unwrap();
+    assert!(
+        junit.contains("<testsuite name=\"hang\"") && junit.contains("<failure"),
+        "{junit}"
+    );
+    let overview = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(
+        overview.contains("reports&#x2f;honest&#x2f;task1&#x2f;index.html")
+            || overview.contains("reports/honest/task1/index.html")
+    );
+    assert!(out.join("reports/honest/task1/index.html").is_file());
+
+    // A killed batch resumes: a torn last line is dropped and the missing work redone.
+    let journal = std::fs::read_to_string(out.join("results.jsonl")).unwrap();
+    let kept: Vec<&str> = journal
+        .lines()
+        .filter(|l| !l.contains("\"submission\":\"honest\""))
+        .collect();
+    std::fs::write(
+        out.join("results.jsonl"),
+        format!("{}\n{{\"submission\":\"tor", kept.join("\n")),
+    )
+    .unwrap();
+    let output = batch(&class, &out, &["--resume"]);
+    assert_eq!(output.status.code(), Some(0));
+    let lines = records(&out);
+    assert_eq!(lines.iter().filter(|l| l.submission == "honest").count(), 1);
+    assert!(std::fs::read_to_string(out.join("grades.csv"))
+        .unwrap()
+        .contains("honest,10.00"));
+}
+
+#[test]
+fn the_kit_has_no_solutions() {
+    let out = scratch("kit").join("kit");
+    let output = Command::new(env!("CARGO_BIN_EXE_grade"))
+        .current_dir(root())
+        .arg("kit")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(out
+        .join("student_shaders/reflection_fragment.glsl")
+        .is_file());
+    assert!(out.join("grader/goldens/task1/front.png").is_file());
+    assert!(out.join("grader/shaders/reflection_vertex.glsl").is_file());
+    let skeleton =
+        std::fs::read_to_string(out.join("student_shaders/reflection_fragment.glsl")).unwrap();
+    let solution =
+        std::fs::read_to_string(root().join("reference_shaders/reflection_fragment.glsl")).unwrap();
+    assert_ne!(skeleton, solution);
+    assert!(!out.join("reference_shaders").exists());
+    // The kit grades on its own, against its goldens.
+    let graded = Command::new(env!("CARGO_BIN_EXE_grade"))
+        .current_dir(&out)
+        .args(["task1", "--data", "grader", "--out"])
+        .arg(out.join("report"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        graded.status.code(),
+        Some(1),
+        "the skeleton fails: {}",
+        String::from_utf8_lossy(&graded.stdout)
+    );
+    assert!(String::from_utf8_lossy(&graded.stdout).contains("goldens"));
+}

@@ -1,0 +1,402 @@
+//! The exports of a batch, all derived from the records: `grades.csv`, `grades-long.csv`,
+//! a Gradescope and a PrairieLearn `results.json` per submission, `junit.xml` and the HTML
+//! class overview. Each file is written to a temporary name and renamed, so a reader never
+//! sees half a file.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use base64::Engine;
+
+use super::{BatchConfig, BatchError, FileNote, Record, RecordStatus};
+
+fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {
+    let error = |source| BatchError::Write {
+        path: path.display().to_string(),
+        source,
+    };
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).map_err(error)?;
+    }
+    let temporary = path.with_extension("tmp-write");
+    std::fs::write(&temporary, bytes).map_err(error)?;
+    std::fs::rename(&temporary, path).map_err(error)
+}
+
+/// Records grouped by submission, in class order.
+fn by_submission(records: &[Record]) -> BTreeMap<&str, Vec<&Record>> {
+    let mut map: BTreeMap<&str, Vec<&Record>> = BTreeMap::new();
+    for record in records {
+        map.entry(record.submission.as_str())
+            .or_default()
+            .push(record);
+    }
+    map
+}
+
+fn csv_bytes(rows: Vec<Vec<String>>) -> Result<Vec<u8>, BatchError> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        writer.write_record(&row).map_err(|e| BatchError::Write {
+            path: "csv".into(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
+    }
+    writer.into_inner().map_err(|e| BatchError::Write {
+        path: "csv".into(),
+        source: std::io::Error::other(e.to_string()),
+    })
+}
+
+fn points(p: f32) -> String {
+    // `+ 0.0` turns a negative zero (the sum of nothing) into a plain zero.
+    format!("{:.2}", p + 0.0)
+}
+
+fn xml_escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+        .replace('\'', "&apos;")
+}
+
+/// A small strip of the student's images of one task (the report's `*-actual.png`), for
+/// feedback that must stay small (PrairieLearn's 1 MB).
+fn contact_sheet(out: &Path, record: &Record) -> Option<String> {
+    let report = out.join(record.report.as_ref()?).parent()?.join("images");
+    let mut files: Vec<_> = std::fs::read_dir(&report)
+        .ok()?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.to_string_lossy().ends_with("-actual.png"))
+        .collect();
+    files.sort();
+    let thumbnail = 64u32;
+    let images: Vec<image::RgbaImage> = files
+        .iter()
+        .filter_map(|p| image::open(p).ok())
+        .map(|i| image::imageops::thumbnail(&i.into_rgba8(), thumbnail, thumbnail))
+        .collect();
+    if images.is_empty() {
+        return None;
+    }
+    let mut sheet = image::RgbaImage::new(thumbnail * images.len() as u32, thumbnail);
+    for (index, tile) in images.iter().enumerate() {
+        image::imageops::overlay(&mut sheet, tile, i64::from(index as u32 * thumbnail), 0);
+    }
+    let mut png = Vec::new();
+    image::DynamicImage::ImageRgba8(sheet)
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .ok()?;
+    Some(format!(
+        "data:image/png;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(png)
+    ))
+}
+
+pub fn write_all(
+    config: &BatchConfig,
+    records: &[Record],
+    notes: &BTreeMap<String, Vec<FileNote>>,
+) -> Result<(), BatchError> {
+    let out = &config.out;
+    let grouped = by_submission(records);
+    let task_names: Vec<String> = config.tasks.iter().map(|t| t.name.clone()).collect();
+
+    // grades.csv: one row per submission.
+    let mut rows = vec![{
+        let mut header = vec![
+            "submission".to_owned(),
+            "total".to_owned(),
+            "max_total".to_owned(),
+        ];
+        header.extend(task_names.iter().map(|t| t.to_string()));
+        header.push("reason".to_owned());
+        header
+    }];
+    for name in notes.keys() {
+        let records = grouped.get(name.as_str()).cloned().unwrap_or_default();
+        let total: f32 = records.iter().map(|r| r.points).sum();
+        let max: f32 = config
+            .tasks
+            .iter()
+            .map(|t| config.rubric.task_points(t))
+            .sum();
+        let mut row = vec![name.clone(), points(total), points(max)];
+        for task in &task_names {
+            row.push(
+                records
+                    .iter()
+                    .find(|r| r.task == *task)
+                    .map_or(String::new(), |r| points(r.points)),
+            );
+        }
+        let reasons: Vec<String> = records
+            .iter()
+            .filter(|r| r.status != RecordStatus::Passed)
+            .map(|r| format!("{}: {}", r.task, r.reason))
+            .collect();
+        row.push(reasons.join("; "));
+        rows.push(row);
+    }
+    atomic_write(&out.join("grades.csv"), &csv_bytes(rows)?)?;
+
+    // grades-long.csv: one row per submission, task and image.
+    let mut rows = vec![[
+        "submission",
+        "task",
+        "image",
+        "status",
+        "points",
+        "max_points",
+        "max_abs_error",
+        "mean_abs_error",
+        "bad_share",
+        "flip_mean",
+        "nan_count",
+        "adapter",
+        "grader_version",
+        "reason",
+    ]
+    .map(str::to_owned)
+    .to_vec()];
+    for record in records {
+        let status = serde_json::to_value(record.status)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_owned))
+            .unwrap_or_default();
+        if record.images.is_empty() {
+            rows.push(vec![
+                record.submission.clone(),
+                record.task.clone(),
+                String::new(),
+                status.clone(),
+                points(record.points),
+                points(record.max_points),
+                String::new(),
+                String::new(),
+                String::new(),
+                String::new(),
+                String::new(),
+                record.adapter.clone(),
+                record.grader_version.clone(),
+                record.reason.clone(),
+            ]);
+        }
+        for image in &record.images {
+            rows.push(vec![
+                record.submission.clone(),
+                record.task.clone(),
+                image.name.clone(),
+                if image.passed {
+                    "passed".into()
+                } else {
+                    "failed".into()
+                },
+                points(image.points),
+                points(image.max_points),
+                format!("{:.5}", image.max_abs_error),
+                format!("{:.6}", image.mean_abs_error),
+                format!("{:.5}", image.bad_share),
+                format!("{:.5}", image.flip_mean),
+                image.nan_count.to_string(),
+                record.adapter.clone(),
+                record.grader_version.clone(),
+                image.reason.clone(),
+            ]);
+        }
+    }
+    atomic_write(&out.join("grades-long.csv"), &csv_bytes(rows)?)?;
+
+    // Per submission: Gradescope and PrairieLearn.
+    for (name, records) in &grouped {
+        let id = &records[0].id;
+        let mut tests = Vec::new();
+        for record in records {
+            if record.images.is_empty() {
+                tests.push(serde_json::json!({
+                    "name": record.task, "score": record.points, "max_score": record.max_points,
+                    "status": if record.status == RecordStatus::Passed { "passed" } else { "failed" },
+                    "output": record.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
+                }));
+            }
+            for image in &record.images {
+                tests.push(serde_json::json!({
+                    "name": format!("{}: {}", record.task, image.name), "score": image.points, "max_score": image.max_points,
+                    "status": if image.passed { "passed" } else { "failed" },
+                    "output": image.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
+                }));
+            }
+        }
+        let seconds: f64 = records.iter().map(|r| r.seconds).sum();
+        let summary: Vec<String> = records
+            .iter()
+            .map(|r| {
+                format!(
+                    "{}: {:.1}/{:.1} {}",
+                    r.task, r.points, r.max_points, r.reason
+                )
+            })
+            .collect();
+        let gradescope = serde_json::json!({
+            "tests": tests, "execution_time": seconds.round() as u64, "output": summary.join("\n"),
+            "output_format": "text", "visibility": "visible", "stdout_visibility": "hidden",
+            "extra_data": { "submission": name, "grader_version": env!("CARGO_PKG_VERSION") },
+        });
+        atomic_write(
+            &out.join("gradescope").join(id).join("results.json"),
+            serde_json::to_string_pretty(&gradescope)
+                .unwrap_or_default()
+                .as_bytes(),
+        )?;
+
+        let total: f32 = records.iter().map(|r| r.points).sum();
+        let max: f32 = records.iter().map(|r| r.max_points).sum();
+        let mut images = Vec::new();
+        for record in records {
+            if let Some(url) = contact_sheet(out, record) {
+                images.push(serde_json::json!({ "label": format!("{}: your images", record.task), "url": url }));
+            }
+        }
+        let pl_tests: Vec<_> = records
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "name": r.task, "description": r.reason, "points": r.points, "max_points": r.max_points,
+                    "message": r.reason, "output": r.images.iter().map(|i| format!("{}: {}", i.name, i.reason)).collect::<Vec<_>>().join("\n"),
+                })
+            })
+            .collect();
+        let mut prairielearn = serde_json::json!({
+            "gradable": true, "score": if max > 0.0 { total / max } else { 0.0 }, "format_errors": {},
+            "message": summary.join("\n"), "output": summary.join("\n"), "tests": pl_tests, "images": images,
+        });
+        // PrairieLearn refuses results over 1 MB: drop pictures until it fits.
+        let mut text = serde_json::to_string(&prairielearn).unwrap_or_default();
+        while text.len() >= 1_000_000 {
+            let Some(list) = prairielearn["images"].as_array_mut() else {
+                break;
+            };
+            if list.pop().is_none() {
+                break;
+            }
+            text = serde_json::to_string(&prairielearn).unwrap_or_default();
+        }
+        atomic_write(
+            &out.join("prairielearn").join(id).join("results.json"),
+            text.as_bytes(),
+        )?;
+    }
+
+    // junit.xml: one test case per task and image.
+    let mut xml = String::from(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"shadergrade\">\n",
+    );
+    for (name, records) in &grouped {
+        let cases: usize = records.iter().map(|r| r.images.len().max(1)).sum();
+        let failures: usize = records
+            .iter()
+            .map(|r| {
+                if r.images.is_empty() {
+                    usize::from(r.status != RecordStatus::Passed)
+                } else {
+                    r.images.iter().filter(|i| !i.passed).count()
+                }
+            })
+            .sum();
+        xml.push_str(&format!(
+            "  <testsuite name=\"{}\" tests=\"{cases}\" failures=\"{failures}\">\n",
+            xml_escape(name)
+        ));
+        for record in records {
+            let attachments = record
+                .report
+                .as_ref()
+                .map(|r| format!("[[ATTACHMENT|{}]]", xml_escape(r)))
+                .unwrap_or_default();
+            let cases: Vec<(String, bool, String)> = if record.images.is_empty() {
+                vec![(
+                    record.task.clone(),
+                    record.status == RecordStatus::Passed,
+                    record.reason.clone(),
+                )]
+            } else {
+                record
+                    .images
+                    .iter()
+                    .map(|i| {
+                        (
+                            format!("{}: {}", record.task, i.name),
+                            i.passed,
+                            i.reason.clone(),
+                        )
+                    })
+                    .collect()
+            };
+            for (case, passed, reason) in cases {
+                xml.push_str(&format!(
+                    "    <testcase classname=\"{}\" name=\"{}\">",
+                    xml_escape(&record.task),
+                    xml_escape(&case)
+                ));
+                if !passed {
+                    xml.push_str(&format!(
+                        "<failure message=\"{}\">{}</failure>",
+                        xml_escape(&reason),
+                        xml_escape(&record.reason)
+                    ));
+                }
+                xml.push_str(&format!(
+                    "<system-out>{attachments}</system-out></testcase>\n"
+                ));
+            }
+        }
+        xml.push_str("  </testsuite>\n");
+    }
+    xml.push_str("</testsuites>\n");
+    atomic_write(&out.join("junit.xml"), xml.as_bytes())?;
+
+    // The HTML class overview.
+    let rows: Vec<serde_json::Value> = notes
+        .iter()
+        .map(|(name, file_notes)| {
+            let records = grouped.get(name.as_str()).cloned().unwrap_or_default();
+            let tasks: Vec<serde_json::Value> = task_names
+                .iter()
+                .map(|t| {
+                    let record = records.iter().find(|r| r.task == *t);
+                    serde_json::json!({
+                        "task": t,
+                        "points": record.map(|r| points(r.points)),
+                        "max_points": record.map(|r| points(r.max_points)),
+                        "status": record.map(|r| serde_json::to_value(r.status).unwrap_or_default()),
+                        "reason": record.map(|r| r.reason.clone()),
+                        "report": record.and_then(|r| r.report.clone()),
+                    })
+                })
+                .collect();
+            serde_json::json!({
+                "submission": name,
+                "total": points(records.iter().map(|r| r.points).sum()),
+                "tasks": tasks,
+                "notes": file_notes,
+            })
+        })
+        .collect();
+    let mut environment = minijinja::Environment::new();
+    let page = environment
+        .add_template("class.html", &config.class_template)
+        .and_then(|_| environment.get_template("class.html"))
+        .and_then(|t| {
+            t.render(minijinja::context! {
+                tasks => task_names,
+                rows => minijinja::Value::from(minijinja::value::Serde(&rows)),
+                max_total => points(config.tasks.iter().map(|t| config.rubric.task_points(t)).sum()),
+            })
+        })
+        .map_err(|e| BatchError::Write {
+            path: "index.html".into(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
+    atomic_write(&out.join("index.html"), page.as_bytes())
+}

@@ -1,0 +1,486 @@
+//! `grade batch`: a class folder graded so that one submission cannot stop the class.
+//!
+//! Each (submission, task) runs in a child process of its own (`grade worker`) with a time
+//! limit and a memory bound; a hang, a driver crash or a panic costs that task only. The
+//! expected images are rendered once for the class, before any child starts. Every result
+//! is appended to `results.jsonl` as soon as it exists, so a killed batch loses nothing
+//! and `--resume` goes on from there; the exports are written atomically at the end.
+
+pub mod export;
+pub mod rubric;
+pub mod submission;
+
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use crate::grading::{TaskResult, TaskSpec};
+pub use submission::{FileNote, Submission};
+
+/// How a submission-task ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RecordStatus {
+    Passed,
+    Failed,
+    /// A file the task needs is missing (or was refused).
+    Missing,
+    TimedOut,
+    /// The worker died (a driver crash, a panic, the memory bound).
+    Crashed,
+    /// The grader could not grade (its own problem, not the student's).
+    Error,
+}
+
+/// One image's outcome, for the long export and partial credit.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ImageRecord {
+    pub name: String,
+    pub passed: bool,
+    pub points: f32,
+    pub max_points: f32,
+    pub max_abs_error: f32,
+    pub mean_abs_error: f32,
+    pub bad_share: f32,
+    pub flip_mean: f32,
+    pub nan_count: u64,
+    pub reason: String,
+}
+
+/// One line of `results.jsonl`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Record {
+    pub submission: String,
+    pub id: String,
+    pub task: String,
+    pub status: RecordStatus,
+    pub points: f32,
+    pub max_points: f32,
+    pub reason: String,
+    pub images: Vec<ImageRecord>,
+    pub adapter: String,
+    pub grader_version: String,
+    /// The task's report, relative to the batch's output folder.
+    pub report: Option<String>,
+    pub seconds: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct BatchConfig {
+    pub class: PathBuf,
+    pub out: PathBuf,
+    pub tasks: Vec<TaskSpec>,
+    pub jobs: usize,
+    pub timeout: Duration,
+    pub memory_mb: u64,
+    pub resume: bool,
+    /// The `grade` executable that runs `grade worker`.
+    pub worker: PathBuf,
+    /// Arguments every worker gets (data folder, backend).
+    pub worker_args: Vec<String>,
+    /// Where the expected images are (one subfolder per task).
+    pub expected: PathBuf,
+    pub rubric: rubric::Rubric,
+    pub max_file_bytes: u64,
+    /// The class overview's minijinja template.
+    pub class_template: String,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    #[error("cannot read the class folder {path}: {source}")]
+    Class {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// Progress, told to the caller (who may draw a bar).
+pub enum Progress<'a> {
+    Started { total: usize, skipped: usize },
+    Finished(&'a Record),
+}
+
+/// Reads the records a previous run left, skipping a torn last line.
+pub fn read_records(path: &Path) -> Vec<Record> {
+    std::fs::read_to_string(path)
+        .map(|text| {
+            text.lines()
+                .filter_map(|l| serde_json::from_str(l).ok())
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The record of a task whose files are not all there.
+fn missing_record(
+    submission: &Submission,
+    task: &TaskSpec,
+    missing: &[String],
+    rubric: &rubric::Rubric,
+) -> Record {
+    let refused: Vec<String> = submission
+        .notes
+        .iter()
+        .filter(|n| missing.contains(&n.file))
+        .map(|n| format!("{}: {}", n.file, n.note))
+        .collect();
+    let reason = if refused.is_empty() {
+        format!("missing: {}", missing.join(", "))
+    } else {
+        refused.join("; ")
+    };
+    Record {
+        submission: submission.name.clone(),
+        id: submission.id.clone(),
+        task: task.name.clone(),
+        status: RecordStatus::Missing,
+        points: 0.0,
+        max_points: rubric.task_points(task),
+        reason,
+        images: Vec::new(),
+        adapter: String::new(),
+        grader_version: env!("CARGO_PKG_VERSION").to_owned(),
+        report: None,
+        seconds: 0.0,
+    }
+}
+
+/// Turns a worker's result into a record, with the rubric's points.
+pub fn record_from_result(
+    (submission, id): (&str, &str),
+    result: &TaskResult,
+    task: &TaskSpec,
+    rubric: &rubric::Rubric,
+    report: Option<String>,
+    seconds: f64,
+) -> Record {
+    let status = match result.status {
+        crate::grading::Status::Passed => RecordStatus::Passed,
+        crate::grading::Status::Failed => RecordStatus::Failed,
+        crate::grading::Status::Error => RecordStatus::Error,
+    };
+    let students_problem = result.problems.iter().any(|p| p.kind.is_students());
+    let image_points = rubric.image_points(task, result.images.iter().map(|i| i.name.as_str()));
+    let images: Vec<ImageRecord> = result
+        .images
+        .iter()
+        .zip(&image_points)
+        .map(|(image, &max)| ImageRecord {
+            name: image.name.clone(),
+            passed: image.verdict.passed,
+            points: if image.verdict.passed && !students_problem && status != RecordStatus::Error {
+                max
+            } else {
+                0.0
+            },
+            max_points: max,
+            max_abs_error: image.stats.max_abs_error,
+            mean_abs_error: image.stats.mean_abs_error,
+            bad_share: image.stats.bad_share,
+            flip_mean: image.stats.flip_mean,
+            nan_count: image.stats.nan_count,
+            reason: image.verdict.reason.clone(),
+        })
+        .collect();
+    Record {
+        submission: submission.to_owned(),
+        id: id.to_owned(),
+        task: task.name.clone(),
+        status,
+        points: images.iter().map(|i| i.points).fold(0.0, |a, b| a + b),
+        max_points: rubric.task_points(task),
+        reason: result.summary.clone(),
+        images,
+        adapter: result.adapter.to_string(),
+        grader_version: result.grader_version.clone(),
+        report,
+        seconds,
+    }
+}
+
+/// Bounds the child's address space before it runs (Unix); elsewhere only the time limit
+/// applies.
+fn bound_memory(command: &mut Command, memory_mb: u64) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::CommandExt;
+        let bytes = memory_mb.saturating_mul(1 << 20) as libc::rlim_t;
+        // SAFETY: setrlimit is async-signal-safe, and nothing else runs between fork and exec.
+        unsafe {
+            command.pre_exec(move || {
+                let limit = libc::rlimit {
+                    rlim_cur: bytes,
+                    rlim_max: bytes,
+                };
+                if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (command, memory_mb);
+    }
+}
+
+struct Job {
+    submission: Submission,
+    task: TaskSpec,
+}
+
+/// Runs one job in a child and waits for it, at most the time limit.
+fn run_job(config: &BatchConfig, job: &Job) -> Record {
+    let started = Instant::now();
+    let report_rel = format!("reports/{}/{}", job.submission.id, job.task.name);
+    let report_dir = config.out.join(&report_rel);
+    let result_path = config
+        .out
+        .join(".work")
+        .join(format!("{}--{}.json", job.submission.id, job.task.name));
+    let _ = std::fs::remove_file(&result_path);
+    let mut command = Command::new(&config.worker);
+    command
+        .arg("worker")
+        .arg("--task")
+        .arg(&job.task.name)
+        .arg("--shaders")
+        .arg(&job.submission.staged)
+        .arg("--expected")
+        .arg(&config.expected)
+        .arg("--report")
+        .arg(&report_dir)
+        .arg("--result")
+        .arg(&result_path)
+        .arg("--submission")
+        .arg(&job.submission.name)
+        .arg("--id")
+        .arg(&job.submission.id)
+        .args(&config.worker_args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    bound_memory(&mut command, config.memory_mb);
+    let crashed = |reason: String, status: RecordStatus| Record {
+        submission: job.submission.name.clone(),
+        id: job.submission.id.clone(),
+        task: job.task.name.clone(),
+        status,
+        points: 0.0,
+        max_points: config.rubric.task_points(&job.task),
+        reason,
+        images: Vec::new(),
+        adapter: String::new(),
+        grader_version: env!("CARGO_PKG_VERSION").to_owned(),
+        report: None,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    let mut child = match command.spawn() {
+        Ok(child) => child,
+        Err(error) => {
+            return crashed(
+                format!("cannot start the grader: {error}"),
+                RecordStatus::Error,
+            )
+        }
+    };
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(status)) => break status,
+            Ok(None) if started.elapsed() > config.timeout => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return crashed(
+                    format!(
+                        "timed out after {} s (a shader that never finishes, e.g. an endless loop); the other tasks are graded",
+                        config.timeout.as_secs()
+                    ),
+                    RecordStatus::TimedOut,
+                );
+            }
+            Ok(None) => std::thread::sleep(Duration::from_millis(20)),
+            Err(error) => {
+                return crashed(
+                    format!("lost the grader process: {error}"),
+                    RecordStatus::Crashed,
+                )
+            }
+        }
+    };
+    let stderr = child
+        .stderr
+        .take()
+        .map(|mut e| {
+            let mut text = String::new();
+            let _ = std::io::Read::read_to_string(&mut e, &mut text);
+            text
+        })
+        .unwrap_or_default();
+    // The worker writes its record itself; the parent only adds the wall time.
+    let record: Option<Record> = std::fs::read_to_string(&result_path)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
+    match record {
+        Some(mut record) => {
+            record.seconds = started.elapsed().as_secs_f64();
+            record.report = Some(format!("{report_rel}/index.html"));
+            record
+        }
+        None => {
+            let last = stderr
+                .lines()
+                .rev()
+                .find(|l| !l.trim().is_empty() && !l.contains("XDG_RUNTIME_DIR"))
+                .unwrap_or("")
+                .to_owned();
+            crashed(
+                format!(
+                    "the grader process died ({status}){}",
+                    if last.is_empty() {
+                        String::new()
+                    } else {
+                        format!(": {last}")
+                    }
+                ),
+                RecordStatus::Crashed,
+            )
+        }
+    }
+}
+
+/// Grades the class. Returns every record (earlier ones too, with `resume`).
+pub fn run(
+    config: &BatchConfig,
+    progress: &mut (dyn FnMut(Progress<'_>) + Send),
+) -> Result<Vec<Record>, BatchError> {
+    let write_error = |path: &Path| {
+        let path = path.display().to_string();
+        move |source| BatchError::Write { path, source }
+    };
+    let work = config.out.join(".work");
+    std::fs::create_dir_all(&work).map_err(write_error(&work))?;
+    let staging = work.join("staging");
+    let _ = std::fs::remove_dir_all(&staging);
+    let submissions = submission::discover(&config.class, &staging, config.max_file_bytes)
+        .map_err(|source| BatchError::Class {
+            path: config.class.display().to_string(),
+            source,
+        })?;
+    let results_path = config.out.join("results.jsonl");
+    let mut records = if config.resume {
+        read_records(&results_path)
+    } else {
+        Vec::new()
+    };
+    // Start the journal anew with the records kept, so that a line torn by a kill does not
+    // swallow the next one appended after it.
+    let mut kept = String::new();
+    for record in &records {
+        kept.push_str(&serde_json::to_string(record).expect("records serialise"));
+        kept.push('\n');
+    }
+    std::fs::write(&results_path, kept).map_err(write_error(&results_path))?;
+    let done: BTreeSet<(String, String)> = records
+        .iter()
+        .map(|r| (r.submission.clone(), r.task.clone()))
+        .collect();
+    let journal = Arc::new(Mutex::new(
+        std::fs::OpenOptions::new()
+            .append(true)
+            .create(true)
+            .open(&results_path)
+            .map_err(write_error(&results_path))?,
+    ));
+    let mut queue = VecDeque::new();
+    let mut immediate = Vec::new();
+    let total = submissions.len() * config.tasks.len();
+    for submission in &submissions {
+        for task in &config.tasks {
+            if done.contains(&(submission.name.clone(), task.name.clone())) {
+                continue;
+            }
+            let missing: Vec<String> = task
+                .student_files()
+                .iter()
+                .filter(|f| !submission.accepted.iter().any(|a| a == *f))
+                .map(|f| f.to_string())
+                .collect();
+            if missing.is_empty() {
+                queue.push_back(Job {
+                    submission: submission.clone(),
+                    task: task.clone(),
+                });
+            } else {
+                immediate.push(missing_record(submission, task, &missing, &config.rubric));
+            }
+        }
+    }
+    progress(Progress::Started {
+        total,
+        skipped: done.len(),
+    });
+    let append = |record: &Record| {
+        let mut file = journal.lock().expect("the journal lock");
+        // One line per record, flushed at once: a killed batch keeps every finished line.
+        let _ = writeln!(
+            file,
+            "{}",
+            serde_json::to_string(record).expect("records serialise")
+        );
+        let _ = file.flush();
+    };
+    for record in immediate {
+        append(&record);
+        progress(Progress::Finished(&record));
+        records.push(record);
+    }
+    let queue = Arc::new(Mutex::new(queue));
+    let finished: Arc<Mutex<Vec<Record>>> = Arc::new(Mutex::new(Vec::new()));
+    let progress = Mutex::new(progress);
+    std::thread::scope(|scope| {
+        for _ in 0..config.jobs.max(1) {
+            scope.spawn(|| loop {
+                let Some(job) = queue.lock().expect("the queue lock").pop_front() else {
+                    break;
+                };
+                let record = run_job(config, &job);
+                append(&record);
+                (progress.lock().expect("the progress lock"))(Progress::Finished(&record));
+                finished.lock().expect("the results lock").push(record);
+            });
+        }
+    });
+    records.extend(
+        Arc::try_unwrap(finished)
+            .map(|m| m.into_inner().unwrap_or_default())
+            .unwrap_or_default(),
+    );
+    let order: BTreeMap<&str, usize> = config
+        .tasks
+        .iter()
+        .enumerate()
+        .map(|(i, t)| (t.name.as_str(), i))
+        .collect();
+    records.sort_by(|a, b| {
+        (&a.submission, order.get(a.task.as_str()))
+            .cmp(&(&b.submission, order.get(b.task.as_str())))
+    });
+    let notes: BTreeMap<String, Vec<FileNote>> = submissions
+        .iter()
+        .map(|s| (s.name.clone(), s.notes.clone()))
+        .collect();
+    export::write_all(config, &records, &notes)?;
+    Ok(records)
+}

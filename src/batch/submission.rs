@@ -1,0 +1,181 @@
+//! Reading a class folder without trusting it: each subfolder is one submission; only
+//! regular shader files inside it, within the size limit, are copied to a private staging
+//! folder, and graders read only the copies. Symlinks and anything that leaves the
+//! submission's folder are refused without being opened.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use crate::frontend::Stage;
+
+/// What happened to one entry of a submission's folder.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct FileNote {
+    pub file: String,
+    pub note: String,
+}
+
+/// A submission, its accepted files staged.
+#[derive(Clone, Debug)]
+pub struct Submission {
+    /// The folder's name, as shown in exports (lossy for names that are not UTF-8).
+    pub name: String,
+    /// A name safe for file paths, unique in the class.
+    pub id: String,
+    pub staged: PathBuf,
+    pub accepted: Vec<String>,
+    pub notes: Vec<FileNote>,
+}
+
+/// Turns any folder name into a file-name-safe id.
+pub fn safe_id(name: &str) -> String {
+    let id: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let id = id.trim_start_matches('.').to_owned();
+    if id.is_empty() {
+        "_".to_owned()
+    } else {
+        id
+    }
+}
+
+/// Lists the submissions of `class` (sorted by name) and stages their files under
+/// `staging`. Nothing outside a submission's own folder is ever opened.
+pub fn discover(
+    class: &Path,
+    staging: &Path,
+    max_file_bytes: u64,
+) -> std::io::Result<Vec<Submission>> {
+    let mut entries: Vec<_> = std::fs::read_dir(class)?.filter_map(Result::ok).collect();
+    entries.sort_by_key(|e| e.file_name());
+    let mut submissions = Vec::new();
+    let mut used_ids = std::collections::BTreeSet::new();
+    for entry in entries {
+        let metadata = match std::fs::symlink_metadata(entry.path()) {
+            Ok(m) => m,
+            Err(_) => continue,
+        };
+        // A symlinked submission folder could point anywhere: it is not a submission.
+        if !metadata.is_dir() {
+            continue;
+        }
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let mut id = safe_id(&name);
+        while !used_ids.insert(id.clone()) {
+            id.push('_');
+        }
+        let staged = staging.join(&id);
+        std::fs::create_dir_all(&staged)?;
+        let mut submission = Submission {
+            name,
+            id,
+            staged,
+            accepted: Vec::new(),
+            notes: Vec::new(),
+        };
+        stage_files(&entry.path(), &mut submission, max_file_bytes)?;
+        submissions.push(submission);
+    }
+    Ok(submissions)
+}
+
+fn stage_files(
+    folder: &Path,
+    submission: &mut Submission,
+    max_file_bytes: u64,
+) -> std::io::Result<()> {
+    let mut files: Vec<_> = std::fs::read_dir(folder)?.filter_map(Result::ok).collect();
+    files.sort_by_key(|e| e.file_name());
+    for file in files {
+        let raw_name = file.file_name();
+        let shown = raw_name.to_string_lossy().into_owned();
+        let mut note = |text: &str| {
+            submission.notes.push(FileNote {
+                file: shown.clone(),
+                note: text.to_owned(),
+            })
+        };
+        let Some(name) = raw_name.to_str() else {
+            note("ignored: the file name is not UTF-8");
+            continue;
+        };
+        let Ok(metadata) = std::fs::symlink_metadata(file.path()) else {
+            note("ignored: cannot be inspected");
+            continue;
+        };
+        if metadata.file_type().is_symlink() {
+            note("refused: a symbolic link (never followed or read)");
+            continue;
+        }
+        if metadata.is_dir() {
+            note("ignored: a folder (shaders are read from the submission's top level)");
+            continue;
+        }
+        if !metadata.is_file() {
+            note("ignored: not a regular file");
+            continue;
+        }
+        if Stage::from_path(Path::new(name)).is_none() {
+            note("ignored: not a shader file (its name names no stage)");
+            continue;
+        }
+        if metadata.len() > max_file_bytes {
+            note(&format!(
+                "refused: {} bytes, over the {max_file_bytes}-byte limit for a shader",
+                metadata.len()
+            ));
+            continue;
+        }
+        // Read at most the limit (the file may grow between the check and the read), and
+        // copy, so that graders never touch the student's folder.
+        let mut bytes = Vec::new();
+        let opened = open_no_follow(&file.path());
+        match opened.and_then(|f| f.take(max_file_bytes + 1).read_to_end(&mut bytes)) {
+            Ok(_) if bytes.len() as u64 > max_file_bytes => {
+                note("refused: grew over the size limit while being read");
+                continue;
+            }
+            Ok(_) => {}
+            Err(error) => {
+                note(&format!("ignored: cannot be read ({error})"));
+                continue;
+            }
+        }
+        std::fs::write(submission.staged.join(name), &bytes)?;
+        submission.accepted.push(name.to_owned());
+    }
+    Ok(())
+}
+
+/// Opens a file refusing to follow a symlink swapped in after the check.
+fn open_no_follow(path: &Path) -> std::io::Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW);
+    }
+    options.open(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ids_are_safe_and_never_empty() {
+        assert_eq!(safe_id("Jan Novák"), "Jan_Nov_k");
+        assert_eq!(safe_id("../../etc"), "_.._etc");
+        assert_eq!(safe_id("..."), "_");
+        assert_eq!(safe_id("ok-name_1"), "ok-name_1");
+    }
+}
