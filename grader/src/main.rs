@@ -129,20 +129,9 @@ struct BatchArgs {
 
 #[derive(Args, Clone)]
 struct WorkerArgs {
-    #[arg(long)]
-    task: String,
-    #[arg(long)]
-    shaders: PathBuf,
+    /// The expected images (one subfolder per task).
     #[arg(long)]
     expected: PathBuf,
-    #[arg(long)]
-    report: PathBuf,
-    #[arg(long)]
-    result: PathBuf,
-    #[arg(long)]
-    submission: String,
-    #[arg(long)]
-    id: String,
     #[arg(long)]
     rubric: Option<PathBuf>,
     #[command(flatten)]
@@ -525,32 +514,36 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
     Ok(Outcome::Passed)
 }
 
+/// `grade worker`: grades the jobs `grade batch` sends, one JSON line each on standard
+/// input, answering `done` on standard output after each; the device, scenes and framework
+/// pipelines are built once for all of them.
 fn worker(args: &WorkerArgs) -> Result<Outcome> {
+    use std::io::BufRead;
     let data = GraderData::locate(args.common.data.data.as_deref())?;
     let rubric = load_rubric(args.rubric.as_deref())?;
-    let task = data.task(&args.task)?;
-    let graded = rubric.apply(&task);
     let grader =
         Grader::new(args.common.backend, data.clone()).context("cannot open a GPU device")?;
-    let started = std::time::Instant::now();
-    let mut result = grader.grade(
-        &graded,
-        &args.shaders,
-        &Expected::GoldensIn(args.expected.clone()),
-    );
     let template = std::fs::read_to_string(data.template("report.html"))?;
-    report::write_task_report(&mut result, &args.report, &template)?;
-    let record = shadergrade::batch::record_from_result(
-        (&args.submission, &args.id),
-        &result,
-        &task,
-        &rubric,
-        None,
-        started.elapsed().as_secs_f64(),
-    );
-    let temporary = args.result.with_extension("partial");
-    std::fs::write(&temporary, serde_json::to_string(&record)?)?;
-    std::fs::rename(&temporary, &args.result)?;
+    let expected = Expected::GoldensIn(args.expected.clone());
+    for line in std::io::stdin().lock().lines() {
+        let job: shadergrade::batch::JobLine = serde_json::from_str(&line?)?;
+        let task = data.task(&job.task)?;
+        let started = std::time::Instant::now();
+        let mut result = grader.grade(&rubric.apply(&task), &job.shaders, &expected);
+        report::write_task_report(&mut result, &job.report, &template)?;
+        let record = shadergrade::batch::record_from_result(
+            (&job.submission, &job.id),
+            &result,
+            &task,
+            &rubric,
+            None,
+            started.elapsed().as_secs_f64(),
+        );
+        let temporary = job.result.with_extension("partial");
+        std::fs::write(&temporary, serde_json::to_string(&record)?)?;
+        std::fs::rename(&temporary, &job.result)?;
+        println!("done");
+    }
     Ok(Outcome::Passed)
 }
 

@@ -241,39 +241,72 @@ struct Job {
     task: TaskSpec,
 }
 
-/// Runs one job in a child and waits for it, at most the time limit.
-fn run_job(config: &BatchConfig, job: &Job) -> Record {
+/// One job as a worker reads it: a line of JSON on its standard input.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct JobLine {
+    pub task: String,
+    pub shaders: PathBuf,
+    pub report: PathBuf,
+    pub result: PathBuf,
+    pub submission: String,
+    pub id: String,
+}
+
+/// A long-lived `grade worker`: it opens the device and builds the scenes and framework
+/// pipelines once, then grades job after job. A job that runs past the time limit, or a
+/// worker that dies, costs that job only: the worker is killed and a fresh one started.
+struct Worker {
+    child: std::process::Child,
+    input: std::process::ChildStdin,
+    done: std::sync::mpsc::Receiver<String>,
+}
+
+impl Worker {
+    fn start(config: &BatchConfig) -> std::io::Result<Worker> {
+        let mut command = Command::new(&config.worker);
+        command
+            .arg("worker")
+            .arg("--expected")
+            .arg(&config.expected)
+            .args(&config.worker_args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null());
+        bound_memory(&mut command, config.memory_mb);
+        let mut child = command.spawn()?;
+        let input = child.stdin.take().expect("stdin was piped");
+        let output = child.stdout.take().expect("stdout was piped");
+        let (sender, done) = std::sync::mpsc::channel();
+        // A reader thread turns the worker's "done" lines into messages, so the parent can
+        // wait for one with a time limit.
+        std::thread::spawn(move || {
+            use std::io::BufRead;
+            for line in std::io::BufReader::new(output).lines() {
+                let Ok(line) = line else { break };
+                if sender.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        Ok(Worker { child, input, done })
+    }
+
+    fn stop(mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Runs one job on `worker` (starting one if needed) and waits at most the time limit.
+fn run_job(config: &BatchConfig, worker: &mut Option<Worker>, job: &Job) -> Record {
     let started = Instant::now();
     let report_rel = format!("reports/{}/{}", job.submission.id, job.task.name);
-    let report_dir = config.out.join(&report_rel);
     let result_path = config
         .out
         .join(".work")
         .join(format!("{}--{}.json", job.submission.id, job.task.name));
     let _ = std::fs::remove_file(&result_path);
-    let mut command = Command::new(&config.worker);
-    command
-        .arg("worker")
-        .arg("--task")
-        .arg(&job.task.name)
-        .arg("--shaders")
-        .arg(&job.submission.staged)
-        .arg("--expected")
-        .arg(&config.expected)
-        .arg("--report")
-        .arg(&report_dir)
-        .arg("--result")
-        .arg(&result_path)
-        .arg("--submission")
-        .arg(&job.submission.name)
-        .arg("--id")
-        .arg(&job.submission.id)
-        .args(&config.worker_args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped());
-    bound_memory(&mut command, config.memory_mb);
-    let crashed = |reason: String, status: RecordStatus| Record {
+    let failed = |reason: String, status: RecordStatus| Record {
         submission: job.submission.name.clone(),
         id: job.submission.id.clone(),
         task: job.task.name.clone(),
@@ -287,76 +320,82 @@ fn run_job(config: &BatchConfig, job: &Job) -> Record {
         report: None,
         seconds: started.elapsed().as_secs_f64(),
     };
-    let mut child = match command.spawn() {
-        Ok(child) => child,
-        Err(error) => {
-            return crashed(
-                format!("cannot start the grader: {error}"),
-                RecordStatus::Error,
-            )
-        }
-    };
-    let status = loop {
-        match child.try_wait() {
-            Ok(Some(status)) => break status,
-            Ok(None) if started.elapsed() > config.timeout => {
-                let _ = child.kill();
-                let _ = child.wait();
-                return crashed(
-                    format!(
-                        "timed out after {} s (a shader that never finishes, e.g. an endless loop); the other tasks are graded",
-                        config.timeout.as_secs()
-                    ),
-                    RecordStatus::TimedOut,
-                );
-            }
-            Ok(None) => std::thread::sleep(Duration::from_millis(20)),
+    if worker.is_none() {
+        match Worker::start(config) {
+            Ok(started) => *worker = Some(started),
             Err(error) => {
-                return crashed(
-                    format!("lost the grader process: {error}"),
-                    RecordStatus::Crashed,
+                return failed(
+                    format!("cannot start the grader: {error}"),
+                    RecordStatus::Error,
                 )
             }
         }
+    }
+    let line = JobLine {
+        task: job.task.name.clone(),
+        shaders: job.submission.staged.clone(),
+        report: config.out.join(&report_rel),
+        result: result_path.clone(),
+        submission: job.submission.name.clone(),
+        id: job.submission.id.clone(),
     };
-    let stderr = child
-        .stderr
-        .take()
-        .map(|mut e| {
-            let mut text = String::new();
-            let _ = std::io::Read::read_to_string(&mut e, &mut text);
-            text
-        })
-        .unwrap_or_default();
-    // The worker writes its record itself; the parent only adds the wall time.
-    let record: Option<Record> = std::fs::read_to_string(&result_path)
+    let sent = {
+        let running = worker.as_mut().expect("started above");
+        writeln!(
+            running.input,
+            "{}",
+            serde_json::to_string(&line).expect("jobs serialise")
+        )
+        .and_then(|_| running.input.flush())
+    };
+    let answer = match sent {
+        Ok(()) => worker
+            .as_ref()
+            .expect("started above")
+            .done
+            .recv_timeout(config.timeout),
+        Err(_) => Err(std::sync::mpsc::RecvTimeoutError::Disconnected),
+    };
+    match answer {
+        Ok(_) => {}
+        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+            worker.take().expect("started above").stop();
+            return failed(
+                format!(
+                    "timed out after {} s (a shader that never finishes, e.g. an endless loop); the other tasks are graded",
+                    config.timeout.as_secs()
+                ),
+                RecordStatus::TimedOut,
+            );
+        }
+        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+            let mut dead = worker.take().expect("started above");
+            let status = dead
+                .child
+                .wait()
+                .map(|s| s.to_string())
+                .unwrap_or_else(|e| e.to_string());
+            dead.stop();
+            return failed(
+                format!("the grader process died while grading this task ({status}): a driver crash, a panic or the memory bound"),
+                RecordStatus::Crashed,
+            );
+        }
+    }
+    // The worker writes its record itself; the parent adds the wall time and the report.
+    match std::fs::read_to_string(&result_path)
         .ok()
-        .and_then(|t| serde_json::from_str(&t).ok());
-    match record {
+        .and_then(|t| serde_json::from_str::<Record>(&t).ok())
+    {
         Some(mut record) => {
             record.seconds = started.elapsed().as_secs_f64();
             record.report = Some(format!("{report_rel}/index.html"));
             record
         }
-        None => {
-            let last = stderr
-                .lines()
-                .rev()
-                .find(|l| !l.trim().is_empty() && !l.contains("XDG_RUNTIME_DIR"))
-                .unwrap_or("")
-                .to_owned();
-            crashed(
-                format!(
-                    "the grader process died ({status}){}",
-                    if last.is_empty() {
-                        String::new()
-                    } else {
-                        format!(": {last}")
-                    }
-                ),
-                RecordStatus::Crashed,
-            )
-        }
+        None => failed(
+            "the grader finished without a result".into(),
+            RecordStatus::Error,
+        ),
     }
 }
 
@@ -451,14 +490,28 @@ pub fn run(
     let progress = Mutex::new(progress);
     std::thread::scope(|scope| {
         for _ in 0..config.jobs.max(1) {
-            scope.spawn(|| loop {
-                let Some(job) = queue.lock().expect("the queue lock").pop_front() else {
-                    break;
-                };
-                let record = run_job(config, &job);
-                append(&record);
-                (progress.lock().expect("the progress lock"))(Progress::Finished(&record));
-                finished.lock().expect("the results lock").push(record);
+            scope.spawn(|| {
+                let mut worker: Option<Worker> = None;
+                loop {
+                    let Some(job) = queue.lock().expect("the queue lock").pop_front() else {
+                        break;
+                    };
+                    let record = run_job(config, &mut worker, &job);
+                    append(&record);
+                    (progress.lock().expect("the progress lock"))(Progress::Finished(&record));
+                    finished.lock().expect("the results lock").push(record);
+                }
+                if let Some(worker) = worker {
+                    // Closing its input ends a worker; kill it should it not notice.
+                    drop(worker.input);
+                    let mut child = worker.child;
+                    let deadline = Instant::now() + Duration::from_secs(5);
+                    while Instant::now() < deadline && matches!(child.try_wait(), Ok(None)) {
+                        std::thread::sleep(Duration::from_millis(10));
+                    }
+                    let _ = child.kill();
+                    let _ = child.wait();
+                }
             });
         }
     });
