@@ -74,6 +74,29 @@ pub fn sampler_variable(name: &str) -> String {
     format!("_sg_{name}_sampler")
 }
 
+/// Hands out the smallest numbers not yet used (texture units, bindings, locations).
+pub struct FreeNumbers {
+    used: BTreeSet<u32>,
+    next: u32,
+}
+
+impl FreeNumbers {
+    pub fn new(used: impl IntoIterator<Item = u32>) -> Self {
+        FreeNumbers {
+            used: used.into_iter().collect(),
+            next: 0,
+        }
+    }
+
+    pub fn take(&mut self) -> u32 {
+        while self.used.contains(&self.next) {
+            self.next += 1;
+        }
+        self.used.insert(self.next);
+        self.next
+    }
+}
+
 /// Assigns each name a location: the student's own, then the link plan's, then the next
 /// free one in declaration order.
 pub fn assign_locations<'v>(
@@ -89,16 +112,12 @@ pub fn assign_locations<'v>(
             used.insert(location);
         }
     }
-    let mut next = 0;
+    let mut free = FreeNumbers::new(used);
     for v in &varyings {
         if assigned.contains_key(&v.key) {
             continue;
         }
-        while used.contains(&next) {
-            next += 1;
-        }
-        assigned.insert(v.key.clone(), next);
-        used.insert(next);
+        assigned.insert(v.key.clone(), free.take());
     }
     assigned
 }
@@ -139,24 +158,18 @@ pub fn rewrite(
     }
 
     // Texture units and uniform-block bindings.
-    let mut used_units: BTreeSet<u32> = declarations
-        .samplers
-        .iter()
-        .filter_map(|s| s.unit)
-        .collect();
-    used_units.extend(plan.texture_units.values().copied());
-    let mut next_unit = 0;
+    let mut free_units = FreeNumbers::new(
+        declarations
+            .samplers
+            .iter()
+            .filter_map(|s| s.unit)
+            .chain(plan.texture_units.values().copied()),
+    );
     for sampler in &declarations.samplers {
         let unit = sampler
             .unit
             .or_else(|| plan.texture_units.get(&sampler.name).copied())
-            .unwrap_or_else(|| {
-                while used_units.contains(&next_unit) {
-                    next_unit += 1;
-                }
-                used_units.insert(next_unit);
-                next_unit
-            });
+            .unwrap_or_else(|| free_units.take());
         if unit >= bindings::MAX_TEXTURE_UNITS {
             refusals.push(Refusal {
                 range: sampler.name_range.clone(),
@@ -176,13 +189,13 @@ pub fn rewrite(
         }
         resolved.texture_units.insert(sampler.name.clone(), unit);
     }
-    let mut used_bindings: BTreeSet<u32> = declarations
-        .uniform_blocks
-        .iter()
-        .filter_map(|b| b.binding)
-        .collect();
-    used_bindings.extend(plan.block_bindings.values().copied());
-    let mut next_binding = 0;
+    let mut free_bindings = FreeNumbers::new(
+        declarations
+            .uniform_blocks
+            .iter()
+            .filter_map(|b| b.binding)
+            .chain(plan.block_bindings.values().copied()),
+    );
     for block in &declarations.uniform_blocks {
         let binding = match block.binding {
             Some(b) => b,
@@ -191,13 +204,7 @@ pub fn rewrite(
                     .block_bindings
                     .get(&block.name)
                     .copied()
-                    .unwrap_or_else(|| {
-                        while used_bindings.contains(&next_binding) {
-                            next_binding += 1;
-                        }
-                        used_bindings.insert(next_binding);
-                        next_binding
-                    });
+                    .unwrap_or_else(|| free_bindings.take());
                 let insert = format!("binding = {b}");
                 match block.binding_insert {
                     BindingInsert::AfterLayoutParen(at) => splicer.insert(

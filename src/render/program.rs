@@ -289,6 +289,73 @@ pub fn shader_module(
     Ok(module)
 }
 
+/// The render pipeline every draw of the grader uses: triangle lists without culling (the
+/// cube faces' y flip reverses the winding, and with depth testing on closed meshes culling
+/// changes nothing visible), a depth test, and one float colour target per fragment output.
+pub(crate) fn render_pipeline(
+    gpu: &Gpu,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    vertex: &wgpu::ShaderModule,
+    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    fragment_module: &wgpu::ShaderModule,
+    fragment: &CompiledShader,
+) -> Result<wgpu::RenderPipeline, ProgramError> {
+    let targets: Vec<Option<wgpu::ColorTargetState>> = fragment
+        .reflection
+        .outputs
+        .iter()
+        .map(|_| {
+            Some(wgpu::ColorTargetState {
+                format: COLOR_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })
+        })
+        .collect();
+    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let pipeline = gpu
+        .device
+        .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(label),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: vertex,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: fragment_module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+    if let Some(error) = pollster::block_on(scope.pop()) {
+        return Err(ProgramError::Device {
+            what: format!("pipeline {label}"),
+            message: error.to_string(),
+        });
+    }
+    Ok(pipeline)
+}
+
 /// Collects the bindings of group 0 over all stages; the same binding in two stages must
 /// hold the same thing.
 pub(crate) fn collect_slots(
@@ -399,64 +466,19 @@ impl Program {
                 })
             })
             .collect();
-        let targets: Vec<Option<wgpu::ColorTargetState>> = fragment
-            .reflection
-            .outputs
-            .iter()
-            .map(|_| {
-                Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })
-            })
-            .collect();
-        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let pipeline = gpu
-            .device
-            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &vertex_module,
-                    entry_point: Some("main"),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<super::mesh::Vertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &attributes,
-                    })],
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    // The cube faces' y flip reverses the winding; with depth testing on closed
-                    // meshes culling changes nothing visible, so it is off everywhere.
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &fragment_module,
-                    entry_point: Some("main"),
-                    compilation_options: Default::default(),
-                    targets: &targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
-        if let Some(error) = pollster::block_on(scope.pop()) {
-            return Err(ProgramError::Device {
-                what: format!("pipeline {label}"),
-                message: error.to_string(),
-            });
-        }
+        let pipeline = render_pipeline(
+            gpu,
+            label,
+            &pipeline_layout,
+            &vertex_module,
+            &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<super::mesh::Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &attributes,
+            })],
+            &fragment_module,
+            &fragment,
+        )?;
         Ok(Program {
             label: label.to_owned(),
             shaders: vec![vertex, fragment],

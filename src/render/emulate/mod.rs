@@ -31,11 +31,11 @@ use crate::frontend::{
 
 use super::device::Gpu;
 use super::program::{
-    bind_group, collect_slots, layout_for, link, shader_module, BindError, BoundTexture,
-    ProgramError, Slot, Values,
+    bind_group, collect_slots, layout_for, link, render_pipeline, shader_module, BindError,
+    BoundTexture, ProgramError, Slot, Values,
 };
 use super::scene::GpuMesh;
-use super::target::{Target, COLOR_FORMAT, DEPTH_FORMAT};
+use super::target::Target;
 use generate::{UNUSED, WORKGROUP};
 use record::Record;
 
@@ -379,55 +379,14 @@ impl EmulatedProgram {
         let raster_vertex = shader_module(gpu, &format!("{label} rasteriser"), &raster_module)?;
         let fragment_module =
             shader_module(gpu, &format!("{label} fragment"), &fragment_compiled.module)?;
-        let targets: Vec<Option<wgpu::ColorTargetState>> = fragment_compiled
-            .reflection
-            .outputs
-            .iter()
-            .map(|_| {
-                Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })
-            })
-            .collect();
-        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let raster = gpu
-            .device
-            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &raster_vertex,
-                    entry_point: Some("main"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &fragment_module,
-                    entry_point: Some("main"),
-                    compilation_options: Default::default(),
-                    targets: &targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
-        device_error(
-            &format!("pipeline {label}"),
-            pollster::block_on(scope.pop()),
+        let raster = render_pipeline(
+            gpu,
+            label,
+            &pipeline_layout,
+            &raster_vertex,
+            &[],
+            &fragment_module,
+            &fragment_compiled,
         )?;
         shaders.push(fragment_compiled);
         let compaction_bindings = [

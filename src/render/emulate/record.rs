@@ -19,42 +19,32 @@ impl Field {
     /// record starts at vec4 `base4`.
     pub fn load_vec4(&self, buffer: &str, base4: &str) -> String {
         let swizzle = ["x", "y", "z", "w"];
-        let word = |i: u32| {
-            let at = self.offset + i;
-            let raw = format!(
+        self.load_words(|at| {
+            format!(
                 "{buffer}[{base4} + {}u].{}",
                 at / 4,
                 swizzle[(at % 4) as usize]
-            );
-            match self.scalar {
-                Scalar::Int => format!("floatBitsToInt({raw})"),
-                Scalar::UInt => format!("floatBitsToUint({raw})"),
-                _ => raw,
-            }
-        };
-        let words: Vec<String> = (0..self.components).map(word).collect();
-        if self.components == 1 {
-            return words[0].clone();
-        }
-        let constructor = match self.scalar {
-            Scalar::Int => format!("ivec{}", self.components),
-            Scalar::UInt => format!("uvec{}", self.components),
-            _ => format!("vec{}", self.components),
-        };
-        format!("{constructor}({})", words.join(", "))
+            )
+        })
     }
 
     /// GLSL that reads this field from `buffer[base + offset...]` as its own type.
     pub fn load(&self, buffer: &str, base: &str) -> String {
-        let word = |i: u32| {
-            let raw = format!("{buffer}[{base} + {}u]", self.offset + i);
-            match self.scalar {
-                Scalar::Int => format!("floatBitsToInt({raw})"),
-                Scalar::UInt => format!("floatBitsToUint({raw})"),
-                _ => raw,
-            }
-        };
-        let words: Vec<String> = (0..self.components).map(word).collect();
+        self.load_words(|at| format!("{buffer}[{base} + {at}u]"))
+    }
+
+    /// Builds the field's value from its words, `word(offset)` being the GLSL of one.
+    fn load_words(&self, word: impl Fn(u32) -> String) -> String {
+        let words: Vec<String> = (0..self.components)
+            .map(|i| {
+                let raw = word(self.offset + i);
+                match self.scalar {
+                    Scalar::Int => format!("floatBitsToInt({raw})"),
+                    Scalar::UInt => format!("floatBitsToUint({raw})"),
+                    _ => raw,
+                }
+            })
+            .collect();
         if self.components == 1 {
             return words[0].clone();
         }
