@@ -55,10 +55,18 @@ enum Command {
     Bench(BenchArgs),
     /// (Teachers) Grade a folder of submissions, one subfolder each; exit 0 when the batch completed.
     Batch(BatchArgs),
-    /// (Teachers) Write the folder to hand to students: skeletons, framework shaders, goldens, no solutions.
+    /// (Teachers) Write the students' kit (skeletons, framework shaders, goldens, no
+    /// solutions), a Gradescope autograder bundle, or a PrairieLearn external grader.
     Kit {
-        /// The folder to create.
-        out: PathBuf,
+        /// The students' kit folder to create.
+        #[arg(required_unless_present_any = ["gradescope", "prairielearn"])]
+        out: Option<PathBuf>,
+        /// Write a Gradescope autograder bundle (zip) here.
+        #[arg(long)]
+        gradescope: Option<PathBuf>,
+        /// Write a PrairieLearn external grader (Dockerfile, entrypoint.sh) into this folder.
+        #[arg(long)]
+        prairielearn: Option<PathBuf>,
         #[command(flatten)]
         data: DataArgs,
     },
@@ -123,8 +131,11 @@ struct BatchArgs {
     #[arg(long)]
     rubric: Option<PathBuf>,
     /// Render the expected images from these reference solutions (default: reference_shaders/, else the goldens).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "goldens")]
     reference: Option<PathBuf>,
+    /// Use the committed goldens even where reference solutions exist.
+    #[arg(long)]
+    goldens: bool,
 }
 
 #[derive(Args, Clone)]
@@ -232,7 +243,17 @@ fn run(cli: Cli) -> Result<Outcome> {
         Command::Bench(args) => bench(&args),
         Command::Batch(args) => batch(&args),
         Command::Worker(args) => worker(&args),
-        Command::Kit { out, data } => kit(&out, &data),
+        Command::Kit {
+            out,
+            gradescope,
+            prairielearn,
+            data,
+        } => kit(
+            out.as_deref(),
+            gradescope.as_deref(),
+            prairielearn.as_deref(),
+            &data,
+        ),
         Command::Task(words) => {
             let name = words[0].to_string_lossy().into_owned();
             let mut argv = vec![OsString::from(format!("grade {name}"))];
@@ -435,10 +456,13 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
     let out = args.out.canonicalize()?;
     // The expected images, once for the whole class: rendered from the reference where
     // there is one, else the committed goldens.
-    let reference = args
-        .reference
-        .clone()
-        .or_else(|| data.default_reference_dir());
+    let reference = if args.goldens {
+        None
+    } else {
+        args.reference
+            .clone()
+            .or_else(|| data.default_reference_dir())
+    };
     let expected = match &reference {
         Some(reference) => {
             let grader = Grader::new(args.common.backend, data.clone())
@@ -547,56 +571,31 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
     Ok(Outcome::Passed)
 }
 
-fn kit(out: &Path, data: &DataArgs) -> Result<Outcome> {
+fn kit(
+    out: Option<&Path>,
+    gradescope: Option<&Path>,
+    prairielearn: Option<&Path>,
+    data: &DataArgs,
+) -> Result<Outcome> {
+    use shadergrade::batch::kit;
     let data = GraderData::locate(data.data.as_deref())?;
-    // The student's folder starts as the skeletons, with the interface description.
-    copy_tree(&data.root.join("skeletons"), &out.join("student_shaders"))?;
-    if let Some(readme) = data
-        .root
-        .parent()
-        .map(|p| p.join("student_shaders/README.md"))
-        .filter(|p| p.is_file())
-    {
-        std::fs::copy(readme, out.join("student_shaders/README.md"))?;
+    let binary = std::env::current_exe()?;
+    if let Some(out) = out {
+        kit::students(&data, out)?;
+        println!("students' kit written to {} (skeletons, framework shaders, goldens; no reference solutions)", out.display());
     }
-    // The grader's data, without reference solutions (they were never in it).
-    for part in [
-        "tasks",
-        "scenes",
-        "shaders",
-        "skeletons",
-        "goldens",
-        "templates",
-    ] {
-        copy_tree(&data.root.join(part), &out.join("grader").join(part))?;
+    if let Some(zip) = gradescope {
+        kit::gradescope(&data, &binary, zip)?;
+        println!("Gradescope autograder bundle written to {}", zip.display());
     }
-    std::fs::write(
-        out.join("README.md"),
-        "# Lab kit
-
-Your shaders are in `student_shaders/`. Grade them with `grade TASK --data grader` (`grade list` names the tasks).
-The expected images are the golden images in `grader/goldens/`.
-",
-    )?;
-    println!(
-        "kit written to {} (skeletons, framework shaders, goldens; no reference solutions)",
-        out.display()
-    );
+    if let Some(folder) = prairielearn {
+        kit::prairielearn(&data, &binary, folder)?;
+        println!(
+            "PrairieLearn external grader written to {}",
+            folder.display()
+        );
+    }
     Ok(Outcome::Passed)
-}
-
-fn copy_tree(from: &Path, to: &Path) -> Result<()> {
-    std::fs::create_dir_all(to)?;
-    for entry in std::fs::read_dir(from)? {
-        let path = entry?.path();
-        let target = to.join(path.file_name().expect("a name"));
-        if path.is_dir() {
-            copy_tree(&path, &target)?;
-        } else {
-            std::fs::copy(&path, &target)?;
-        }
-    }
-    Ok(())
 }
 
 fn validate(files: &[PathBuf], show_generated: bool) -> Outcome {

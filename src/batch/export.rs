@@ -238,9 +238,26 @@ pub fn write_all(
                 )
             })
             .collect();
+        // The overall feedback as HTML: each task's line and the contact sheet of its images.
+        let mut html = String::new();
+        for record in records {
+            html.push_str(&format!(
+                "<p><strong>{}</strong>: {:.1}/{:.1} {}</p>",
+                xml_escape(&record.task),
+                record.points,
+                record.max_points,
+                xml_escape(&record.reason)
+            ));
+            if let Some(url) = contact_sheet(out, record) {
+                html.push_str(&format!(
+                    "<img alt=\"{} images\" src=\"{url}\">",
+                    xml_escape(&record.task)
+                ));
+            }
+        }
         let gradescope = serde_json::json!({
-            "tests": tests, "execution_time": seconds.round() as u64, "output": summary.join("\n"),
-            "output_format": "text", "visibility": "visible", "stdout_visibility": "hidden",
+            "tests": tests, "execution_time": seconds.round() as u64, "output": html,
+            "output_format": "html", "visibility": "visible", "stdout_visibility": "hidden",
             "extra_data": { "submission": name, "grader_version": env!("CARGO_PKG_VERSION") },
         });
         atomic_write(

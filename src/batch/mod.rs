@@ -7,6 +7,7 @@
 //! and `--resume` goes on from there; the exports are written atomically at the end.
 
 pub mod export;
+pub mod kit;
 pub mod rubric;
 pub mod submission;
 

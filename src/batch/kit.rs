@@ -1,0 +1,228 @@
+//! Kits: what a teacher hands out or uploads.
+//!
+//! - the students' kit (a folder): skeletons, framework shaders, goldens, no solutions;
+//! - a Gradescope autograder bundle (a zip): `setup.sh`, `run_autograder`, the `grade`
+//!   binary and the grader's data; `run_autograder` grades `/autograder/submission/` with
+//!   `grade batch` and writes `/autograder/results/results.json`;
+//! - a PrairieLearn external grader (a folder): a Dockerfile on a stock image and
+//!   `entrypoint.sh`, which grades `/grade/student/` the same way and writes
+//!   `/grade/results/results.json`.
+//!
+//! Both engines go through `grade batch` for one submission, so their scores are the scores
+//! a local batch gives.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::grading::GraderData;
+
+#[derive(Debug, thiserror::Error)]
+pub enum KitError {
+    #[error("cannot write the kit at {path}: {message}")]
+    Write { path: String, message: String },
+}
+
+fn error(path: &Path, e: impl std::fmt::Display) -> KitError {
+    KitError::Write {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// The grader's data parts a kit carries. Reference solutions were never among them.
+const DATA_PARTS: [&str; 6] = [
+    "tasks",
+    "scenes",
+    "shaders",
+    "skeletons",
+    "goldens",
+    "templates",
+];
+
+pub fn copy_tree(from: &Path, to: &Path) -> Result<(), KitError> {
+    std::fs::create_dir_all(to).map_err(|e| error(to, e))?;
+    for entry in std::fs::read_dir(from).map_err(|e| error(from, e))? {
+        let path = entry.map_err(|e| error(from, e))?.path();
+        let target = to.join(path.file_name().expect("a directory entry has a name"));
+        if path.is_dir() {
+            copy_tree(&path, &target)?;
+        } else {
+            std::fs::copy(&path, &target).map_err(|e| error(&target, e))?;
+        }
+    }
+    Ok(())
+}
+
+fn copy_data(data: &GraderData, to: &Path) -> Result<(), KitError> {
+    for part in DATA_PARTS {
+        copy_tree(&data.root.join(part), &to.join(part))?;
+    }
+    Ok(())
+}
+
+fn write_executable(path: &Path, text: &str) -> Result<(), KitError> {
+    std::fs::write(path, text).map_err(|e| error(path, e))?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755))
+            .map_err(|e| error(path, e))?;
+    }
+    Ok(())
+}
+
+/// The students' kit.
+pub fn students(data: &GraderData, out: &Path) -> Result<(), KitError> {
+    copy_tree(&data.root.join("skeletons"), &out.join("student_shaders"))?;
+    if let Some(readme) = data
+        .root
+        .parent()
+        .map(|p| p.join("student_shaders/README.md"))
+        .filter(|p| p.is_file())
+    {
+        std::fs::copy(&readme, out.join("student_shaders/README.md"))
+            .map_err(|e| error(&readme, e))?;
+    }
+    copy_data(data, &out.join("grader"))?;
+    std::fs::write(
+        out.join("README.md"),
+        "# Lab kit\n\nYour shaders are in `student_shaders/`. Grade them with `grade TASK --data grader` (`grade list --data grader` names the tasks).\nThe expected images are the golden images in `grader/goldens/`.\n",
+    )
+    .map_err(|e| error(out, e))
+}
+
+/// Mesa's CPU drivers and a font for the plots: what the grader needs on a stock image.
+const PACKAGES: &str = "mesa-vulkan-drivers libegl1 libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core";
+
+/// The script both engines run: one submission graded by `grade batch`, its export copied.
+fn grade_one_script(
+    engine: &str,
+    root_variable: &str,
+    default_root: &str,
+    submission: &str,
+    results: &str,
+    export: &str,
+) -> String {
+    format!(
+        r#"#!/usr/bin/env bash
+# {engine}: grades {submission} with `grade batch` (the same code path as a local batch)
+# and writes {results}. The roots can be moved for testing:
+# {root_variable} (default {default_root}) and GRADE_KIT (default: this script's folder).
+set -u
+ROOT="${{{root_variable}:-{default_root}}}"
+KIT="${{GRADE_KIT:-$(cd "$(dirname "$0")" && pwd)}}"
+WORK="$(mktemp -d)"
+mkdir -p "$WORK/class/submission" "$ROOT/{results_dir}"
+# cp -R copies symbolic links as links; grade batch refuses them without reading them.
+cp -R "$ROOT/{submission_dir}/." "$WORK/class/submission/" 2>/dev/null || true
+"$KIT/bin/grade" batch "$WORK/class" --out "$WORK/out" --data "$KIT/grader" --goldens \
+    --timeout "${{GRADE_TIMEOUT:-30}}" --jobs "${{GRADE_JOBS:-2}}" > "$WORK/batch.log" 2>&1
+status=$?
+if [ -f "$WORK/out/{export}/submission/results.json" ]; then
+  cp "$WORK/out/{export}/submission/results.json" "$ROOT/{results}"
+else
+  message="The grader could not run (exit $status): $(tail -n 3 "$WORK/batch.log" | tr '"\\' "'/" | tr '\n' ' ')"
+  {fallback}
+fi
+"#,
+        results_dir = Path::new(results)
+            .parent()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
+        submission_dir = submission,
+        fallback = if engine == "Gradescope" {
+            r#"printf '{"score": 0, "output": "%s", "visibility": "visible", "tests": []}\n' "$message" > "$ROOT/results/results.json""#
+        } else {
+            r#"printf '{"gradable": false, "score": 0, "message": "%s", "tests": []}\n' "$message" > "$ROOT/results/results.json""#
+        },
+    )
+}
+
+/// Writes a Gradescope autograder bundle (zip) using the `grade` binary at `binary`.
+pub fn gradescope(data: &GraderData, binary: &Path, zip_path: &Path) -> Result<(), KitError> {
+    let staging = zip_path.with_extension("staging");
+    let _ = std::fs::remove_dir_all(&staging);
+    std::fs::create_dir_all(staging.join("bin")).map_err(|e| error(&staging, e))?;
+    std::fs::copy(binary, staging.join("bin/grade")).map_err(|e| error(binary, e))?;
+    copy_data(data, &staging.join("grader"))?;
+    write_executable(
+        &staging.join("setup.sh"),
+        &format!(
+            "#!/usr/bin/env bash\n# Gradescope runs this once when the autograder is built.\nset -eu\napt-get update\nDEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends {PACKAGES}\nchmod +x /autograder/source/bin/grade /autograder/source/run_autograder\n/autograder/source/bin/grade --version\n"
+        ),
+    )?;
+    write_executable(
+        &staging.join("run_autograder"),
+        &grade_one_script(
+            "Gradescope",
+            "AUTOGRADER_ROOT",
+            "/autograder",
+            "submission",
+            "results/results.json",
+            "gradescope",
+        ),
+    )?;
+    zip_folder(&staging, zip_path)?;
+    let _ = std::fs::remove_dir_all(&staging);
+    Ok(())
+}
+
+/// Writes a PrairieLearn external-grader folder using the `grade` binary at `binary`.
+pub fn prairielearn(data: &GraderData, binary: &Path, out: &Path) -> Result<(), KitError> {
+    std::fs::create_dir_all(out.join("bin")).map_err(|e| error(out, e))?;
+    std::fs::copy(binary, out.join("bin/grade")).map_err(|e| error(binary, e))?;
+    copy_data(data, &out.join("grader"))?;
+    write_executable(
+        &out.join("entrypoint.sh"),
+        &grade_one_script(
+            "PrairieLearn",
+            "GRADE_ROOT",
+            "/grade",
+            "student",
+            "results/results.json",
+            "prairielearn",
+        ),
+    )?;
+    std::fs::write(
+        out.join("Dockerfile"),
+        format!(
+            "# PrairieLearn external grader for shadergrade. Build with `docker build -t shadergrade-grader .`\n# and set \"entrypoint\": \"/grader/entrypoint.sh\" in the question's info.json.\n# Debian 12, as the bundled binary was built against its glibc.\nFROM debian:12-slim\nRUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends {PACKAGES} && rm -rf /var/lib/apt/lists/*\nCOPY bin/grade /grader/bin/grade\nCOPY grader /grader/grader\nCOPY entrypoint.sh /grader/entrypoint.sh\nRUN chmod +x /grader/bin/grade /grader/entrypoint.sh\n"
+        ),
+    )
+    .map_err(|e| error(out, e))
+}
+
+fn zip_folder(folder: &Path, zip_path: &Path) -> Result<(), KitError> {
+    let file = std::fs::File::create(zip_path).map_err(|e| error(zip_path, e))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let mut stack = vec![folder.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        let mut entries: Vec<_> = std::fs::read_dir(&dir)
+            .map_err(|e| error(&dir, e))?
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .collect();
+        entries.sort();
+        for path in entries {
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            let name = path
+                .strip_prefix(folder)
+                .expect("inside the folder")
+                .to_string_lossy()
+                .replace('\\', "/");
+            let executable = name == "setup.sh" || name == "run_autograder" || name == "bin/grade";
+            let options = zip::write::SimpleFileOptions::default()
+                .compression_method(zip::CompressionMethod::Deflated)
+                .unix_permissions(if executable { 0o755 } else { 0o644 });
+            zip.start_file(name, options)
+                .map_err(|e| error(zip_path, e))?;
+            let bytes = std::fs::read(&path).map_err(|e| error(&path, e))?;
+            zip.write_all(&bytes).map_err(|e| error(zip_path, e))?;
+        }
+    }
+    zip.finish().map_err(|e| error(zip_path, e))?;
+    Ok(())
+}
