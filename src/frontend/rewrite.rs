@@ -67,6 +67,9 @@ pub struct Rewrite {
     pub resolved: Resolved,
 }
 
+/// The prefix of every name the rewrite generates; students may not use it.
+pub const RESERVED_PREFIX: &str = "_sg_";
+
 /// The name of the generated block that gathers a stage's loose uniforms.
 pub const LOOSE_BLOCK: &str = "_sg_DefaultUniforms";
 
@@ -707,6 +710,14 @@ impl BodyWalker<'_, '_, '_> {
     fn variable(&mut self, identifier: &ast::Identifier) {
         let name = identifier.as_str();
         let range = span_of(&identifier.span);
+        if name.starts_with(RESERVED_PREFIX) {
+            self.refuse(
+                range,
+                format!("names starting with `{RESERVED_PREFIX}` are reserved for the grader's generated code"),
+                Some("rename this variable".into()),
+            );
+            return;
+        }
         if name.starts_with("gl_") {
             self.builtins.insert(name.to_owned());
         }
