@@ -1,0 +1,145 @@
+//! Numerical extremes, each with its expected behaviour stated and checked.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use shadergrade::compare::Criterion;
+use shadergrade::frontend::{self, InputLimits, Stage};
+use shadergrade::grading::{Expected, Grader, GraderData, Status};
+use shadergrade::render::cube::{direction_to_face, face_direction};
+use shadergrade::render::passes::{six_pass_update, Surroundings};
+use shadergrade::render::scene::{SceneSpec, SkyboxSpec};
+use shadergrade::render::textures::skybox_texel;
+use shadergrade::render::{BackendChoice, Gpu, GpuScene, Program};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// NaN written by a shader is seen (float targets, read back as f32), counted, and never
+/// passes: the deciding criterion is `non_finite`.
+#[test]
+fn nan_from_a_shader_is_reported_and_fails() {
+    let data = GraderData::locate(Some(&root().join("grader"))).unwrap();
+    let grader = Grader::new(BackendChoice::Vulkan, data).unwrap();
+    let task = grader.data.task("task1").unwrap();
+    let result = grader.grade(
+        &task,
+        &root().join("tests/extremes/nan"),
+        &Expected::Reference(root().join("reference_shaders")),
+    );
+    assert_eq!(result.status, Status::Failed);
+    for image in &result.images {
+        assert!(image.stats.nan_count > 0, "{}: no NaN counted", image.name);
+        assert_eq!(
+            image.verdict.deciding,
+            Some(Criterion::NonFinite),
+            "{}",
+            image.verdict.reason
+        );
+    }
+}
+
+/// Directions exactly on a cube edge or corner tie between faces; the convention is GL's
+/// table with ties going to the first major axis in the order x, y, z, the same choice on
+/// every call.
+#[test]
+fn face_ties_are_decided_the_same_way_every_time() {
+    let ties = [
+        (Vec3::new(1.0, 1.0, 0.0), 0),
+        (Vec3::new(-1.0, 1.0, 0.0), 1),
+        (Vec3::new(0.0, 1.0, 1.0), 2),
+        (Vec3::new(0.0, -1.0, -1.0), 3),
+        (Vec3::new(1.0, 1.0, 1.0), 0),
+        (Vec3::new(-1.0, -1.0, -1.0), 1),
+    ];
+    for (direction, face) in ties {
+        let (chosen, s, t) = direction_to_face(direction);
+        assert_eq!(chosen, face, "{direction}");
+        assert!((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t));
+        assert_eq!(direction_to_face(direction), (chosen, s, t));
+    }
+}
+
+fn parsed(name: &str) -> frontend::ParsedShader {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("grader/shaders")
+        .join(name);
+    let limits = InputLimits::default();
+    let file = frontend::read_source(&path, &limits).unwrap();
+    frontend::parse_shader(file, Stage::from_path(&path).unwrap(), &limits).unwrap()
+}
+
+/// The smallest and a large face size both render with the convention intact: a 1x1 face
+/// is the skybox's colour in the face's direction (filtered), a 2048x2048 face shows the
+/// skybox texel of each sampled direction.
+#[test]
+fn one_pixel_and_2048_pixel_faces() {
+    let gpu = Gpu::open(BackendChoice::Vulkan).unwrap();
+    let spec = SceneSpec {
+        name: "skybox".into(),
+        description: String::new(),
+        skybox: Some(SkyboxSpec { size: 64 }),
+        objects: Vec::new(),
+        central: None,
+        cameras: Vec::new(),
+        cube_center: [0.0; 3],
+    };
+    let scene = GpuScene::new(&gpu, &spec);
+    let programs = Surroundings {
+        skybox: Program::new(
+            &gpu,
+            "skybox",
+            &parsed("skybox_vertex.glsl"),
+            &parsed("skybox_fragment.glsl"),
+        )
+        .unwrap(),
+        object: Program::new(
+            &gpu,
+            "object",
+            &parsed("object_vertex.glsl"),
+            &parsed("object_fragment.glsl"),
+        )
+        .unwrap(),
+    };
+    for size in [1u32, 2048] {
+        let faces = six_pass_update(&gpu, &scene, &programs, size)
+            .unwrap()
+            .read(&gpu);
+        for (face, image) in faces.iter().enumerate() {
+            assert_eq!((image.width, image.height), (size, size));
+            // Sample points in the middle of a stripe (face f has f + 2 stripe pairs along
+            // t), away from the marker, where filtering changes nothing; a 1x1 face has only
+            // its centre.
+            let stripe = 1.0 / (2.0 * (face as f32 + 2.0));
+            let points = if size == 1 {
+                vec![(0.5, 0.5)]
+            } else {
+                vec![
+                    (0.6, 2.5 * stripe),
+                    (0.85, 1.5 * stripe),
+                    (0.45, 0.5 * stripe),
+                ]
+            };
+            for (s, t) in points {
+                let x = ((s * size as f32) as u32).min(size - 1);
+                let y = ((t * size as f32) as u32).min(size - 1);
+                let (cs, ct) = (
+                    (x as f32 + 0.5) / size as f32,
+                    (y as f32 + 0.5) / size as f32,
+                );
+                let (f, fs, ft) = direction_to_face(face_direction(face, cs, ct));
+                assert_eq!(f, face);
+                let expected = skybox_texel(f, fs, ft);
+                let actual = image.get(x, y);
+                let tolerance = if size == 1 { 0.35 } else { 0.06 };
+                for c in 0..3 {
+                    assert!(
+                        (actual[c] - expected[c]).abs() < tolerance,
+                        "size {size} face {face} at ({s}, {t}): {actual:?} vs {expected:?}"
+                    );
+                }
+            }
+        }
+    }
+}
