@@ -70,6 +70,8 @@ enum Command {
         #[command(flatten)]
         data: DataArgs,
     },
+    /// Measure the speed/accuracy trade: the fidelity corpus at several cube sizes and tolerance presets.
+    Study(StudyArgs),
     /// (Internal) Grade one submission-task for `grade batch`, in a process of its own.
     #[command(hide = true)]
     Worker(WorkerArgs),
@@ -136,6 +138,28 @@ struct BatchArgs {
     /// Use the committed goldens even where reference solutions exist.
     #[arg(long)]
     goldens: bool,
+}
+
+#[derive(Args, Clone)]
+struct StudyArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Cube face sizes to try.
+    #[arg(long, value_delimiter = ',', default_values_t = [64u32, 128, 256, 512, 1024])]
+    sizes: Vec<u32>,
+    /// Only these tasks (comma-separated; default: every task with a corpus).
+    #[arg(long, value_delimiter = ',')]
+    tasks: Vec<String>,
+    /// The corpus: TASK/cases.toml and a folder per case.
+    #[arg(long, default_value = "tests/fidelity")]
+    corpus: PathBuf,
+    #[arg(long, default_value = "reference_shaders")]
+    reference: PathBuf,
+    /// Where the Markdown table goes.
+    #[arg(long, default_value = "grade-out/study.md")]
+    out: PathBuf,
+    #[arg(long, default_value = "grade-out/study.png")]
+    plot: PathBuf,
 }
 
 #[derive(Args, Clone)]
@@ -243,6 +267,7 @@ fn run(cli: Cli) -> Result<Outcome> {
         Command::Bench(args) => bench(&args),
         Command::Batch(args) => batch(&args),
         Command::Worker(args) => worker(&args),
+        Command::Study(args) => study(&args),
         Command::Kit {
             out,
             gradescope,
@@ -595,6 +620,59 @@ fn kit(
             folder.display()
         );
     }
+    Ok(Outcome::Passed)
+}
+
+fn study(args: &StudyArgs) -> Result<Outcome> {
+    use shadergrade::grading::study;
+    let data = GraderData::locate(args.common.data.data.as_deref())?;
+    let tasks: Vec<TaskSpec> = if args.tasks.is_empty() {
+        data.tasks()?
+    } else {
+        args.tasks
+            .iter()
+            .map(|n| data.task(n))
+            .collect::<Result<_, _>>()?
+    };
+    let grader =
+        Grader::new(args.common.backend, data.clone()).context("cannot open a GPU device")?;
+    eprintln!("study on {}", grader.gpu.adapter);
+    let rows = study::run(
+        &grader,
+        &tasks,
+        &args.corpus,
+        &args.reference,
+        &args.sizes,
+        &study::PRESETS,
+        &mut |row| {
+            eprintln!(
+            "  {:<13} {:>5} {:<8} bugs caught {}/{}, false failures {}/{}, {:.1} ms per grading",
+            row.task, row.cube_size, row.preset, row.bugs_caught, row.bugs, row.false_failures, row.correct, row.ms_per_grading
+        );
+        },
+    );
+    let table = study::table(&rows);
+    if let Some(parent) = args.out.parent() {
+        std::fs::create_dir_all(parent)?;
+    }
+    std::fs::write(
+        &args.out,
+        format!("Study on {}\n\n{table}", grader.gpu.adapter),
+    )?;
+    std::fs::write(
+        args.out.with_extension("json"),
+        serde_json::to_string_pretty(&rows)?,
+    )?;
+    if let Some(parent) = args.plot.parent() {
+        std::fs::create_dir_all(parent)?;
+    }
+    study::plot(&rows, &args.plot).map_err(|e| anyhow::anyhow!("cannot draw the plot: {e}"))?;
+    print!("{table}");
+    println!(
+        "table: {} · plot: {}",
+        args.out.display(),
+        args.plot.display()
+    );
     Ok(Outcome::Passed)
 }
 

@@ -14,7 +14,7 @@ const FONTS: [&str; 4] = [
     "C:\\Windows\\Fonts\\arial.ttf",
 ];
 
-fn register_font() -> bool {
+pub fn register_font() -> bool {
     FONTS.iter().any(|path| {
         std::fs::read(path).is_ok_and(|bytes| {
             let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());

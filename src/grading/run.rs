@@ -473,7 +473,14 @@ impl Grader {
         prepared: &Prepared,
         dir: &Path,
     ) -> Result<Rc<Rendering>, Problem> {
-        let key = (task.name.clone(), dir.display().to_string());
+        // The same task at another size (as `grade study` grades it) is another rendering.
+        let key = (
+            format!(
+                "{}@{}/{}",
+                task.name, task.render.cube_size, task.render.view_size
+            ),
+            dir.display().to_string(),
+        );
         if let Some(rendering) = self.expected.borrow().get(&key) {
             return Ok(rendering.clone());
         }

@@ -1,0 +1,248 @@
+//! `grade study`: the speed/accuracy trade, measured.
+//!
+//! The fidelity corpus (`tests/fidelity/TASK/cases.toml`: seeded bugs that must fail and
+//! correct solutions that must pass) is graded at every cube size and tolerance preset
+//! asked for; each combination reports the time per grading, the bugs caught and the false
+//! failures. The cheapest setting that catches every bug with no false failure is the one
+//! a task's defaults should use.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use super::run::{Expected, Grader};
+use super::task::TaskSpec;
+use super::Status;
+
+/// Multipliers on a task's thresholds.
+pub const PRESETS: [(&str, f32); 3] = [("strict", 0.5), ("default", 1.0), ("lenient", 2.0)];
+
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StudyRow {
+    pub task: String,
+    pub cube_size: u32,
+    pub view_size: u32,
+    pub preset: String,
+    pub bugs: usize,
+    pub bugs_caught: usize,
+    pub correct: usize,
+    pub false_failures: usize,
+    pub ms_per_grading: f64,
+    /// The bugs that passed (misses) and the correct solutions that failed.
+    pub misses: Vec<String>,
+    pub false_failure_cases: Vec<String>,
+}
+
+#[derive(serde::Deserialize)]
+struct Cases {
+    case: Vec<Case>,
+}
+
+#[derive(serde::Deserialize)]
+struct Case {
+    name: String,
+    expect: String,
+}
+
+/// The task at another size and preset.
+pub fn variant(task: &TaskSpec, cube_size: u32, preset: f32) -> TaskSpec {
+    let mut task = task.clone();
+    // Views scale with the cube so that a texel covers the same share of a view.
+    task.render.view_size =
+        (task.render.view_size * cube_size / task.render.cube_size.max(1)).max(16);
+    task.render.cube_size = cube_size;
+    let t = &mut task.thresholds;
+    t.pixel_error *= preset;
+    t.max_bad_share *= preset;
+    t.max_bad_cluster_px = ((t.max_bad_cluster_px as f32) * preset).round() as u32;
+    t.max_mean_error *= preset;
+    t.max_flip_mean *= preset;
+    task
+}
+
+/// Runs the study; `progress` hears each row as it is finished.
+pub fn run(
+    grader: &Grader,
+    tasks: &[TaskSpec],
+    corpus: &Path,
+    reference: &Path,
+    sizes: &[u32],
+    presets: &[(&str, f32)],
+    progress: &mut dyn FnMut(&StudyRow),
+) -> Vec<StudyRow> {
+    let mut rows = Vec::new();
+    for task in tasks {
+        let folder = corpus.join(&task.name);
+        let Some(cases) = std::fs::read_to_string(folder.join("cases.toml"))
+            .ok()
+            .and_then(|t| toml::from_str::<Cases>(&t).ok())
+        else {
+            continue;
+        };
+        for &size in sizes {
+            for &(preset, factor) in presets {
+                let graded = variant(task, size, factor);
+                let expected = Expected::Reference(reference.to_path_buf());
+                // Render the reference once before timing, as a batch does.
+                let _ = grader.grade(&graded, reference, &expected);
+                let mut row = StudyRow {
+                    task: task.name.clone(),
+                    cube_size: size,
+                    view_size: graded.render.view_size,
+                    preset: preset.to_owned(),
+                    bugs: 0,
+                    bugs_caught: 0,
+                    correct: 0,
+                    false_failures: 0,
+                    ms_per_grading: 0.0,
+                    misses: Vec::new(),
+                    false_failure_cases: Vec::new(),
+                };
+                let started = Instant::now();
+                for case in &cases.case {
+                    let dir: PathBuf = folder.join(&case.name);
+                    let result = grader.grade(&graded, &dir, &expected);
+                    if case.expect == "fail" {
+                        row.bugs += 1;
+                        if result.status == Status::Failed {
+                            row.bugs_caught += 1;
+                        } else {
+                            row.misses.push(case.name.clone());
+                        }
+                    } else {
+                        row.correct += 1;
+                        if result.status != Status::Passed {
+                            row.false_failures += 1;
+                            row.false_failure_cases.push(case.name.clone());
+                        }
+                    }
+                }
+                row.ms_per_grading =
+                    started.elapsed().as_secs_f64() * 1000.0 / cases.case.len().max(1) as f64;
+                progress(&row);
+                rows.push(row);
+            }
+        }
+    }
+    rows
+}
+
+/// The study as a Markdown table, with the cheapest clean setting per task marked.
+pub fn table(rows: &[StudyRow]) -> String {
+    let mut out = String::from("| task | cube | view | preset | bugs caught | false failures | ms per grading | |\n|---|---|---|---|---|---|---|---|\n");
+    for row in rows {
+        let clean = row.bugs_caught == row.bugs && row.false_failures == 0;
+        let cheapest = clean
+            && rows
+                .iter()
+                .filter(|r| r.task == row.task && r.bugs_caught == r.bugs && r.false_failures == 0)
+                .all(|r| {
+                    (r.cube_size, r.preset != "default") >= (row.cube_size, row.preset != "default")
+                });
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {}/{} | {}/{} | {:.1} | {} |\n",
+            row.task,
+            row.cube_size,
+            row.view_size,
+            row.preset,
+            row.bugs_caught,
+            row.bugs,
+            row.false_failures,
+            row.correct,
+            row.ms_per_grading,
+            if cheapest { "cheapest clean" } else { "" }
+        ));
+    }
+    out
+}
+
+/// A plot of the share of seeded bugs caught and of false failures against cube size, one
+/// line per preset (all tasks together).
+pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::Error>> {
+    use plotters::prelude::*;
+    let labelled = crate::bench::plot::register_font();
+    let root = BitMapBackend::new(path, (800, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let sizes: Vec<u32> = {
+        let mut s: Vec<u32> = rows.iter().map(|r| r.cube_size).collect();
+        s.sort_unstable();
+        s.dedup();
+        s
+    };
+    let (low, high) = (
+        *sizes.first().unwrap_or(&64) as f64,
+        *sizes.last().unwrap_or(&1024) as f64,
+    );
+    let mut builder = ChartBuilder::on(&root);
+    builder
+        .margin(16)
+        .x_label_area_size(if labelled { 40 } else { 8 })
+        .y_label_area_size(if labelled { 50 } else { 8 });
+    if labelled {
+        builder.caption(
+            "seeded bugs caught (solid) and false failures (dashed), all tasks",
+            ("sans-serif", 16),
+        );
+    }
+    let mut chart = builder.build_cartesian_2d((low * 0.8..high * 1.25).log_scale(), 0.0..1.05)?;
+    let mut mesh = chart.configure_mesh();
+    if labelled {
+        mesh.x_desc("cube face size").y_desc("share");
+    } else {
+        mesh.disable_x_axis().disable_y_axis();
+    }
+    mesh.draw()?;
+    let colors = [
+        RGBColor(214, 39, 40),
+        RGBColor(30, 30, 30),
+        RGBColor(31, 119, 180),
+    ];
+    for (index, (preset, _)) in PRESETS.iter().enumerate() {
+        let color = colors[index % colors.len()];
+        let share = |caught: fn(&StudyRow) -> (usize, usize)| -> Vec<(f64, f64)> {
+            sizes
+                .iter()
+                .map(|&size| {
+                    let (hit, all) = rows
+                        .iter()
+                        .filter(|r| r.cube_size == size && r.preset == *preset)
+                        .map(caught)
+                        .fold((0, 0), |(a, b), (c, d)| (a + c, b + d));
+                    (
+                        size as f64,
+                        if all == 0 {
+                            0.0
+                        } else {
+                            hit as f64 / all as f64
+                        },
+                    )
+                })
+                .collect()
+        };
+        let caught = share(|r| (r.bugs_caught, r.bugs));
+        let series = chart.draw_series(LineSeries::new(caught.clone(), color.stroke_width(2)))?;
+        if labelled {
+            series.label(*preset).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        }
+        chart.draw_series(caught.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+        let false_failures = share(|r| (r.false_failures, r.correct));
+        chart.draw_series(DashedLineSeries::new(
+            false_failures,
+            6,
+            4,
+            color.stroke_width(1),
+        ))?;
+    }
+    if labelled {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::LowerRight)
+            .label_font(("sans-serif", 13))
+            .draw()?;
+    }
+    root.present()?;
+    Ok(labelled)
+}
