@@ -53,7 +53,17 @@ fn emit(gpu: &Gpu, geometry: &str, mesh: &Mesh) -> EmissionReport {
         values: Values::default(),
         textures: Default::default(),
     }];
-    program.encode(gpu, &target, &draws, true).unwrap().unwrap()
+    let report = program.encode(gpu, &target, &draws, true).unwrap().unwrap();
+    if geometry == "degenerate_geometry.glsl" {
+        // Nothing was drawn: every face is still the clear colour.
+        for face in target.read(gpu) {
+            assert!(
+                face.pixels.iter().all(|p| p[..3] == [0.0, 0.0, 0.0]),
+                "a zero-area triangle drew pixels"
+            );
+        }
+    }
+    report
 }
 
 fn xs(report: &EmissionReport) -> Vec<[f32; 3]> {
@@ -118,6 +128,11 @@ fn check(backend: BackendChoice) {
     );
     assert_eq!(invocations.triangles_per_layer, [2, 2, 2, 0, 0, 0]);
     assert_eq!(invocations.invocations, 6);
+    // Zero-area triangles are emitted and counted, and cover no pixel.
+    let degenerate = emit(&gpu, "degenerate_geometry.glsl", &mesh);
+    assert_eq!(degenerate.triangles_per_layer, [2, 2, 0, 0, 0, 0]);
+    assert_eq!(degenerate.non_finite_positions, 0);
+
     // Deterministic: the same again.
     assert_eq!(
         emit(&gpu, "invocations_geometry.glsl", &mesh).triangles,

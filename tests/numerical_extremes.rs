@@ -143,3 +143,100 @@ fn one_pixel_and_2048_pixel_faces() {
         }
     }
 }
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        let target = to.join(path.file_name().unwrap());
+        if path.is_dir() {
+            copy_dir(&path, &target);
+        } else {
+            std::fs::copy(&path, &target).unwrap();
+        }
+    }
+}
+
+/// Extreme cameras (very far with a narrow lens, very near the surface, grazing) and extreme
+/// object scales (tiny, huge, non-uniform). Expected: the reference is deterministic and
+/// finite everywhere (it passes against itself with no NaN), and the seeded bugs are still
+/// caught wherever the sphere covers pixels.
+#[test]
+fn task1_at_extreme_cameras_and_scales() {
+    let data_dir =
+        std::env::temp_dir().join(format!("shadergrade-extremes-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&data_dir);
+    copy_dir(&root().join("grader"), &data_dir);
+    let scene = std::fs::read_to_string(data_dir.join("scenes/lab.toml")).unwrap();
+    let base = &scene[..scene.find("[central]").unwrap()];
+    let cameras = r#"
+[[cameras]]
+name = "far"
+eye = [0.0, 0.0, 400.0]
+target = [0.0, 0.0, 0.0]
+fov_degrees = 0.5
+
+[[cameras]]
+name = "near"
+eye = [0.0, 0.0, SURFACE]
+target = [0.0, 0.0, 0.0]
+fov_degrees = 90.0
+
+[[cameras]]
+name = "grazing"
+eye = [3.0, TOP, 0.0]
+target = [0.0, TOP, 0.0]
+fov_degrees = 30.0
+"#;
+    for (label, scale, surface, top) in [
+        ("non-uniform", "[1.6, 0.7, 1.0]", 1.08, 0.69),
+        ("tiny", "[0.01, 0.01, 0.01]", 0.012, 0.0099),
+        ("huge", "[2.5, 2.5, 2.5]", 2.55, 2.49),
+    ] {
+        let central = format!(
+            "[central]\nname = \"reflective sphere\"\nmesh = {{ kind = \"sphere\", segments = 32, rings = 16 }}\nscale = {scale}\nmaterial_color = [0.85, 0.85, 0.9]\nreflectivity = 0.75\n"
+        );
+        let text = format!(
+            "{base}{central}{}",
+            cameras
+                .replace("SURFACE", &surface.to_string())
+                .replace("TOP", &top.to_string())
+        );
+        std::fs::write(data_dir.join("scenes/lab.toml"), text).unwrap();
+        let data = GraderData::locate(Some(&data_dir)).unwrap();
+        let grader = Grader::new(BackendChoice::Vulkan, data).unwrap();
+        let task = grader.data.task("task1").unwrap();
+        let reference = Expected::Reference(root().join("reference_shaders"));
+        let result = grader.grade(&task, &root().join("reference_shaders"), &reference);
+        assert_eq!(result.status, Status::Passed, "{label}: {}", result.summary);
+        for image in &result.images {
+            assert_eq!(
+                (image.stats.nan_count, image.stats.inf_count),
+                (0, 0),
+                "{label} {}",
+                image.name
+            );
+        }
+        if label != "tiny" {
+            let bug = grader.grade(
+                &task,
+                &root().join("tests/task1/bug_mix_reversed"),
+                &reference,
+            );
+            assert_eq!(bug.status, Status::Failed, "{label}: the seeded bug passed");
+        }
+        if label == "non-uniform" {
+            // The normal matrix shortens normals unevenly: forgetting normalize() shows.
+            let bug = grader.grade(
+                &task,
+                &root().join("tests/task1/bug_normal_not_normalised"),
+                &reference,
+            );
+            assert_eq!(
+                bug.status,
+                Status::Failed,
+                "non-uniform scale hides the missing normalize()"
+            );
+        }
+    }
+}
