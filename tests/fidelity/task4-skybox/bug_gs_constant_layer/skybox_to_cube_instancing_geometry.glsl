@@ -1,0 +1,29 @@
+#version 450 core
+// Fidelity case task4-skybox/bug_gs_constant_layer: the geometry shader writes gl_Layer = 0.
+
+// Task 4, optional part (reference solution), geometry part: copies each
+// skybox triangle and sends it to the layer chosen by the vertex shader.
+
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+
+in VertexData {
+    vec3 direction;
+} in_data[];
+
+flat in int vs_layer[];
+
+out VertexData {
+    vec3 direction;
+} out_data;
+
+void main()
+{
+    for (int i = 0; i < 3; i++) {
+        gl_Layer = 0;
+        gl_Position = gl_in[i].gl_Position;
+        out_data.direction = in_data[i].direction;
+        EmitVertex();
+    }
+    EndPrimitive();
+}

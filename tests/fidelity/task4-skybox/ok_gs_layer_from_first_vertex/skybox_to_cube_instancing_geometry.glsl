@@ -1,0 +1,30 @@
+#version 450 core
+// Fidelity case task4-skybox/ok_gs_layer_from_first_vertex: correct: the geometry shader reads the layer once from vs_layer[0].
+
+// Task 4, optional part (reference solution), geometry part: copies each
+// skybox triangle and sends it to the layer chosen by the vertex shader.
+
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+
+in VertexData {
+    vec3 direction;
+} in_data[];
+
+flat in int vs_layer[];
+
+out VertexData {
+    vec3 direction;
+} out_data;
+
+void main()
+{
+    int layer = vs_layer[0];
+    for (int i = 0; i < 3; i++) {
+        gl_Layer = layer;
+        gl_Position = gl_in[i].gl_Position;
+        out_data.direction = in_data[i].direction;
+        EmitVertex();
+    }
+    EndPrimitive();
+}
