@@ -16,27 +16,31 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// NaN written by a shader is seen (float targets, read back as f32), counted, and never
-/// passes: the deciding criterion is `non_finite`.
+/// NaN and Inf written by a shader are seen (float targets, read back as f32), counted,
+/// and never pass: the deciding criterion is `non_finite`.
 #[test]
-fn nan_from_a_shader_is_reported_and_fails() {
+fn nan_and_inf_from_a_shader_are_reported_and_fail() {
     let data = GraderData::locate(Some(&root().join("grader"))).unwrap();
     let grader = Grader::new(BackendChoice::Vulkan, data).unwrap();
     let task = grader.data.task("task1").unwrap();
-    let result = grader.grade(
-        &task,
-        &root().join("tests/extremes/nan"),
-        &Expected::Reference(root().join("reference_shaders")),
-    );
-    assert_eq!(result.status, Status::Failed);
-    for image in &result.images {
-        assert!(image.stats.nan_count > 0, "{}: no NaN counted", image.name);
-        assert_eq!(
-            image.verdict.deciding,
-            Some(Criterion::NonFinite),
-            "{}",
-            image.verdict.reason
-        );
+    let reference = Expected::Reference(root().join("reference_shaders"));
+    for case in ["nan", "inf"] {
+        let result = grader.grade(&task, &root().join("tests/extremes").join(case), &reference);
+        assert_eq!(result.status, Status::Failed, "{case}");
+        for image in &result.images {
+            let counted = if case == "nan" {
+                image.stats.nan_count
+            } else {
+                image.stats.inf_count
+            };
+            assert!(counted > 0, "{case} {}: none counted", image.name);
+            assert_eq!(
+                image.verdict.deciding,
+                Some(Criterion::NonFinite),
+                "{}",
+                image.verdict.reason
+            );
+        }
     }
 }
 
