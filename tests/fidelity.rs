@@ -1,10 +1,10 @@
 //! The grader as a measuring instrument: for every task, seeded bugs that must fail and
 //! correct solutions written differently that must pass (tests/fidelity/TASK/cases.toml),
-//! on lavapipe (Vulkan) and llvmpipe (GL).
+//! on lavapipe (Vulkan) and llvmpipe (GL). A case folder holds only the files it changes.
 
 use std::path::PathBuf;
 
-use shadergrade::grading::{Expected, Grader, GraderData, Status};
+use shadergrade::grading::{study, Expected, Grader, GraderData, Status};
 use shadergrade::render::BackendChoice;
 
 fn root() -> PathBuf {
@@ -44,7 +44,22 @@ fn corpus(backend: BackendChoice) {
         );
         for case in &cases.case {
             counted += 1;
-            let result = grader.grade(&task, &folder.join(&case.name), &reference);
+            let staged = std::env::temp_dir()
+                .join(format!(
+                    "shadergrade-fidelity-{}-{:?}",
+                    std::process::id(),
+                    backend
+                ))
+                .join(&task.name)
+                .join(&case.name);
+            let dir = study::stage_case(
+                &task,
+                &folder.join(&case.name),
+                &root().join("reference_shaders"),
+                &staged,
+            )
+            .unwrap();
+            let result = grader.grade(&task, &dir, &reference);
             let expected = if case.expect == "pass" {
                 Status::Passed
             } else {

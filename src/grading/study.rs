@@ -13,6 +13,27 @@ use super::run::{Expected, Grader};
 use super::task::TaskSpec;
 use super::Status;
 
+/// A corpus case's submission: the files the case folder holds, and the reference's for the
+/// task files it does not change (a case keeps only what it changes). Staged into `into`.
+pub fn stage_case(
+    task: &TaskSpec,
+    case: &Path,
+    reference: &Path,
+    into: &Path,
+) -> std::io::Result<PathBuf> {
+    std::fs::create_dir_all(into)?;
+    for file in task.student_files() {
+        let own = case.join(file);
+        let source = if own.is_file() {
+            own
+        } else {
+            reference.join(file)
+        };
+        std::fs::copy(source, into.join(file))?;
+    }
+    Ok(into.to_path_buf())
+}
+
 /// Multipliers on a task's thresholds.
 pub const PRESETS: [(&str, f32); 3] = [("strict", 0.5), ("default", 1.0), ("lenient", 2.0)];
 
@@ -97,9 +118,18 @@ pub fn run(
                     misses: Vec::new(),
                     false_failure_cases: Vec::new(),
                 };
+                let staging =
+                    std::env::temp_dir().join(format!("shadergrade-study-{}", std::process::id()));
                 let started = Instant::now();
                 for case in &cases.case {
-                    let dir: PathBuf = folder.join(&case.name);
+                    let Ok(dir) = stage_case(
+                        task,
+                        &folder.join(&case.name),
+                        reference,
+                        &staging.join(&task.name).join(&case.name),
+                    ) else {
+                        continue;
+                    };
                     let result = grader.grade(&graded, &dir, &expected);
                     if case.expect == "fail" {
                         row.bugs += 1;

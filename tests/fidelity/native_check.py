@@ -371,7 +371,11 @@ def task_files(task, folder):
     files = {}
     for stage, where in task["program"].items():
         kind, name = where.split(":", 1)
-        files[stage] = (FRAMEWORK if kind == "framework" else folder) / name
+        if kind == "framework":
+            files[stage] = FRAMEWORK / name
+        else:
+            # A case folder holds only the files it changes; the rest are the reference's.
+            files[stage] = folder / name if (folder / name).exists() else ROOT / "reference_shaders" / name
     return files
 
 
