@@ -1,16 +1,16 @@
 //! Numerical extremes, each with its expected behaviour stated and checked.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use shadergrade::compare::Criterion;
-use shadergrade::frontend::{self, InputLimits, Stage};
 use shadergrade::grading::{Expected, Grader, GraderData, Status};
 use shadergrade::render::cube::{direction_to_face, face_direction};
-use shadergrade::render::passes::{six_pass_update, Surroundings};
-use shadergrade::render::scene::{SceneSpec, SkyboxSpec};
+use shadergrade::render::passes::six_pass_update;
 use shadergrade::render::textures::skybox_texel;
-use shadergrade::render::{BackendChoice, Gpu, GpuScene, Program};
+use shadergrade::render::{BackendChoice, Gpu};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -65,47 +65,13 @@ fn face_ties_are_decided_the_same_way_every_time() {
     }
 }
 
-fn parsed(name: &str) -> frontend::ParsedShader {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("grader/shaders")
-        .join(name);
-    let limits = InputLimits::default();
-    let file = frontend::read_source(&path, &limits).unwrap();
-    frontend::parse_shader(file, Stage::from_path(&path).unwrap(), &limits).unwrap()
-}
-
 /// The smallest and a large face size both render with the convention intact: a 1x1 face
 /// is the skybox's colour in the face's direction (filtered), a 2048x2048 face shows the
 /// skybox texel of each sampled direction.
 #[test]
 fn one_pixel_and_2048_pixel_faces() {
     let gpu = Gpu::open(BackendChoice::Vulkan).unwrap();
-    let spec = SceneSpec {
-        name: "skybox".into(),
-        description: String::new(),
-        skybox: Some(SkyboxSpec { size: 64 }),
-        objects: Vec::new(),
-        central: None,
-        cameras: Vec::new(),
-        cube_center: [0.0; 3],
-    };
-    let scene = GpuScene::new(&gpu, &spec);
-    let programs = Surroundings {
-        skybox: Program::new(
-            &gpu,
-            "skybox",
-            &parsed("skybox_vertex.glsl"),
-            &parsed("skybox_fragment.glsl"),
-        )
-        .unwrap(),
-        object: Program::new(
-            &gpu,
-            "object",
-            &parsed("object_vertex.glsl"),
-            &parsed("object_fragment.glsl"),
-        )
-        .unwrap(),
-    };
+    let (scene, programs) = common::skybox_only(&gpu, 64);
     for size in [1u32, 2048] {
         let faces = six_pass_update(&gpu, &scene, &programs, size)
             .unwrap()

@@ -2,54 +2,18 @@
 //! device: the six-pass update of the skybox alone reproduces the skybox texture face for
 //! face, texel for texel, on every backend the machine has.
 
-use std::path::Path;
+mod common;
 
 use glam::Vec3;
-use shadergrade::frontend::{self, InputLimits, Stage};
 use shadergrade::render::cube::{direction_to_face, face_direction};
-use shadergrade::render::passes::{six_pass_update, Surroundings};
-use shadergrade::render::scene::{SceneSpec, SkyboxSpec};
+use shadergrade::render::passes::six_pass_update;
 use shadergrade::render::textures::skybox_texel;
-use shadergrade::render::{BackendChoice, Gpu, GpuScene, Program};
-
-fn parsed(name: &str) -> frontend::ParsedShader {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("grader/shaders")
-        .join(name);
-    let limits = InputLimits::default();
-    let file = frontend::read_source(&path, &limits).unwrap();
-    frontend::parse_shader(file, Stage::from_path(&path).unwrap(), &limits).unwrap()
-}
+use shadergrade::render::{BackendChoice, Gpu};
 
 fn check_backend(choice: BackendChoice) {
     let gpu = Gpu::open(choice).unwrap_or_else(|e| panic!("{choice}: {e}"));
     let size = 32;
-    let spec = SceneSpec {
-        name: "skybox only".into(),
-        description: String::new(),
-        skybox: Some(SkyboxSpec { size }),
-        objects: Vec::new(),
-        central: None,
-        cameras: Vec::new(),
-        cube_center: [0.0; 3],
-    };
-    let scene = GpuScene::new(&gpu, &spec);
-    let programs = Surroundings {
-        skybox: Program::new(
-            &gpu,
-            "skybox",
-            &parsed("skybox_vertex.glsl"),
-            &parsed("skybox_fragment.glsl"),
-        )
-        .unwrap(),
-        object: Program::new(
-            &gpu,
-            "object",
-            &parsed("object_vertex.glsl"),
-            &parsed("object_fragment.glsl"),
-        )
-        .unwrap(),
-    };
+    let (scene, programs) = common::skybox_only(&gpu, size);
     let target = six_pass_update(&gpu, &scene, &programs, size).unwrap();
     let faces = target.read(&gpu);
     for (face, image) in faces.iter().enumerate() {
