@@ -111,15 +111,30 @@ impl Fixture {
     }
 
     fn layered(&self, mesh: &GpuMesh, size: u32, chunk_limit: Option<u64>) -> Vec<FloatImage> {
+        let method = Method {
+            vertex: "grader/shaders/texture_to_cube_vertex.glsl",
+            geometry: Some("reference_shaders/texture_to_cube_geometry.glsl"),
+            instances: 1,
+        };
+        self.layered_with(&method, mesh, size, chunk_limit, false)
+    }
+
+    fn layered_with(
+        &self,
+        method: &Method,
+        mesh: &GpuMesh,
+        size: u32,
+        chunk_limit: Option<u64>,
+        inspect: bool,
+    ) -> Vec<FloatImage> {
+        let geometry = method.geometry.map(|path| parsed(&root().join(path)));
         let mut program = EmulatedProgram::new(
             &self.gpu,
-            "gs18",
-            &parsed(&root().join("grader/shaders/texture_to_cube_vertex.glsl")),
-            Some(&parsed(
-                &root().join("reference_shaders/texture_to_cube_geometry.glsl"),
-            )),
+            "layered",
+            &parsed(&root().join(method.vertex)),
+            geometry.as_ref(),
             &parsed(&root().join("grader/shaders/texture_to_cube_fragment.glsl")),
-            1,
+            method.instances,
         )
         .unwrap();
         program.chunk_limit = chunk_limit;
@@ -129,10 +144,42 @@ impl Fixture {
             values: cube_values(Vec3::ZERO).merged(&self.object),
             textures: self.textures(),
         };
-        program.encode(&self.gpu, &target, &[draw], false).unwrap();
+        program
+            .encode(&self.gpu, &target, &[draw], inspect)
+            .unwrap();
         target.read(&self.gpu)
     }
 }
+
+/// One of the lab's emulated methods, by its reference shaders.
+struct Method {
+    vertex: &'static str,
+    geometry: Option<&'static str>,
+    instances: u32,
+}
+
+const METHODS: [Method; 4] = [
+    Method {
+        vertex: "grader/shaders/texture_to_cube_vertex.glsl",
+        geometry: Some("reference_shaders/texture_to_cube_geometry.glsl"),
+        instances: 1,
+    },
+    Method {
+        vertex: "grader/shaders/texture_to_cube_vertex.glsl",
+        geometry: Some("reference_shaders/texture_to_cube_invocations_geometry.glsl"),
+        instances: 1,
+    },
+    Method {
+        vertex: "reference_shaders/texture_to_cube_instancing_vertex.glsl",
+        geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
+        instances: 6,
+    },
+    Method {
+        vertex: "reference_shaders/texture_to_cube_instancing_no_gs_vertex.glsl",
+        geometry: None,
+        instances: 6,
+    },
+];
 
 fn assert_faces_match(actual: &[FloatImage], expected: &[FloatImage], what: &str) {
     for (face, (a, e)) in actual.iter().zip(expected).enumerate() {
@@ -178,4 +225,36 @@ fn chunks_change_nothing_on_vulkan() {
 #[test]
 fn chunks_change_nothing_on_gl() {
     small_chunks(BackendChoice::Gl);
+}
+
+/// A plain update leaves out the triangles wholly outside their face's clip volume and writes
+/// only the vertices the others use; an inspected update (what grading reads back) keeps
+/// everything. Both must give the same pixels, on spheres turned so that they straddle the
+/// faces' edges and corners, where the clip planes cut triangles.
+fn culling_changes_no_pixel(backend: BackendChoice) {
+    let mut fixture = Fixture::new(backend);
+    let turn = Mat4::from_rotation_y(0.785) * Mat4::from_rotation_x(0.615);
+    fixture
+        .object
+        .set("model", Value::Mat4(turn))
+        .set("normal_matrix", Value::Mat4(turn));
+    let gpu_mesh = GpuMesh::new(&fixture.gpu, "turned", &six_spheres(3_000));
+    let six = fixture.six_passes(&gpu_mesh, 48);
+    for method in &METHODS {
+        let what = format!("{} {:?}", method.vertex, method.geometry);
+        let plain = fixture.layered_with(method, &gpu_mesh, 48, None, false);
+        let inspected = fixture.layered_with(method, &gpu_mesh, 48, None, true);
+        assert_eq!(plain, inspected, "{what} on {}", fixture.gpu.adapter);
+        assert_faces_match(&plain, &six, &what);
+    }
+}
+
+#[test]
+fn culling_changes_no_pixel_on_vulkan() {
+    culling_changes_no_pixel(BackendChoice::Vulkan);
+}
+
+#[test]
+fn culling_changes_no_pixel_on_gl() {
+    culling_changes_no_pixel(BackendChoice::Gl);
 }

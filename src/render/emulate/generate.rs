@@ -17,6 +17,20 @@ pub const WORKGROUP: u32 = 64;
 /// A marker in a triangle slot that no triangle was emitted there.
 pub const UNUSED: u32 = u32::MAX;
 
+/// A flag on a triangle slot's third vertex index: the triangle lies wholly outside one
+/// plane of the clip volume, so it cannot cover a pixel and the compaction leaves it out of
+/// its face's draw. The test is linear in homogeneous coordinates (all three corners beyond
+/// the same plane), exactly the rasteriser's trivial reject, so the image cannot change; a
+/// NaN corner fails every comparison and keeps its triangle. The emitted triangles (and
+/// the report on them) are unchanged.
+pub const CULLED: u32 = 1 << 31;
+
+/// GLSL of `_sg_outcode(p)`: one bit per plane of WebGPU's clip volume that `p` is beyond.
+pub const OUTCODE: &str = "uint _sg_outcode(vec4 p) { uint c = 0u; \
+    if (p.x > p.w) { c = c | 1u; } if (p.x < -p.w) { c = c | 2u; } \
+    if (p.y > p.w) { c = c | 4u; } if (p.y < -p.w) { c = c | 8u; } \
+    if (p.z > p.w) { c = c | 16u; } if (p.z < 0.0) { c = c | 32u; } return c; }";
+
 /// Where each attribute the scenes offer sits in a vertex of the mesh, in floats.
 pub const ATTRIBUTE_WORDS: [(&str, u32, u32); 3] =
     [("position", 0, 3), ("normal", 3, 3), ("tex_coord", 6, 2)];
@@ -74,6 +88,14 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
     (prelude, epilogue)
 }
 
+/// GLSL of the position of vertex record `index` in a float array of records.
+fn position_load(buffer: &str, index: &str, stride: u32) -> String {
+    let words: Vec<String> = (0..4)
+        .map(|i| format!("{buffer}[{index} * {stride}u + {}u]", POSITION_OFFSET + i))
+        .collect();
+    format!("vec4({})", words.join(", "))
+}
+
 fn position_store(buffer: &str, base: &str) -> String {
     ["x", "y", "z", "w"]
         .iter()
@@ -99,39 +121,94 @@ pub fn geometry_stage(
 ) -> (String, String) {
     let max_vertices = layout.max_vertices;
     let max_triangles = max_vertices.saturating_sub(2).max(1);
-    let mut stores = String::new();
-    for output in declarations.varyings(Direction::Out) {
-        if let Some(field) = record.field(&output.key) {
-            stores.push_str(&field.store("_sg_gs_vertices", "_sg_base", &output.variable));
-        }
-    }
+    let outputs: Vec<(&str, &str)> = declarations
+        .varyings(Direction::Out)
+        .map(|output| (output.key.as_str(), output.variable.as_str()))
+        .collect();
+    let words = record.vec4_values("_sg_gl_Position", "_sg_gl_Layer", |key| {
+        outputs
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, variable)| variable.to_string())
+    });
+    let wide = words.len();
+    // The record of the vertex just emitted (r0) and of the two before it in the strip (r1,
+    // r2), kept in registers so that a vertex is written only once a triangle that can
+    // cover a pixel uses it: most of what a layered shader emits lands outside its face.
+    let ring = |name: &str| -> String {
+        (0..wide)
+            .map(|k| format!("vec4 _sg_{name}_{k}; "))
+            .collect()
+    };
+    let params: String = (0..wide)
+        .map(|k| format!("vec4 w{k}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let store_body: String = (0..wide)
+        .map(|k| format!("_sg_gs_vertices[vertex * {wide}u + {k}u] = w{k}; "))
+        .collect();
+    let args = |name: &str| -> String {
+        (0..wide)
+            .map(|k| format!("_sg_{name}_{k}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let fill: String = words
+        .iter()
+        .enumerate()
+        .map(|(k, value)| format!("_sg_r0_{k} = {value}; "))
+        .collect();
+    let shift: String = (0..wide)
+        .map(|k| format!("_sg_r2_{k} = _sg_r1_{k}; _sg_r1_{k} = _sg_r0_{k}; "))
+        .collect();
     let prelude = format!(
         "layout(local_size_x = {WORKGROUP}) in; \
          layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ float _sg_vs_out[]; }}; \
          layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }}; \
-         layout(std430, set = 1, binding = 2) buffer _sg_GeometryVertices {{ float _sg_gs_vertices[]; }}; \
+         layout(std430, set = 1, binding = 2) buffer _sg_GeometryVertices {{ vec4 _sg_gs_vertices[]; }}; \
          layout(std430, set = 1, binding = 3) buffer _sg_GeometryTriangles {{ uvec4 _sg_gs_triangles[]; }}; \
          layout(std430, set = 1, binding = 4) buffer _sg_GeometryCounts {{ uvec4 _sg_gs_counts[]; }}; \
-         layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }}; \
-         uint _sg_slot = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; \
+         layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_write_all; uint _sg_u2; uint _sg_u3; }}; \
+         uint _sg_slot = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; \
+         uint _sg_outside1 = 0u; uint _sg_outside2 = 0u; \
+         bool _sg_written1 = false; bool _sg_written2 = false; \
+         {r0}{r1}{r2} \
+         {OUTCODE} \
+         void _sg_store(uint vertex, {params}) {{ {store_body}}} \
          void _sg_EmitVertex() {{ \
            if (_sg_emitted >= {max_vertices}u) {{ _sg_dropped += 1u; return; }} \
            uint _sg_vertex = _sg_slot * {max_vertices}u + _sg_emitted; \
-           uint _sg_base = _sg_vertex * {stride}u; \
-           {position} \
-           _sg_gs_vertices[_sg_base + {LAYER_OFFSET}u] = intBitsToFloat(_sg_gl_Layer); \
-           {stores} \
+           {fill} \
+           bool _sg_written0 = _sg_write_all != 0u; \
+           if (_sg_written0) {{ _sg_store(_sg_vertex, {a0}); }} \
+           uint _sg_outside = _sg_outcode(_sg_gl_Position); \
            _sg_emitted += 1u; _sg_strip += 1u; \
            if (_sg_strip >= 3u && _sg_triangles < {max_triangles}u) {{ \
              uint _sg_a = _sg_vertex - 2u; uint _sg_b = _sg_vertex - 1u; \
              if (((_sg_strip - 3u) & 1u) == 1u) {{ _sg_a = _sg_vertex - 1u; _sg_b = _sg_vertex - 2u; }} \
-             _sg_gs_triangles[_sg_slot * {max_triangles}u + _sg_triangles] = uvec4(_sg_vertex, _sg_a, _sg_b, uint(_sg_gl_Layer)); \
+             bool _sg_culled = (_sg_outside & _sg_outside1 & _sg_outside2) != 0u; \
+             if (_sg_culled) {{ _sg_b = _sg_b | {CULLED}u; }} else {{ \
+               if (!_sg_written0) {{ _sg_store(_sg_vertex, {a0}); _sg_written0 = true; }} \
+               if (!_sg_written1) {{ _sg_store(_sg_vertex - 1u, {a1}); _sg_written1 = true; }} \
+               if (!_sg_written2) {{ _sg_store(_sg_vertex - 2u, {a2}); _sg_written2 = true; }} \
+             }} \
+             if (!_sg_culled || _sg_write_all != 0u) {{ \
+               _sg_gs_triangles[_sg_slot * {max_triangles}u + _sg_stored] = uvec4(_sg_vertex, _sg_a, _sg_b, uint(_sg_gl_Layer)); \
+               _sg_stored += 1u; \
+             }} \
              _sg_triangles += 1u; \
            }} \
+           {shift} \
+           _sg_written2 = _sg_written1; _sg_written1 = _sg_written0; \
+           _sg_outside2 = _sg_outside1; _sg_outside1 = _sg_outside; \
          }} \
          void _sg_EndPrimitive() {{ _sg_strip = 0u; }} ",
-        stride = record.stride,
-        position = position_store("_sg_gs_vertices", "_sg_base"),
+        r0 = ring("r0"),
+        r1 = ring("r1"),
+        r2 = ring("r2"),
+        a0 = args("r0"),
+        a1 = args("r1"),
+        a2 = args("r2"),
     );
     let corners = layout.input.vertex_count();
     let mut loads = String::new();
@@ -164,7 +241,7 @@ pub fn geometry_stage(
         _sg_gl_in_Position[_sg_k] = vec4({position_load});
 {loads}    }}
     _sg_student_main();
-    _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, 0u);
+    _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, _sg_stored);
 }}
 ",
         invocations = layout.invocations,
@@ -185,6 +262,7 @@ layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ float 
 layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }};
 layout(std430, set = 1, binding = 2) buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
 layout(std140, set = 1, binding = 3) uniform _sg_AssemblyDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }};
+{OUTCODE}
 void main() {{
     uint id = gl_GlobalInvocationID.x + _sg_first;
     if (id >= _sg_total) {{ return; }}
@@ -195,10 +273,14 @@ void main() {{
     uint b = base + _sg_indices[primitive * 3u + 1u];
     uint c = base + _sg_indices[primitive * 3u + 2u];
     uint layer = floatBitsToUint(_sg_vs_out[c * {stride}u + {LAYER_OFFSET}u]);
-    _sg_triangles[id - _sg_first] = uvec4(c, a, b, layer);
+    uint outside = _sg_outcode({pa}) & _sg_outcode({pb}) & _sg_outcode({pc});
+    _sg_triangles[id - _sg_first] = uvec4(c, a, outside != 0u ? b | {CULLED}u : b, layer);
 }}
 ",
-        stride = record.stride
+        stride = record.stride,
+        pa = position_load("_sg_vs_out", "a", record.stride),
+        pb = position_load("_sg_vs_out", "b", record.stride),
+        pc = position_load("_sg_vs_out", "c", record.stride),
     )
 }
 
@@ -259,7 +341,7 @@ pub const COMPACTION_RANGE: u32 = 64;
 /// order survives without atomics.
 pub fn compaction_shader(phase: &str, group_size: u32, counted: bool) -> String {
     let used = if counted {
-        "_sg_group_counts[g].z".to_owned()
+        "_sg_group_counts[g].w".to_owned()
     } else {
         "1u".to_owned()
     };
@@ -270,7 +352,7 @@ pub fn compaction_shader(phase: &str, group_size: u32, counted: bool) -> String 
         uint used = min({used}, {group_size}u);
         for (uint k = 0u; k < used; k++) {{
             uvec4 tri = _sg_slots[g * {group_size}u + k];
-            if (tri.x != {UNUSED}u && tri.w < 6u) {{ {action} }}
+            if (tri.x != {UNUSED}u && tri.w < 6u && (tri.z & {CULLED}u) == 0u) {{ {action} }}
         }}
     }}"
         )

@@ -273,8 +273,20 @@ impl EmulatedProgram {
             .chain(std::iter::once(fragment))
             .collect();
         let plans = link(&chain)?;
-        let vertex_record = Record::of(&vertex.declarations, Direction::Out)
-            .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
+        // Each record carries only what the next stage reads.
+        let reads = |shader: &ParsedShader| -> Vec<String> {
+            shader
+                .declarations
+                .varyings(Direction::In)
+                .map(|input| input.key.clone())
+                .collect()
+        };
+        let fragment_reads = reads(fragment);
+        let vertex_readers = reads(geometry.unwrap_or(fragment));
+        let vertex_record = Record::of_read(&vertex.declarations, Direction::Out, |key| {
+            vertex_readers.iter().any(|k| k == key)
+        })
+        .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
         let (prelude, epilogue) = generate::vertex_stage(&vertex.declarations, &vertex_record);
         let vertex_compiled =
             vertex.compile(&plans[0], &StageForm::Emulated { prelude, epilogue })?;
@@ -308,9 +320,10 @@ impl EmulatedProgram {
                         "the emulated geometry stage rasterises `triangle_strip` output only; points and line strips are not drawn".into(),
                     ));
                 }
-                let record = Record::of(&geometry.declarations, Direction::Out).map_err(|u| {
-                    unsupported(&geometry.file, format!("`{}`: {}", u.key, u.reason))
-                })?;
+                let record = Record::of_read(&geometry.declarations, Direction::Out, |key| {
+                    fragment_reads.iter().any(|k| k == key)
+                })
+                .map_err(|u| unsupported(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
                 let (prelude, epilogue) = generate::geometry_stage(
                     &geometry.declarations,
                     &layout,
@@ -731,7 +744,10 @@ impl EmulatedProgram {
                                         draw.mesh.vertex_count,
                                         first_invocation as u32,
                                         (first_invocation + invocations) as u32,
-                                        0,
+                                        // Inspection reads every emitted vertex back; a
+                                        // plain update writes only those of triangles
+                                        // that can cover a pixel.
+                                        u32::from(inspect),
                                         0,
                                         0,
                                     ],
@@ -964,7 +980,7 @@ impl Readback {
                             .chunks_exact(4 * group_size as usize)
                             .zip(counts.chunks_exact(4))
                             .flat_map(|(slots, count)| {
-                                slots[..4 * (count[2].min(group_size) as usize)].to_vec()
+                                slots[..4 * (count[3].min(group_size) as usize)].to_vec()
                             })
                             .collect(),
                         _ => words,
@@ -987,8 +1003,10 @@ impl Readback {
                         } else {
                             report.out_of_range_layers += 1;
                         }
-                        let corners: Vec<&[u32]> =
-                            triangle[..3].iter().filter_map(|&i| vertex(i)).collect();
+                        let corners: Vec<&[u32]> = triangle[..3]
+                            .iter()
+                            .filter_map(|&i| vertex(i & !generate::CULLED))
+                            .collect();
                         let layers: Vec<u32> = corners
                             .iter()
                             .map(|v| v[record::LAYER_OFFSET as usize])

@@ -124,9 +124,23 @@ fn field_type(v: &Varying) -> Result<(Scalar, u32), Unsupported> {
 impl Record {
     /// The layout of a stage's outputs (`Direction::Out`) or inputs (`Direction::In`).
     pub fn of(declarations: &Declarations, direction: Direction) -> Result<Record, Unsupported> {
+        Record::of_read(declarations, direction, |_| true)
+    }
+
+    /// The layout of the outputs the next stage reads (`read(key)`): an output nobody reads
+    /// would be written for every vertex and never loaded, which on a CPU rasteriser costs
+    /// as much as the useful words.
+    pub fn of_read(
+        declarations: &Declarations,
+        direction: Direction,
+        read: impl Fn(&str) -> bool,
+    ) -> Result<Record, Unsupported> {
         let mut fields = Vec::new();
         let mut offset = FIRST_FIELD;
-        for varying in declarations.varyings(direction) {
+        for varying in declarations
+            .varyings(direction)
+            .filter(|varying| read(&varying.key))
+        {
             let (scalar, components) = field_type(varying)?;
             fields.push(Field {
                 key: varying.key.clone(),
@@ -145,6 +159,43 @@ impl Record {
 
     pub fn field(&self, key: &str) -> Option<&Field> {
         self.fields.iter().find(|f| f.key == key)
+    }
+
+    /// GLSL of the record as `vec4`s, for wide stores: `position` and `layer` name the
+    /// built-ins, `value(key)` the GLSL of a user output (None leaves its words zero).
+    pub fn vec4_values(
+        &self,
+        position: &str,
+        layer: &str,
+        value: impl Fn(&str) -> Option<String>,
+    ) -> Vec<String> {
+        let swizzle = ["x", "y", "z", "w"];
+        let mut words = vec!["0.0".to_owned(); self.stride as usize];
+        for (i, c) in swizzle.iter().enumerate() {
+            words[POSITION_OFFSET as usize + i] = format!("{position}.{c}");
+        }
+        words[LAYER_OFFSET as usize] = format!("intBitsToFloat({layer})");
+        for field in &self.fields {
+            let Some(value) = value(&field.key) else {
+                continue;
+            };
+            for i in 0..field.components {
+                let component = if field.components == 1 {
+                    value.clone()
+                } else {
+                    format!("{value}.{}", swizzle[i as usize])
+                };
+                words[(field.offset + i) as usize] = match field.scalar {
+                    Scalar::Int => format!("intBitsToFloat({component})"),
+                    Scalar::UInt => format!("uintBitsToFloat({component})"),
+                    _ => component,
+                };
+            }
+        }
+        words
+            .chunks(4)
+            .map(|chunk| format!("vec4({})", chunk.join(", ")))
+            .collect()
     }
 }
 
