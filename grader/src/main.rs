@@ -147,6 +147,9 @@ struct StudyArgs {
     /// Cube face sizes to try.
     #[arg(long, value_delimiter = ',', default_values_t = [64u32, 128, 256, 512, 1024])]
     sizes: Vec<u32>,
+    /// Samples per pixel to try (1 and 4 are what WebGPU offers).
+    #[arg(long, value_delimiter = ',', default_values_t = [1u32, 4])]
+    samples: Vec<u32>,
     /// Only these tasks (comma-separated; default: every task with a corpus).
     #[arg(long, value_delimiter = ',')]
     tasks: Vec<String>,
@@ -625,6 +628,10 @@ fn kit(
 
 fn study(args: &StudyArgs) -> Result<Outcome> {
     use shadergrade::grading::study;
+    use shadergrade::render::target::SAMPLE_COUNTS;
+    if let Some(n) = args.samples.iter().find(|n| !SAMPLE_COUNTS.contains(n)) {
+        anyhow::bail!("--samples {n}: WebGPU draws with 1 or 4 samples per pixel");
+    }
     let data = GraderData::locate(args.common.data.data.as_deref())?;
     let tasks: Vec<TaskSpec> = if args.tasks.is_empty() {
         data.tasks()?
@@ -642,12 +649,15 @@ fn study(args: &StudyArgs) -> Result<Outcome> {
         &tasks,
         &args.corpus,
         &args.reference,
-        &args.sizes,
-        &study::PRESETS,
+        &study::StudyGrid {
+            sizes: &args.sizes,
+            samples: &args.samples,
+            presets: &study::PRESETS,
+        },
         &mut |row| {
             eprintln!(
-            "  {:<13} {:>5} {:<8} bugs caught {}/{}, false failures {}/{}, {:.1} ms per grading",
-            row.task, row.cube_size, row.preset, row.bugs_caught, row.bugs, row.false_failures, row.correct, row.ms_per_grading
+            "  {:<13} {:>5} x{} {:<8} bugs caught {}/{}, false failures {}/{}, {:.1} ms per grading",
+            row.task, row.cube_size, row.samples, row.preset, row.bugs_caught, row.bugs, row.false_failures, row.correct, row.ms_per_grading
         );
         },
     );

@@ -193,6 +193,7 @@ impl Grader {
         label: &str,
         spec: &ProgramSpec,
         student_dir: &Path,
+        samples: u32,
     ) -> Result<Program, Problem> {
         if spec.geometry.is_some() {
             return Err(internal(
@@ -200,7 +201,8 @@ impl Grader {
             ));
         }
         let parsed = self.parse_program(spec, student_dir)?;
-        Program::new(&self.gpu, label, &parsed[0], &parsed[1]).map_err(|e| program_problem(e, None))
+        Program::multisampled(&self.gpu, label, &parsed[0], &parsed[1], samples)
+            .map_err(|e| program_problem(e, None))
     }
 
     /// Builds the program under test for the task's method.
@@ -215,6 +217,7 @@ impl Grader {
                 label,
                 &task.program,
                 student_dir,
+                task.render.samples,
             )?)),
             Method::Layered => {
                 let settings = task.layered.as_ref().ok_or_else(|| {
@@ -229,13 +232,14 @@ impl Grader {
                     [vertex, fragment] => (vertex, None, fragment),
                     _ => return Err(internal("a layered program has a vertex, an optional geometry and a fragment shader")),
                 };
-                EmulatedProgram::new(
+                EmulatedProgram::multisampled(
                     &self.gpu,
                     label,
                     vertex,
                     geometry,
                     fragment,
                     settings.instances,
+                    task.render.samples,
                 )
                 .map(|p| Built::Emulated(Box::new(p)))
                 .map_err(|e| program_problem(e, None))
@@ -245,8 +249,8 @@ impl Grader {
 
     fn prepared(&self, task: &TaskSpec) -> Result<Rc<Prepared>, Problem> {
         let key = format!(
-            "{}|{}|{:?}|{:?}",
-            task.scene, task.render.cube_size, task.surroundings, task.layered
+            "{}|{}|{}|{:?}|{:?}",
+            task.scene, task.render.cube_size, task.render.samples, task.surroundings, task.layered
         );
         if let Some(prepared) = self.prepared.borrow().get(&key) {
             return Ok(prepared.clone());
@@ -258,8 +262,18 @@ impl Grader {
         let scene = GpuScene::new(&self.gpu, &spec);
         let framework = self.data.root.join("shaders");
         let surroundings = Surroundings {
-            skybox: self.program("skybox", &task.surroundings.skybox, &framework)?,
-            object: self.program("object", &task.surroundings.object, &framework)?,
+            skybox: self.program(
+                "skybox",
+                &task.surroundings.skybox,
+                &framework,
+                task.render.samples,
+            )?,
+            object: self.program(
+                "object",
+                &task.surroundings.object,
+                &framework,
+                task.render.samples,
+            )?,
         };
         let mut prepared = Prepared {
             scene,
@@ -282,12 +296,13 @@ impl Grader {
                 let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
                 // The baseline the layered methods are compared with: the same draws, six
                 // cameras, six passes. The first run warms the driver; the second is timed.
-                let target = Target::new(
+                let target = Target::multisampled(
                     &self.gpu,
                     "six passes",
                     task.render.cube_size,
                     task.render.cube_size,
                     6,
+                    task.render.samples,
                 );
                 let mut best = f64::INFINITY;
                 for _ in 0..2 {
@@ -347,12 +362,13 @@ impl Grader {
     pub fn six_pass_faces(&self, task: &TaskSpec) -> Result<Vec<FloatImage>, Problem> {
         let prepared = self.prepared(task)?;
         let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
-        let target = Target::new(
+        let target = Target::multisampled(
             &self.gpu,
             "six passes",
             task.render.cube_size,
             task.render.cube_size,
             6,
+            task.render.samples,
         );
         self.six_pass_set(&prepared, draw_set, &target)
             .map_err(|e| internal(e.to_string()))?;
@@ -388,7 +404,14 @@ impl Grader {
                             instances: 1,
                         });
                     }
-                    let target = Target::new(&self.gpu, &camera.name, size, size, 1);
+                    let target = Target::multisampled(
+                        &self.gpu,
+                        &camera.name,
+                        size,
+                        size,
+                        1,
+                        task.render.samples,
+                    );
                     encode_layer(&self.gpu, &mut encoder, &target, 0, &draws)?;
                     targets.push((camera.name.clone(), target));
                 }
@@ -431,7 +454,8 @@ impl Grader {
                     }],
                 };
                 let size = task.render.cube_size;
-                let target = Target::new(&self.gpu, "layered", size, size, 6);
+                let target =
+                    Target::multisampled(&self.gpu, "layered", size, size, 6, task.render.samples);
                 // Timed without inspection, as the six-pass baseline is: the first run warms
                 // the driver up, the second is timed.
                 let mut method_ms = f64::INFINITY;
@@ -476,8 +500,8 @@ impl Grader {
         // The same task at another size (as `grade study` grades it) is another rendering.
         let key = (
             format!(
-                "{}@{}/{}",
-                task.name, task.render.cube_size, task.render.view_size
+                "{}@{}/{}x{}",
+                task.name, task.render.cube_size, task.render.view_size, task.render.samples
             ),
             dir.display().to_string(),
         );

@@ -34,6 +34,14 @@ pub fn stage_case(
     Ok(into.to_path_buf())
 }
 
+/// The settings a study tries: every combination of a cube size, a sample count and a
+/// tolerance preset.
+pub struct StudyGrid<'a> {
+    pub sizes: &'a [u32],
+    pub samples: &'a [u32],
+    pub presets: &'a [(&'a str, f32)],
+}
+
 /// Multipliers on a task's thresholds.
 pub const PRESETS: [(&str, f32); 3] = [("strict", 0.5), ("default", 1.0), ("lenient", 2.0)];
 
@@ -42,6 +50,7 @@ pub struct StudyRow {
     pub task: String,
     pub cube_size: u32,
     pub view_size: u32,
+    pub samples: u32,
     pub preset: String,
     pub bugs: usize,
     pub bugs_caught: usize,
@@ -64,9 +73,10 @@ struct Case {
     expect: String,
 }
 
-/// The task at another size and preset.
-pub fn variant(task: &TaskSpec, cube_size: u32, preset: f32) -> TaskSpec {
+/// The task at another size, sample count and preset.
+pub fn variant(task: &TaskSpec, cube_size: u32, samples: u32, preset: f32) -> TaskSpec {
     let mut task = task.clone();
+    task.render.samples = samples;
     // Views scale with the cube so that a texel covers the same share of a view.
     task.render.view_size =
         (task.render.view_size * cube_size / task.render.cube_size.max(1)).max(16);
@@ -86,10 +96,14 @@ pub fn run(
     tasks: &[TaskSpec],
     corpus: &Path,
     reference: &Path,
-    sizes: &[u32],
-    presets: &[(&str, f32)],
+    grid: &StudyGrid<'_>,
     progress: &mut dyn FnMut(&StudyRow),
 ) -> Vec<StudyRow> {
+    let StudyGrid {
+        sizes,
+        samples,
+        presets,
+    } = grid;
     let mut rows = Vec::new();
     for task in tasks {
         let folder = corpus.join(&task.name);
@@ -99,80 +113,100 @@ pub fn run(
         else {
             continue;
         };
-        for &size in sizes {
-            for &(preset, factor) in presets {
-                let graded = variant(task, size, factor);
-                let expected = Expected::Reference(reference.to_path_buf());
-                // Render the reference once before timing, as a batch does.
-                let _ = grader.grade(&graded, reference, &expected);
-                let mut row = StudyRow {
-                    task: task.name.clone(),
-                    cube_size: size,
-                    view_size: graded.render.view_size,
-                    preset: preset.to_owned(),
-                    bugs: 0,
-                    bugs_caught: 0,
-                    correct: 0,
-                    false_failures: 0,
-                    ms_per_grading: 0.0,
-                    misses: Vec::new(),
-                    false_failure_cases: Vec::new(),
+        let grid = sizes.iter().flat_map(|&size| {
+            samples.iter().flat_map(move |&count| {
+                presets
+                    .iter()
+                    .map(move |&(preset, factor)| (size, count, preset, factor))
+            })
+        });
+        for (size, samples, preset, factor) in grid {
+            let graded = variant(task, size, samples, factor);
+            let expected = Expected::Reference(reference.to_path_buf());
+            // Render the reference once before timing, as a batch does.
+            let _ = grader.grade(&graded, reference, &expected);
+            let mut row = StudyRow {
+                task: task.name.clone(),
+                cube_size: size,
+                view_size: graded.render.view_size,
+                samples,
+                preset: preset.to_owned(),
+                bugs: 0,
+                bugs_caught: 0,
+                correct: 0,
+                false_failures: 0,
+                ms_per_grading: 0.0,
+                misses: Vec::new(),
+                false_failure_cases: Vec::new(),
+            };
+            let staging =
+                std::env::temp_dir().join(format!("shadergrade-study-{}", std::process::id()));
+            let started = Instant::now();
+            for case in &cases.case {
+                let Ok(dir) = stage_case(
+                    task,
+                    &folder.join(&case.name),
+                    reference,
+                    &staging.join(&task.name).join(&case.name),
+                ) else {
+                    continue;
                 };
-                let staging =
-                    std::env::temp_dir().join(format!("shadergrade-study-{}", std::process::id()));
-                let started = Instant::now();
-                for case in &cases.case {
-                    let Ok(dir) = stage_case(
-                        task,
-                        &folder.join(&case.name),
-                        reference,
-                        &staging.join(&task.name).join(&case.name),
-                    ) else {
-                        continue;
-                    };
-                    let result = grader.grade(&graded, &dir, &expected);
-                    if case.expect == "fail" {
-                        row.bugs += 1;
-                        if result.status == Status::Failed {
-                            row.bugs_caught += 1;
-                        } else {
-                            row.misses.push(case.name.clone());
-                        }
+                let result = grader.grade(&graded, &dir, &expected);
+                if case.expect == "fail" {
+                    row.bugs += 1;
+                    if result.status == Status::Failed {
+                        row.bugs_caught += 1;
                     } else {
-                        row.correct += 1;
-                        if result.status != Status::Passed {
-                            row.false_failures += 1;
-                            row.false_failure_cases.push(case.name.clone());
-                        }
+                        row.misses.push(case.name.clone());
+                    }
+                } else {
+                    row.correct += 1;
+                    if result.status != Status::Passed {
+                        row.false_failures += 1;
+                        row.false_failure_cases.push(case.name.clone());
                     }
                 }
-                row.ms_per_grading =
-                    started.elapsed().as_secs_f64() * 1000.0 / cases.case.len().max(1) as f64;
-                progress(&row);
-                rows.push(row);
             }
+            row.ms_per_grading =
+                started.elapsed().as_secs_f64() * 1000.0 / cases.case.len().max(1) as f64;
+            progress(&row);
+            rows.push(row);
         }
     }
     rows
 }
 
+/// How a setting ranks by cost: the pixels drawn (face size squared times samples), then the
+/// default preset before the others at the same cost.
+fn cost(row: &StudyRow) -> (u64, bool) {
+    (
+        u64::from(row.cube_size).pow(2) * u64::from(row.samples),
+        row.preset != "default",
+    )
+}
+
+fn clean(row: &StudyRow) -> bool {
+    row.bugs_caught == row.bugs && row.false_failures == 0
+}
+
+/// The cheapest setting of `task` that catches every seeded bug with no false failure.
+pub fn cheapest_clean<'a>(rows: &'a [StudyRow], task: &str) -> Option<&'a StudyRow> {
+    rows.iter()
+        .filter(|r| r.task == task && clean(r))
+        .min_by_key(|r| cost(r))
+}
+
 /// The study as a Markdown table, with the cheapest clean setting per task marked.
 pub fn table(rows: &[StudyRow]) -> String {
-    let mut out = String::from("| task | cube | view | preset | bugs caught | false failures | ms per grading | |\n|---|---|---|---|---|---|---|---|\n");
+    let mut out = String::from("| task | cube | view | samples | preset | bugs caught | false failures | ms per grading | |\n|---|---|---|---|---|---|---|---|---|\n");
     for row in rows {
-        let clean = row.bugs_caught == row.bugs && row.false_failures == 0;
-        let cheapest = clean
-            && rows
-                .iter()
-                .filter(|r| r.task == row.task && r.bugs_caught == r.bugs && r.false_failures == 0)
-                .all(|r| {
-                    (r.cube_size, r.preset != "default") >= (row.cube_size, row.preset != "default")
-                });
+        let cheapest = cheapest_clean(rows, &row.task).is_some_and(|c| std::ptr::eq(c, row));
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {}/{} | {}/{} | {:.1} | {} |\n",
+            "| {} | {} | {} | {} | {} | {}/{} | {}/{} | {:.1} | {} |\n",
             row.task,
             row.cube_size,
             row.view_size,
+            row.samples,
             row.preset,
             row.bugs_caught,
             row.bugs,
@@ -226,15 +260,37 @@ pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::
         RGBColor(30, 30, 30),
         RGBColor(31, 119, 180),
     ];
-    for (index, (preset, _)) in PRESETS.iter().enumerate() {
+    let sample_counts: Vec<u32> = {
+        let mut s: Vec<u32> = rows.iter().map(|r| r.samples).collect();
+        s.sort_unstable();
+        s.dedup();
+        s
+    };
+    let lines = PRESETS
+        .iter()
+        .enumerate()
+        .flat_map(|(index, (preset, _))| sample_counts.iter().map(move |&n| (index, *preset, n)));
+    for (index, preset, samples) in lines {
+        // One colour per preset; four samples draw thicker than one.
         let color = colors[index % colors.len()];
+        let width = if samples > 1 { 4 } else { 2 };
+        let label = format!(
+            "{preset}, {samples} sample{}",
+            if samples > 1 { "s" } else { "" }
+        );
         let share = |caught: fn(&StudyRow) -> (usize, usize)| -> Vec<(f64, f64)> {
             sizes
                 .iter()
+                .filter(|&&size| {
+                    rows.iter()
+                        .any(|r| r.cube_size == size && r.preset == preset && r.samples == samples)
+                })
                 .map(|&size| {
                     let (hit, all) = rows
                         .iter()
-                        .filter(|r| r.cube_size == size && r.preset == *preset)
+                        .filter(|r| {
+                            r.cube_size == size && r.preset == preset && r.samples == samples
+                        })
                         .map(caught)
                         .fold((0, 0), |(a, b), (c, d)| (a + c, b + d));
                     (
@@ -249,10 +305,14 @@ pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::
                 .collect()
         };
         let caught = share(|r| (r.bugs_caught, r.bugs));
-        let series = chart.draw_series(LineSeries::new(caught.clone(), color.stroke_width(2)))?;
+        if caught.is_empty() {
+            continue;
+        }
+        let series =
+            chart.draw_series(LineSeries::new(caught.clone(), color.stroke_width(width)))?;
         if labelled {
-            series.label(*preset).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            series.label(label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
             });
         }
         chart.draw_series(caught.iter().map(|&p| Circle::new(p, 3, color.filled())))?;

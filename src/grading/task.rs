@@ -115,6 +115,14 @@ pub struct RenderSettings {
     /// Width and height of each main view.
     #[serde(default = "default_view_size")]
     pub view_size: u32,
+    /// Samples per pixel of every target (1 or 4): four smooth the edges of objects and
+    /// of the faces' seams, at about the cost of drawing four times the pixels.
+    #[serde(default = "default_samples")]
+    pub samples: u32,
+}
+
+fn default_samples() -> u32 {
+    1
 }
 
 fn default_view_size() -> u32 {
@@ -159,7 +167,14 @@ impl TaskSpec {
             message,
         };
         let text = std::fs::read_to_string(path).map_err(|e| error(e.to_string()))?;
-        toml::from_str(&text).map_err(|e| error(e.to_string()))
+        let task: TaskSpec = toml::from_str(&text).map_err(|e| error(e.to_string()))?;
+        if !crate::render::target::SAMPLE_COUNTS.contains(&task.render.samples) {
+            return Err(error(format!(
+                "render.samples = {}: WebGPU draws with 1 or 4 samples per pixel",
+                task.render.samples
+            )));
+        }
+        Ok(task)
     }
 
     /// The files a student writes for this task.

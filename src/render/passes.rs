@@ -52,35 +52,18 @@ pub fn encode_layer(
     layer: u32,
     draws: &[Draw<'_>],
 ) -> Result<(), BindError> {
+    if let Some(draw) = draws.iter().find(|d| d.program.samples != target.samples) {
+        return Err(BindError::SampleCount {
+            program: draw.program.label.clone(),
+            program_samples: draw.program.samples,
+            target_samples: target.samples,
+        });
+    }
     let bind_groups = draws
         .iter()
         .map(|d| d.program.bind_group(gpu, &d.values, &d.textures))
         .collect::<Result<Vec<_>, _>>()?;
-    let color = Target::layer_view(&target.color, layer);
-    let depth = Target::layer_view(&target.depth, layer);
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some("layer"),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: &color,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-            view: &depth,
-            depth_ops: Some(wgpu::Operations {
-                load: wgpu::LoadOp::Clear(1.0),
-                store: wgpu::StoreOp::Store,
-            }),
-            stencil_ops: None,
-        }),
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
+    let mut pass = target.begin_layer_pass(encoder, layer, false, "layer");
     for (draw, bind_group) in draws.iter().zip(&bind_groups) {
         pass.set_pipeline(&draw.program.pipeline);
         pass.set_bind_group(0, bind_group, &[]);
@@ -88,6 +71,8 @@ pub fn encode_layer(
         pass.set_index_buffer(draw.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..draw.mesh.index_count, 0, 0..draw.instances);
     }
+    drop(pass);
+    target.end_layer_pass(encoder, layer);
     Ok(())
 }
 
@@ -133,7 +118,8 @@ pub fn six_pass_update(
     programs: &Surroundings,
     size: u32,
 ) -> Result<Target, BindError> {
-    let target = Target::new(gpu, "environment", size, size, 6);
+    // The environment is drawn with as many samples as the programs were built for.
+    let target = Target::multisampled(gpu, "environment", size, size, 6, programs.skybox.samples);
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     encode_six_passes(gpu, &mut encoder, scene, programs, &target)?;
     gpu.queue.submit([encoder.finish()]);

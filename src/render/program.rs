@@ -91,6 +91,12 @@ pub enum BindError {
         name: String,
         offered: String,
     },
+    #[error("`{program}` was built for {program_samples} sample(s) per pixel but draws into a target with {target_samples}")]
+    SampleCount {
+        program: String,
+        program_samples: u32,
+        target_samples: u32,
+    },
 }
 
 /// The vertex attributes scenes offer, at fixed locations.
@@ -236,6 +242,8 @@ pub struct Program {
     pub label: String,
     pub shaders: Vec<CompiledShader>,
     pub pipeline: wgpu::RenderPipeline,
+    /// Samples per pixel of the targets the pipeline draws into.
+    pub samples: u32,
     layout: wgpu::BindGroupLayout,
     slots: BTreeMap<u32, Slot>,
     visibility: BTreeMap<u32, wgpu::ShaderStages>,
@@ -298,9 +306,10 @@ pub(crate) fn render_pipeline(
     layout: &wgpu::PipelineLayout,
     vertex: &wgpu::ShaderModule,
     buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
-    fragment_module: &wgpu::ShaderModule,
     fragment: &CompiledShader,
+    samples: u32,
 ) -> Result<wgpu::RenderPipeline, ProgramError> {
+    let fragment_module = shader_module(gpu, &format!("{label} fragment"), &fragment.module)?;
     let targets: Vec<Option<wgpu::ColorTargetState>> = fragment
         .reflection
         .outputs
@@ -337,9 +346,12 @@ pub(crate) fn render_pipeline(
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
-            multisample: Default::default(),
+            multisample: wgpu::MultisampleState {
+                count: samples,
+                ..Default::default()
+            },
             fragment: Some(wgpu::FragmentState {
-                module: fragment_module,
+                module: &fragment_module,
                 entry_point: Some("main"),
                 compilation_options: Default::default(),
                 targets: &targets,
@@ -435,6 +447,17 @@ impl Program {
         vertex: &ParsedShader,
         fragment: &ParsedShader,
     ) -> Result<Program, ProgramError> {
+        Program::multisampled(gpu, label, vertex, fragment, 1)
+    }
+
+    /// [`Program::new`] for targets with `samples` samples per pixel.
+    pub fn multisampled(
+        gpu: &Gpu,
+        label: &str,
+        vertex: &ParsedShader,
+        fragment: &ParsedShader,
+        samples: u32,
+    ) -> Result<Program, ProgramError> {
         let plans = link(&[vertex, fragment])?;
         let vertex = vertex.compile(&plans[0], &StageForm::Native)?;
         let fragment = fragment.compile(&plans[1], &StageForm::Native)?;
@@ -451,7 +474,6 @@ impl Program {
                 immediate_size: 0,
             });
         let vertex_module = shader_module(gpu, &format!("{label} vertex"), &vertex.module)?;
-        let fragment_module = shader_module(gpu, &format!("{label} fragment"), &fragment.module)?;
         let attributes: Vec<wgpu::VertexAttribute> = vertex
             .reflection
             .inputs
@@ -476,13 +498,14 @@ impl Program {
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &attributes,
             })],
-            &fragment_module,
             &fragment,
+            samples,
         )?;
         Ok(Program {
             label: label.to_owned(),
             shaders: vec![vertex, fragment],
             pipeline,
+            samples,
             layout,
             slots,
             visibility: stages,

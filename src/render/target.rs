@@ -11,6 +11,17 @@ use super::device::Gpu;
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
+/// The sample counts a target can have: WebGPU guarantees 1 and 4 for these formats, and
+/// nothing else.
+pub const SAMPLE_COUNTS: [u32; 2] = [1, 4];
+
+/// One layer's multisampled attachments and the texture they resolve into.
+struct Multisampled {
+    color: wgpu::Texture,
+    depth: wgpu::Texture,
+    resolved: wgpu::Texture,
+}
+
 /// A colour texture with `layers` layers (6 for a cube map) and a depth texture to match.
 ///
 /// wgpu's GL backend makes every square six-layer texture a GL cube map and cannot copy a
@@ -18,56 +29,193 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// cubemap texture copy to buffer" and copies nothing). On GL a cube target therefore gets
 /// a seventh, unused layer, which keeps it a plain 2D array that reads back; sampling it
 /// as a cube goes through a copy into a real cube texture ([`Target::cube_view`]).
+///
+/// A multisampled target draws into one multisampled colour and depth texture per layer
+/// (WebGPU has no multisampled arrays), resolves at the end of every pass into a texture of
+/// one layer, and [`Target::end_layer_pass`] copies that into `color`'s layer. The resolve
+/// does not go straight into the layer because lavapipe (Mesa 22.3) resolves into a view
+/// of layer N > 0 of an array without writing it: five of six faces came back empty. The
+/// multisampled textures are kept, so a later pass that loads a layer sees its samples.
 pub struct Target {
     pub color: wgpu::Texture,
     pub depth: wgpu::Texture,
     pub size: u32,
     pub height: u32,
     pub layers: u32,
+    pub samples: u32,
+    /// Per layer, the multisampled colour and depth textures (empty with one sample).
+    multisampled: Vec<Multisampled>,
 }
 
 impl Target {
     pub fn new(gpu: &Gpu, label: &str, width: u32, height: u32, layers: u32) -> Target {
+        Target::multisampled(gpu, label, width, height, layers, 1)
+    }
+
+    /// A target drawn with `samples` samples per pixel (1 or 4, see [`SAMPLE_COUNTS`]).
+    pub fn multisampled(
+        gpu: &Gpu,
+        label: &str,
+        width: u32,
+        height: u32,
+        layers: u32,
+        samples: u32,
+    ) -> Target {
         let allocated = if gpu.backend == wgpu::Backend::Gl && layers == 6 && width == height {
             7
         } else {
             layers
         };
-        let size = wgpu::Extent3d {
+        let extent = |layers| wgpu::Extent3d {
             width,
             height,
-            depth_or_array_layers: allocated,
+            depth_or_array_layers: layers,
         };
-        let color = gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some(label),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: COLOR_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+        let texture = |layers, samples, format, usage| {
+            gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: extent(layers),
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let color = texture(
+            allocated,
+            1,
+            COLOR_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
-        let depth = gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some(label),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
+        );
+        // With several samples the depth test runs on the multisampled depth; the
+        // single-sample one is only a placeholder of one layer.
+        let depth = texture(
+            if samples > 1 { 1 } else { allocated },
+            1,
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        let multisampled = if samples > 1 {
+            (0..layers)
+                .map(|_| Multisampled {
+                    color: texture(
+                        1,
+                        samples,
+                        COLOR_FORMAT,
+                        wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    ),
+                    depth: texture(
+                        1,
+                        samples,
+                        DEPTH_FORMAT,
+                        wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    ),
+                    resolved: texture(
+                        1,
+                        1,
+                        COLOR_FORMAT,
+                        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                    ),
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Target {
             color,
             depth,
             size: width,
             height,
             layers,
+            samples,
+            multisampled,
         }
+    }
+
+    /// Begins a render pass into one layer, cleared to black and far depth or `load`ed as
+    /// earlier passes left it. With several samples it draws into the layer's multisampled
+    /// textures; call [`Target::end_layer_pass`] once the pass is dropped.
+    pub fn begin_layer_pass<'encoder>(
+        &self,
+        encoder: &'encoder mut wgpu::CommandEncoder,
+        layer: u32,
+        load: bool,
+        label: &str,
+    ) -> wgpu::RenderPass<'encoder> {
+        let (color, resolve, depth) = match self.multisampled.get(layer as usize) {
+            Some(m) => (
+                m.color.create_view(&Default::default()),
+                Some(m.resolved.create_view(&Default::default())),
+                m.depth.create_view(&Default::default()),
+            ),
+            None => (
+                Target::layer_view(&self.color, layer),
+                None,
+                Target::layer_view(&self.depth, layer),
+            ),
+        };
+        let (color_load, depth_load) = if load {
+            (wgpu::LoadOp::Load, wgpu::LoadOp::Load)
+        } else {
+            (
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                wgpu::LoadOp::Clear(1.0),
+            )
+        };
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &color,
+                depth_slice: None,
+                resolve_target: resolve.as_ref(),
+                ops: wgpu::Operations {
+                    load: color_load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: depth_load,
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+
+    /// Completes a pass of [`Target::begin_layer_pass`]: with several samples, copies the
+    /// resolved layer into `color`.
+    pub fn end_layer_pass(&self, encoder: &mut wgpu::CommandEncoder, layer: u32) {
+        let Some(m) = self.multisampled.get(layer as usize) else {
+            return;
+        };
+        encoder.copy_texture_to_texture(
+            m.resolved.as_image_copy(),
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.color,
+                mip_level: 0,
+                origin: wgpu::Origin3d {
+                    x: 0,
+                    y: 0,
+                    z: layer,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::Extent3d {
+                width: self.size,
+                height: self.height,
+                depth_or_array_layers: 1,
+            },
+        );
     }
 
     /// A view of one layer, for rendering into it.

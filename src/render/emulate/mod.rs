@@ -233,6 +233,8 @@ pub struct EmulatedProgram {
     pub label: String,
     pub shaders: Vec<CompiledShader>,
     pub instances: u32,
+    /// Samples per pixel of the targets the rasteriser draws into.
+    pub samples: u32,
     vertex: ComputeStage,
     vertex_record: Record,
     geometry: Option<(ComputeStage, GeometryLayout, Record)>,
@@ -267,6 +269,19 @@ impl EmulatedProgram {
         geometry: Option<&ParsedShader>,
         fragment: &ParsedShader,
         instances: u32,
+    ) -> Result<EmulatedProgram, ProgramError> {
+        EmulatedProgram::multisampled(gpu, label, vertex, geometry, fragment, instances, 1)
+    }
+
+    /// [`EmulatedProgram::new`] for targets with `samples` samples per pixel.
+    pub fn multisampled(
+        gpu: &Gpu,
+        label: &str,
+        vertex: &ParsedShader,
+        geometry: Option<&ParsedShader>,
+        fragment: &ParsedShader,
+        instances: u32,
+        samples: u32,
     ) -> Result<EmulatedProgram, ProgramError> {
         let chain: Vec<&ParsedShader> = std::iter::once(vertex)
             .chain(geometry)
@@ -390,16 +405,14 @@ impl EmulatedProgram {
                 immediate_size: 0,
             });
         let raster_vertex = shader_module(gpu, &format!("{label} rasteriser"), &raster_module)?;
-        let fragment_module =
-            shader_module(gpu, &format!("{label} fragment"), &fragment_compiled.module)?;
         let raster = render_pipeline(
             gpu,
             label,
             &pipeline_layout,
             &raster_vertex,
             &[],
-            &fragment_module,
             &fragment_compiled,
+            samples,
         )?;
         shaders.push(fragment_compiled);
         let compaction_bindings = [
@@ -439,6 +452,7 @@ impl EmulatedProgram {
             label: label.to_owned(),
             shaders,
             instances,
+            samples,
             vertex: vertex_stage,
             raster_stride: raster_record.stride,
             vertex_record,
@@ -587,6 +601,13 @@ impl EmulatedProgram {
         draws: &[EmulatedDraw<'_>],
         inspect: bool,
     ) -> Result<Vec<Readback>, BindError> {
+        if target.samples != self.samples {
+            return Err(BindError::SampleCount {
+                program: self.label.clone(),
+                program_samples: self.samples,
+                target_samples: target.samples,
+            });
+        }
         for layer in 0..6 {
             super::passes::encode_layer(gpu, encoder, target, layer, &[])?;
         }
@@ -857,38 +878,15 @@ impl EmulatedProgram {
                     }
                     let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
                     for layer in 0..6u32 {
-                        let color = Target::layer_view(&target.color, layer);
-                        let depth = Target::layer_view(&target.depth, layer);
-                        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                            label: Some("emulated layer"),
-                            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                                view: &color,
-                                depth_slice: None,
-                                resolve_target: None,
-                                ops: wgpu::Operations {
-                                    load: wgpu::LoadOp::Load,
-                                    store: wgpu::StoreOp::Store,
-                                },
-                            })],
-                            depth_stencil_attachment: Some(
-                                wgpu::RenderPassDepthStencilAttachment {
-                                    view: &depth,
-                                    depth_ops: Some(wgpu::Operations {
-                                        load: wgpu::LoadOp::Load,
-                                        store: wgpu::StoreOp::Store,
-                                    }),
-                                    stencil_ops: None,
-                                },
-                            ),
-                            timestamp_writes: None,
-                            occlusion_query_set: None,
-                            multiview_mask: None,
-                        });
+                        let mut pass =
+                            target.begin_layer_pass(encoder, layer, true, "emulated layer");
                         pass.set_pipeline(&self.raster);
                         pass.set_bind_group(0, &raster_group0, &[]);
                         pass.set_bind_group(1, &group1, &[]);
                         pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                         pass.draw_indexed_indirect(&arguments, u64::from(layer) * 20);
+                        drop(pass);
+                        target.end_layer_pass(encoder, layer);
                     }
                     first_primitive += count;
                 }
