@@ -251,9 +251,15 @@ pub fn geometry_stage(
     (prelude, epilogue)
 }
 
+/// Primitives each thread of primitive assembly walks: its triangles that can cover a pixel
+/// go to its group of slots, in order, and its count says how many, so the compaction reads
+/// only those (most of an instanced draw lands outside each instance's face).
+pub const ASSEMBLY_RANGE: u32 = 16;
+
 /// Primitive assembly without a geometry stage (the vertex shader wrote `gl_Layer`): one
 /// triangle per (instance, triangle), the provoking (last) vertex first so that flat values
-/// and the layer come from it, as in GL.
+/// and the layer come from it, as in GL. A plain update keeps only the triangles not wholly
+/// outside the clip volume; an inspected one keeps every triangle, flagged.
 pub fn assembly_shader(record: &Record) -> String {
     format!(
         "#version 450 core
@@ -261,20 +267,30 @@ layout(local_size_x = {WORKGROUP}) in;
 layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ float _sg_vs_out[]; }};
 layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }};
 layout(std430, set = 1, binding = 2) buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
-layout(std140, set = 1, binding = 3) uniform _sg_AssemblyDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }};
+layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts {{ uvec4 _sg_group_counts[]; }};
+layout(std140, set = 1, binding = 4) uniform _sg_AssemblyDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_write_all; uint _sg_u2; uint _sg_u3; }};
 {OUTCODE}
 void main() {{
-    uint id = gl_GlobalInvocationID.x + _sg_first;
-    if (id >= _sg_total) {{ return; }}
-    uint instance = id / _sg_primitive_count;
-    uint primitive = id % _sg_primitive_count;
-    uint base = instance * _sg_vertex_count;
-    uint a = base + _sg_indices[primitive * 3u];
-    uint b = base + _sg_indices[primitive * 3u + 1u];
-    uint c = base + _sg_indices[primitive * 3u + 2u];
-    uint layer = floatBitsToUint(_sg_vs_out[c * {stride}u + {LAYER_OFFSET}u]);
-    uint outside = _sg_outcode({pa}) & _sg_outcode({pb}) & _sg_outcode({pc});
-    _sg_triangles[id - _sg_first] = uvec4(c, a, outside != 0u ? b | {CULLED}u : b, layer);
+    uint t = gl_GlobalInvocationID.x;
+    uint begin = _sg_first + t * {ASSEMBLY_RANGE}u;
+    if (begin >= _sg_total) {{ return; }}
+    uint end = min(begin + {ASSEMBLY_RANGE}u, _sg_total);
+    uint stored = 0u;
+    for (uint id = begin; id < end; id++) {{
+        uint instance = id / _sg_primitive_count;
+        uint primitive = id % _sg_primitive_count;
+        uint base = instance * _sg_vertex_count;
+        uint a = base + _sg_indices[primitive * 3u];
+        uint b = base + _sg_indices[primitive * 3u + 1u];
+        uint c = base + _sg_indices[primitive * 3u + 2u];
+        uint layer = floatBitsToUint(_sg_vs_out[c * {stride}u + {LAYER_OFFSET}u]);
+        bool culled = (_sg_outcode({pa}) & _sg_outcode({pb}) & _sg_outcode({pc})) != 0u;
+        if (!culled || _sg_write_all != 0u) {{
+            _sg_triangles[t * {ASSEMBLY_RANGE}u + stored] = uvec4(c, a, culled ? b | {CULLED}u : b, layer);
+            stored += 1u;
+        }}
+    }}
+    _sg_group_counts[t] = uvec4(0u, 0u, end - begin, stored);
 }}
 ",
         stride = record.stride,
@@ -330,8 +346,8 @@ pub const COMPACTION_RANGE: u32 = 64;
 /// each face's pass draws only its own triangles (indexed and indirect):
 ///
 /// - `count`: each thread counts, per layer, the triangles of its range of groups (a group
-///   is one geometry-shader invocation's slots, of which the invocation's count are used,
-///   or one primitive's single slot);
+///   is one geometry-shader invocation's slots or one assembly thread's, of which the
+///   group's count says how many hold a triangle);
 /// - `scan`: one thread per layer turns the counts into offsets and writes the layer's
 ///   indexed draw into the indirect arguments;
 /// - `scatter`: each thread walks its range again and writes its triangles' vertex indices,
@@ -339,12 +355,8 @@ pub const COMPACTION_RANGE: u32 = 64;
 ///
 /// Each thread's range is walked serially and ranges are in slot order, so GL's primitive
 /// order survives without atomics.
-pub fn compaction_shader(phase: &str, group_size: u32, counted: bool) -> String {
-    let used = if counted {
-        "_sg_group_counts[g].w".to_owned()
-    } else {
-        "1u".to_owned()
-    };
+pub fn compaction_shader(phase: &str, group_size: u32) -> String {
+    let used = "_sg_group_counts[g].w";
     let walk = |action: &str| {
         format!(
             "    uint end = min((t + 1u) * {COMPACTION_RANGE}u, _sg_group_count);

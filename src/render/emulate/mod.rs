@@ -379,6 +379,7 @@ impl EmulatedProgram {
                         Binding::ReadOnly,
                         Binding::ReadOnly,
                         Binding::ReadWrite,
+                        Binding::ReadWrite,
                         Binding::Uniform,
                     ],
                 )?;
@@ -423,16 +424,16 @@ impl EmulatedProgram {
             Binding::ReadWrite,
             Binding::Uniform,
         ];
-        // A geometry shader's slots come in groups of its triangle capacity, of which its
-        // counts say how many are used; primitive assembly fills one slot per primitive.
-        let (group_size, counted) = match &geometry_stage {
-            Some((_, layout, _)) => (layout.max_vertices.saturating_sub(2).max(1), true),
-            None => (1, false),
+        // Slots come in groups, of which the groups' counts say how many are used: a
+        // geometry-shader invocation's triangle capacity, or a range of primitives.
+        let group_size = match &geometry_stage {
+            Some((_, layout, _)) => layout.max_vertices.saturating_sub(2).max(1),
+            None => generate::ASSEMBLY_RANGE,
         };
         let compaction_stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
             let module = generated_module(
                 naga::ShaderStage::Compute,
-                &generate::compaction_shader(phase, group_size, counted),
+                &generate::compaction_shader(phase, group_size),
                 phase,
             )?;
             ComputeStage::new(
@@ -468,13 +469,27 @@ impl EmulatedProgram {
         })
     }
 
+    /// Triangle slots per group: a geometry-shader invocation's capacity, or the primitives
+    /// one assembly thread walks.
+    fn group_size(&self) -> u64 {
+        match &self.geometry {
+            Some((_, layout, _)) => u64::from(layout.max_vertices.saturating_sub(2).max(1)),
+            None => u64::from(generate::ASSEMBLY_RANGE),
+        }
+    }
+
+    /// Slot groups for `primitives` input primitives (per instance).
+    fn groups(&self, primitives: u64) -> u64 {
+        match &self.geometry {
+            Some((_, layout, _)) => primitives * u64::from(layout.invocations),
+            None => primitives.div_ceil(u64::from(generate::ASSEMBLY_RANGE)),
+        }
+    }
+
     /// Triangle slots produced per input primitive (per instance).
     fn slots_per_primitive(&self) -> u64 {
         match &self.geometry {
-            Some((_, layout, _)) => {
-                u64::from(layout.invocations)
-                    * u64::from(layout.max_vertices.saturating_sub(2).max(1))
-            }
+            Some((_, layout, _)) => u64::from(layout.invocations) * self.group_size(),
             None => 1,
         }
     }
@@ -692,7 +707,9 @@ impl EmulatedProgram {
                     .chunk_primitives(gpu)
                     .min(max_threads / self.invocations().max(1))
                     .min(total_primitives.max(1));
-                let chunk_slots = chunk * self.slots_per_primitive();
+                // Compaction walks groups: geometry-shader invocations, or ranges of primitives.
+                let chunk_groups = self.groups(chunk);
+                let chunk_slots = chunk_groups * self.group_size();
                 let chunk_invocations = chunk * self.invocations();
                 let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
                     (
@@ -719,12 +736,6 @@ impl EmulatedProgram {
                     chunk_slots * 16,
                     wgpu::BufferUsages::empty(),
                 );
-                // Compaction walks groups: geometry-shader invocations, or primitives.
-                let chunk_groups = if self.geometry.is_some() {
-                    chunk_invocations
-                } else {
-                    chunk
-                };
                 let threads = chunk_groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
                 let counts = self.scratch(
                     gpu,
@@ -740,8 +751,12 @@ impl EmulatedProgram {
                 );
                 let arguments =
                     self.scratch(gpu, "indirect draws", 6 * 20, wgpu::BufferUsages::INDIRECT);
-                let no_counts =
-                    self.scratch(gpu, "no group counts", 16, wgpu::BufferUsages::empty());
+                let assembly_counts = self.scratch(
+                    gpu,
+                    "assembly counts",
+                    chunk_groups * 16,
+                    wgpu::BufferUsages::empty(),
+                );
                 let empty = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: None,
                     layout: &self.compaction[0].layout0,
@@ -750,7 +765,7 @@ impl EmulatedProgram {
                 let mut first_primitive = 0u64;
                 while first_primitive < total_primitives {
                     let count = (total_primitives - first_primitive).min(chunk);
-                    let slots = count * self.slots_per_primitive();
+                    let slots = self.groups(count) * self.group_size();
                     let (vertex_source, group_counts, groups) =
                         match (&self.geometry, &self.assembly, &geometry_buffers) {
                             (Some((stage, layout, _)), _, Some((gs_vertices, gs_counts))) => {
@@ -816,7 +831,7 @@ impl EmulatedProgram {
                                         draw.mesh.vertex_count,
                                         first_primitive as u32,
                                         (first_primitive + count) as u32,
-                                        0,
+                                        u32::from(inspect),
                                         0,
                                         0,
                                     ],
@@ -824,19 +839,35 @@ impl EmulatedProgram {
                                 let group1 = Self::group(
                                     gpu,
                                     &stage.layout1,
-                                    &[&vertex_records, &draw.mesh.indices, &triangles, &uniform],
+                                    &[
+                                        &vertex_records,
+                                        &draw.mesh.indices,
+                                        &triangles,
+                                        &assembly_counts,
+                                        &uniform,
+                                    ],
                                 );
+                                let groups = self.groups(count);
                                 let mut pass = encoder.begin_compute_pass(&Default::default());
-                                Self::dispatch(&mut pass, stage, &empty, &group1, count);
+                                Self::dispatch(&mut pass, stage, &empty, &group1, groups);
                                 drop(pass);
-                                (&vertex_records, &no_counts, count)
+                                if inspect {
+                                    readbacks.push(Readback::copy(
+                                        gpu,
+                                        encoder,
+                                        ReadbackKind::GroupCounts,
+                                        &assembly_counts,
+                                        groups * 16,
+                                    ));
+                                }
+                                (&vertex_records, &assembly_counts, groups)
                             }
                             _ => {
                                 unreachable!("a program has a geometry stage or primitive assembly")
                             }
                         };
                     if inspect {
-                        let group_size = (slots / groups.max(1)) as u32;
+                        let group_size = self.group_size() as u32;
                         readbacks.push(Readback::copy(
                             gpu,
                             encoder,
@@ -904,7 +935,10 @@ impl EmulatedProgram {
 
 #[derive(Clone, Copy)]
 enum ReadbackKind {
+    /// A geometry shader's counts per invocation: emitted, dropped, triangles, stored.
     Counts,
+    /// Primitive assembly's counts per range of primitives (the last two as above).
+    GroupCounts,
     /// Triangle slots in groups of this size, of which the last counts say how many are used.
     Triangles {
         group_size: u32,
@@ -971,6 +1005,7 @@ impl Readback {
                     report.add(&part);
                     last_counts = Some(words);
                 }
+                ReadbackKind::GroupCounts => last_counts = Some(words),
                 ReadbackKind::Triangles { group_size } => {
                     // Keep only the used slots of each group, in order.
                     let used: Vec<u32> = match last_counts.take() {
