@@ -89,6 +89,9 @@ struct BenchArgs {
     /// Cube face size; repeat for several sizes.
     #[arg(long = "size", default_values_t = [256u32])]
     sizes: Vec<u32>,
+    /// Samples per pixel (1 or 4); repeat for both.
+    #[arg(long = "samples", default_values_t = [1u32])]
+    samples: Vec<u32>,
     /// Timed runs per measurement, after one warm-up run.
     #[arg(long, default_value_t = 5)]
     runs: u32,
@@ -150,6 +153,13 @@ struct StudyArgs {
     /// Samples per pixel to try (1 and 4 are what WebGPU offers).
     #[arg(long, value_delimiter = ',', default_values_t = [1u32, 4])]
     samples: Vec<u32>,
+    /// Tolerance presets to try: strict (thresholds x0.5), default, lenient (x2).
+    #[arg(long, value_delimiter = ',', default_values_t = ["strict".to_string(), "default".to_string(), "lenient".to_string()])]
+    presets: Vec<String>,
+    /// Keep the rows of the study's JSON (next to --out) from an earlier run, grade only the
+    /// settings it lacks, and write one table of both.
+    #[arg(long)]
+    resume: bool,
     /// Only these tasks (comma-separated; default: every task with a corpus).
     #[arg(long, value_delimiter = ',')]
     tasks: Vec<String>,
@@ -235,7 +245,27 @@ enum Outcome {
     CouldNotGrade = 2,
 }
 
+/// Keeps freed memory in the process instead of handing it back to the kernel at once.
+/// Mesa's CPU drivers (lavapipe, llvmpipe) allocate and free vertex and binning buffers of
+/// tens of megabytes for every draw; with glibc's defaults each one is a fresh `mmap`, and
+/// zero-filling its pages on first touch took 29 % of the six-pass update's time
+/// (`perf record -e cpu-clock` on `grade bench --method six_passes`, docs/performance.md).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn keep_freed_memory() {
+    // SAFETY: mallopt only changes glibc's allocation thresholds; it is called before any
+    // other thread exists.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 256 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 512 << 20);
+        libc::mallopt(libc::M_TOP_PAD, 16 << 20);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn keep_freed_memory() {}
+
 fn main() -> ExitCode {
+    keep_freed_memory();
     let cli = Cli::parse();
     match run(cli) {
         Ok(outcome) => ExitCode::from(outcome as u8),
@@ -410,12 +440,17 @@ fn bless(common: &CommonArgs, names: &[String], reference: &Path) -> Result<Outc
 }
 
 fn bench(args: &BenchArgs) -> Result<Outcome> {
+    use shadergrade::render::target::SAMPLE_COUNTS;
+    if let Some(n) = args.samples.iter().find(|n| !SAMPLE_COUNTS.contains(n)) {
+        anyhow::bail!("--samples {n}: WebGPU draws with 1 or 4 samples per pixel");
+    }
     let data = GraderData::locate(args.common.data.data.as_deref())?;
     let gpu =
         shadergrade::render::Gpu::open(args.common.backend).context("cannot open a GPU device")?;
     let mut config = shadergrade::bench::BenchConfig {
         triangles: args.triangles.clone(),
         sizes: args.sizes.clone(),
+        samples: args.samples.clone(),
         runs: args.runs.max(1),
         ..Default::default()
     };
@@ -641,9 +676,33 @@ fn study(args: &StudyArgs) -> Result<Outcome> {
             .map(|n| data.task(n))
             .collect::<Result<_, _>>()?
     };
+    let presets: Vec<(&str, f32)> = args
+        .presets
+        .iter()
+        .map(|name| {
+            study::PRESETS
+                .iter()
+                .find(|(preset, _)| preset == name)
+                .copied()
+                .ok_or_else(|| {
+                    anyhow::anyhow!("--presets {name}: the presets are strict, default, lenient")
+                })
+        })
+        .collect::<Result<_>>()?;
+    let json = args.out.with_extension("json");
+    let done: Vec<study::StudyRow> = if args.resume && json.is_file() {
+        serde_json::from_str(&std::fs::read_to_string(&json)?)
+            .with_context(|| format!("cannot read the earlier study {}", json.display()))?
+    } else {
+        Vec::new()
+    };
     let grader =
         Grader::new(args.common.backend, data.clone()).context("cannot open a GPU device")?;
     eprintln!("study on {}", grader.gpu.adapter);
+    if let Some(parent) = args.out.parent() {
+        std::fs::create_dir_all(parent)?;
+    }
+    let mut finished = done.clone();
     let rows = study::run(
         &grader,
         &tasks,
@@ -652,9 +711,15 @@ fn study(args: &StudyArgs) -> Result<Outcome> {
         &study::StudyGrid {
             sizes: &args.sizes,
             samples: &args.samples,
-            presets: &study::PRESETS,
+            presets: &presets,
         },
+        done,
         &mut |row| {
+            // The study so far, after every row: a long run that stops can be resumed.
+            finished.push(row.clone());
+            if let Ok(text) = serde_json::to_string_pretty(&finished) {
+                let _ = std::fs::write(&json, text);
+            }
             eprintln!(
             "  {:<13} {:>5} x{} {:<8} bugs caught {}/{}, false failures {}/{}, {:.1} ms per grading",
             row.task, row.cube_size, row.samples, row.preset, row.bugs_caught, row.bugs, row.false_failures, row.correct, row.ms_per_grading
@@ -662,17 +727,11 @@ fn study(args: &StudyArgs) -> Result<Outcome> {
         },
     );
     let table = study::table(&rows);
-    if let Some(parent) = args.out.parent() {
-        std::fs::create_dir_all(parent)?;
-    }
     std::fs::write(
         &args.out,
         format!("Study on {}\n\n{table}", grader.gpu.adapter),
     )?;
-    std::fs::write(
-        args.out.with_extension("json"),
-        serde_json::to_string_pretty(&rows)?,
-    )?;
+    std::fs::write(&json, serde_json::to_string_pretty(&rows)?)?;
     if let Some(parent) = args.plot.parent() {
         std::fs::create_dir_all(parent)?;
     }

@@ -92,3 +92,51 @@ fn list_shows_the_tasks() {
     assert!(stdout(&output).contains("task1"));
     assert!(stdout(&output).contains("reflection_fragment.glsl"));
 }
+
+/// `grade bench` in its JSON form, on a tiny scene: every method at one and four samples,
+/// each timed, the four layered ones marked emulated; and a sample count WebGPU does not
+/// offer is refused before anything runs.
+#[test]
+fn bench_json_covers_the_methods_and_sample_counts() {
+    let plot = std::env::temp_dir().join(format!("shadergrade-bench-{}.png", std::process::id()));
+    let plot = plot.to_str().unwrap();
+    let output = grade(&[
+        "bench",
+        "--triangles",
+        "600",
+        "--size",
+        "16",
+        "--samples",
+        "1",
+        "--samples",
+        "4",
+        "--runs",
+        "1",
+        "--format",
+        "json",
+        "--plot",
+        plot,
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stdout(&output));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    let runs = report["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 10, "{report}");
+    for samples in [1, 4] {
+        for method in [
+            "six_passes",
+            "gs_18_vertices",
+            "gs_invocations",
+            "instancing_gs",
+            "instancing_vs_layer",
+        ] {
+            let run = runs
+                .iter()
+                .find(|r| r["method"] == method && r["samples"] == samples)
+                .unwrap_or_else(|| panic!("{method} at {samples} samples: {report}"));
+            assert!(run["median_ms"].as_f64().unwrap() > 0.0, "{run}");
+            assert_eq!(run["emulated"], method != "six_passes", "{run}");
+        }
+    }
+    let refused = grade(&["bench", "--samples", "2", "--triangles", "600"]);
+    assert_eq!(refused.status.code(), Some(2));
+}

@@ -37,6 +37,8 @@ pub const METHODS: [&str; 5] = [
 pub struct BenchConfig {
     pub triangles: Vec<u32>,
     pub sizes: Vec<u32>,
+    /// Samples per pixel (1 or 4).
+    pub samples: Vec<u32>,
     pub runs: u32,
     pub methods: Vec<String>,
 }
@@ -46,6 +48,7 @@ impl Default for BenchConfig {
         BenchConfig {
             triangles: vec![6_000, 120_000, 1_000_000],
             sizes: vec![256],
+            samples: vec![1],
             runs: 5,
             methods: METHODS.iter().map(|m| m.to_string()).collect(),
         }
@@ -57,6 +60,7 @@ pub struct BenchRun {
     pub method: String,
     pub triangles: u64,
     pub size: u32,
+    pub samples: u32,
     pub median_ms: f64,
     pub min_ms: f64,
     pub max_ms: f64,
@@ -129,7 +133,13 @@ enum Built {
     Layered(Box<EmulatedProgram>),
 }
 
-fn build(gpu: &Gpu, data: &GraderData, shaders: &Path, method: &str) -> Result<Built, BenchError> {
+fn build(
+    gpu: &Gpu,
+    data: &GraderData,
+    shaders: &Path,
+    method: &str,
+    samples: u32,
+) -> Result<Built, BenchError> {
     let framework = |f: &str| parse(&data.framework_shader(f));
     let student = |f: &str| parse(&shaders.join(f));
     let program_error = |source| BenchError::Program {
@@ -141,23 +151,25 @@ fn build(gpu: &Gpu, data: &GraderData, shaders: &Path, method: &str) -> Result<B
                    instances: u32|
      -> Result<Built, BenchError> {
         let fragment = framework("texture_to_cube_fragment.glsl")?;
-        EmulatedProgram::new(
+        EmulatedProgram::multisampled(
             gpu,
             method,
             &vertex,
             geometry.as_ref(),
             &fragment,
             instances,
+            samples,
         )
         .map(|p| Built::Layered(Box::new(p)))
         .map_err(program_error)
     };
     match method {
-        "six_passes" => Program::new(
+        "six_passes" => Program::multisampled(
             gpu,
             method,
             &framework("object_vertex.glsl")?,
             &framework("object_fragment.glsl")?,
+            samples,
         )
         .map(Built::SixPasses)
         .map_err(program_error),
@@ -203,9 +215,10 @@ pub fn run(
     progress: &mut dyn FnMut(&BenchRun),
 ) -> Result<BenchReport, BenchError> {
     let programs = config
-        .methods
+        .samples
         .iter()
-        .map(|m| Ok((m.clone(), build(gpu, data, shaders, m)?)))
+        .flat_map(|&samples| config.methods.iter().map(move |m| (samples, m)))
+        .map(|(samples, m)| Ok((m.clone(), samples, build(gpu, data, shaders, m, samples)?)))
         .collect::<Result<Vec<_>, BenchError>>()?;
     let texture = upload(
         gpu,
@@ -231,9 +244,13 @@ pub fn run(
             .set("normal_matrix", Value::Mat4(Mat4::IDENTITY))
             .set("material_color", Value::Vec3(Vec3::ONE))
             .set("use_texture", Value::Bool(true));
-        for &size in &config.sizes {
-            let target = Target::new(gpu, "bench", size, size, 6);
-            for (method, built) in &programs {
+        let settings = config
+            .sizes
+            .iter()
+            .flat_map(|&size| config.samples.iter().map(move |&samples| (size, samples)));
+        for (size, samples) in settings {
+            let target = Target::multisampled(gpu, "bench", size, size, 6, samples);
+            for (method, _, built) in programs.iter().filter(|(_, n, _)| *n == samples) {
                 let mut wall = Vec::new();
                 let mut gpu_times = Vec::new();
                 for iteration in 0..=config.runs {
@@ -323,6 +340,7 @@ pub fn run(
                     method: method.clone(),
                     triangles: mesh.triangle_count() as u64,
                     size,
+                    samples,
                     median_ms,
                     min_ms,
                     max_ms,
@@ -347,22 +365,34 @@ impl BenchReport {
     pub fn table(&self) -> String {
         let mut out = format!("device: {}\n", self.device);
         out.push_str(&format!(
-            "{:<22} {:>10} {:>6} {:>11} {:>9} {:>9} {:>9} {:>10}\n",
-            "method", "triangles", "size", "median ms", "min ms", "max ms", "gpu ms", "vs six"
+            "{:<22} {:>10} {:>6} {:>7} {:>11} {:>9} {:>9} {:>9} {:>10}\n",
+            "method",
+            "triangles",
+            "size",
+            "samples",
+            "median ms",
+            "min ms",
+            "max ms",
+            "gpu ms",
+            "vs six"
         ));
         for run in &self.runs {
             let six = self
                 .runs
                 .iter()
                 .find(|r| {
-                    r.method == "six_passes" && r.triangles == run.triangles && r.size == run.size
+                    r.method == "six_passes"
+                        && r.triangles == run.triangles
+                        && r.size == run.size
+                        && r.samples == run.samples
                 })
                 .map(|r| r.median_ms);
             out.push_str(&format!(
-                "{:<22} {:>10} {:>6} {:>11.2} {:>9.2} {:>9.2} {:>9} {:>10}\n",
+                "{:<22} {:>10} {:>6} {:>7} {:>11.2} {:>9.2} {:>9.2} {:>9} {:>10}\n",
                 run.method,
                 run.triangles,
                 run.size,
+                run.samples,
                 run.median_ms,
                 run.min_ms,
                 run.max_ms,

@@ -34,8 +34,9 @@ const COLORS: [RGBColor; 5] = [
 /// Writes the plot as PNG; returns whether it has labels (a font was found).
 pub fn write(report: &BenchReport, path: &Path) -> Result<bool, Box<dyn std::error::Error>> {
     let labelled = register_font();
-    let sizes: Vec<u32> = {
-        let mut s: Vec<u32> = report.runs.iter().map(|r| r.size).collect();
+    // One panel per face size and sample count.
+    let sizes: Vec<(u32, u32)> = {
+        let mut s: Vec<(u32, u32)> = report.runs.iter().map(|r| (r.size, r.samples)).collect();
         s.sort_unstable();
         s.dedup();
         s
@@ -43,8 +44,12 @@ pub fn write(report: &BenchReport, path: &Path) -> Result<bool, Box<dyn std::err
     let root = BitMapBackend::new(path, (900, 420 * sizes.len().max(1) as u32)).into_drawing_area();
     root.fill(&WHITE)?;
     let panels = root.split_evenly((sizes.len().max(1), 1));
-    for (panel, size) in panels.iter().zip(&sizes) {
-        let runs: Vec<_> = report.runs.iter().filter(|r| r.size == *size).collect();
+    for (panel, &(size, samples)) in panels.iter().zip(&sizes) {
+        let runs: Vec<_> = report
+            .runs
+            .iter()
+            .filter(|r| r.size == size && r.samples == samples)
+            .collect();
         let max_t = runs.iter().map(|r| r.triangles).max().unwrap_or(1) as f64;
         let min_t = runs.iter().map(|r| r.triangles).min().unwrap_or(1).max(1) as f64;
         let max_ms = runs.iter().map(|r| r.median_ms).fold(1.0, f64::max);
@@ -60,7 +65,11 @@ pub fn write(report: &BenchReport, path: &Path) -> Result<bool, Box<dyn std::err
             .y_label_area_size(if labelled { 60 } else { 8 });
         if labelled {
             builder.caption(
-                format!("cube-map update, {size}x{size} faces — {}", report.device),
+                format!(
+                    "cube-map update, {size}x{size} faces, {samples} sample{} — {}",
+                    if samples > 1 { "s" } else { "" },
+                    report.device
+                ),
                 ("sans-serif", 16),
             );
         }

@@ -45,7 +45,7 @@ pub struct StudyGrid<'a> {
 /// Multipliers on a task's thresholds.
 pub const PRESETS: [(&str, f32); 3] = [("strict", 0.5), ("default", 1.0), ("lenient", 2.0)];
 
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StudyRow {
     pub task: String,
     pub cube_size: u32,
@@ -97,6 +97,7 @@ pub fn run(
     corpus: &Path,
     reference: &Path,
     grid: &StudyGrid<'_>,
+    done: Vec<StudyRow>,
     progress: &mut dyn FnMut(&StudyRow),
 ) -> Vec<StudyRow> {
     let StudyGrid {
@@ -104,7 +105,9 @@ pub fn run(
         samples,
         presets,
     } = grid;
-    let mut rows = Vec::new();
+    // Rows of an earlier run are kept and their settings not graded again, so a long study
+    // can be run in parts (or resumed) into one table.
+    let mut rows = done;
     for task in tasks {
         let folder = corpus.join(&task.name);
         let Some(cases) = std::fs::read_to_string(folder.join("cases.toml"))
@@ -121,6 +124,15 @@ pub fn run(
             })
         });
         for (size, samples, preset, factor) in grid {
+            let already = rows.iter().any(|r| {
+                r.task == task.name
+                    && r.cube_size == size
+                    && r.samples == samples
+                    && r.preset == preset
+            });
+            if already {
+                continue;
+            }
             let graded = variant(task, size, samples, factor);
             let expected = Expected::Reference(reference.to_path_buf());
             // Render the reference once before timing, as a batch does.
@@ -173,6 +185,17 @@ pub fn run(
             rows.push(row);
         }
     }
+    // One order whatever order the parts ran in: by task, size, samples, preset.
+    let task_index = |name: &str| tasks.iter().position(|t| t.name == name);
+    let preset_index = |name: &str| PRESETS.iter().position(|(p, _)| *p == name);
+    rows.sort_by_key(|r| {
+        (
+            task_index(&r.task),
+            r.cube_size,
+            r.samples,
+            preset_index(&r.preset),
+        )
+    });
     rows
 }
 
@@ -196,11 +219,47 @@ pub fn cheapest_clean<'a>(rows: &'a [StudyRow], task: &str) -> Option<&'a StudyR
         .min_by_key(|r| cost(r))
 }
 
-/// The study as a Markdown table, with the cheapest clean setting per task marked.
+/// Whether a default-preset row is clean with a margin: correct solutions still pass with
+/// the thresholds halved (strict) and every bug still fails with them doubled (lenient),
+/// at the same size and sample count.
+fn clean_with_margin(rows: &[StudyRow], row: &StudyRow) -> bool {
+    let twin = |preset: &str| {
+        rows.iter().find(|r| {
+            r.task == row.task
+                && r.cube_size == row.cube_size
+                && r.samples == row.samples
+                && r.preset == preset
+        })
+    };
+    row.preset == "default"
+        && clean(row)
+        && twin("strict").is_some_and(|r| r.false_failures == 0)
+        && twin("lenient").is_some_and(|r| r.bugs_caught == r.bugs)
+}
+
+/// The cheapest default-preset setting of `task` that is clean with a margin.
+pub fn cheapest_with_margin<'a>(rows: &'a [StudyRow], task: &str) -> Option<&'a StudyRow> {
+    rows.iter()
+        .filter(|r| r.task == task && clean_with_margin(rows, r))
+        .min_by_key(|r| cost(r))
+}
+
+/// The study as a Markdown table, with the cheapest clean setting per task marked, and the
+/// cheapest that is clean with a margin.
 pub fn table(rows: &[StudyRow]) -> String {
     let mut out = String::from("| task | cube | view | samples | preset | bugs caught | false failures | ms per grading | |\n|---|---|---|---|---|---|---|---|---|\n");
     for row in rows {
-        let cheapest = cheapest_clean(rows, &row.task).is_some_and(|c| std::ptr::eq(c, row));
+        let is = |found: Option<&StudyRow>| found.is_some_and(|c| std::ptr::eq(c, row));
+        let marks: Vec<&str> = [
+            (is(cheapest_clean(rows, &row.task)), "cheapest clean"),
+            (
+                is(cheapest_with_margin(rows, &row.task)),
+                "cheapest clean with margin",
+            ),
+        ]
+        .into_iter()
+        .filter_map(|(marked, text)| marked.then_some(text))
+        .collect();
         out.push_str(&format!(
             "| {} | {} | {} | {} | {} | {}/{} | {}/{} | {:.1} | {} |\n",
             row.task,
@@ -213,7 +272,7 @@ pub fn table(rows: &[StudyRow]) -> String {
             row.false_failures,
             row.correct,
             row.ms_per_grading,
-            if cheapest { "cheapest clean" } else { "" }
+            marks.join(", ")
         ));
     }
     out
@@ -335,4 +394,60 @@ pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::
     }
     root.present()?;
     Ok(labelled)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(
+        size: u32,
+        samples: u32,
+        preset: &str,
+        caught: usize,
+        false_failures: usize,
+    ) -> StudyRow {
+        StudyRow {
+            task: "t".into(),
+            cube_size: size,
+            view_size: size,
+            samples,
+            preset: preset.into(),
+            bugs: 4,
+            bugs_caught: caught,
+            correct: 3,
+            false_failures,
+            ms_per_grading: 1.0,
+            misses: Vec::new(),
+            false_failure_cases: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_cheapest_settings_are_chosen_by_pixels_drawn_and_margin() {
+        let rows = vec![
+            // 64: clean at the default preset only; the lenient one misses a bug.
+            row(64, 1, "strict", 4, 1),
+            row(64, 1, "default", 4, 0),
+            row(64, 1, "lenient", 3, 0),
+            // 64 with four samples costs as much as 128 with one.
+            row(64, 4, "strict", 4, 0),
+            row(64, 4, "default", 4, 0),
+            row(64, 4, "lenient", 4, 0),
+            row(128, 1, "strict", 4, 0),
+            row(128, 1, "default", 4, 0),
+            row(128, 1, "lenient", 4, 0),
+            row(32, 1, "default", 3, 0),
+        ];
+        let clean = cheapest_clean(&rows, "t").unwrap();
+        assert_eq!(
+            (clean.cube_size, clean.samples, clean.preset.as_str()),
+            (64, 1, "default")
+        );
+        let margin = cheapest_with_margin(&rows, "t").unwrap();
+        assert_eq!((margin.cube_size, margin.samples), (64, 4));
+        let table = table(&rows);
+        assert_eq!(table.matches("cheapest clean with margin").count(), 1);
+        assert_eq!(table.matches("cheapest clean").count(), 2);
+    }
 }

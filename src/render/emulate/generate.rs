@@ -42,7 +42,7 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
     let prelude = format!(
         "layout(local_size_x = {WORKGROUP}) in; \
          layout(std430, set = 1, binding = 0) readonly buffer _sg_MeshVertices {{ float _sg_mesh[]; }}; \
-         layout(std430, set = 1, binding = 1) buffer _sg_VertexRecords {{ float _sg_vs_out[]; }}; \
+         layout(std430, set = 1, binding = 1) buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
          layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_instance_base; }}; "
     );
     let mut loads = String::new();
@@ -60,15 +60,22 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
             ));
         }
     }
-    let mut stores = String::new();
-    for output in declarations.varyings(Direction::Out) {
-        if let Some(field) = record.field(&output.key) {
-            stores.push_str(&format!(
-                "    {}\n",
-                field.store("_sg_vs_out", "_sg_dst", &output.variable)
-            ));
-        }
-    }
+    // Whole vec4s: one wide store (and one bounds check) per four words.
+    let outputs: Vec<(&str, &str)> = declarations
+        .varyings(Direction::Out)
+        .map(|output| (output.key.as_str(), output.variable.as_str()))
+        .collect();
+    let stores: String = record
+        .vec4_values("_sg_gl_Position", "_sg_gl_Layer", |key| {
+            outputs
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, variable)| variable.to_string())
+        })
+        .iter()
+        .enumerate()
+        .map(|(k, value)| format!("    _sg_vs_out[_sg_dst + {k}u] = {value};\n"))
+        .collect();
     let epilogue = format!(
         "void main() {{
     uint _sg_id = gl_GlobalInvocationID.x + _sg_first;
@@ -77,36 +84,12 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
     _sg_instance_index = _sg_instance_base + _sg_id / _sg_vertex_count;
     uint _sg_src = _sg_vertex_index * {VERTEX_WORDS}u;
 {loads}    _sg_student_main();
-    uint _sg_dst = _sg_id * {stride}u;
-    {position}
-    _sg_vs_out[_sg_dst + {LAYER_OFFSET}u] = intBitsToFloat(_sg_gl_Layer);
+    uint _sg_dst = _sg_id * {stride4}u;
 {stores}}}
 ",
-        stride = record.stride,
-        position = position_store("_sg_vs_out", "_sg_dst"),
+        stride4 = record.stride / 4,
     );
     (prelude, epilogue)
-}
-
-/// GLSL of the position of vertex record `index` in a float array of records.
-fn position_load(buffer: &str, index: &str, stride: u32) -> String {
-    let words: Vec<String> = (0..4)
-        .map(|i| format!("{buffer}[{index} * {stride}u + {}u]", POSITION_OFFSET + i))
-        .collect();
-    format!("vec4({})", words.join(", "))
-}
-
-fn position_store(buffer: &str, base: &str) -> String {
-    ["x", "y", "z", "w"]
-        .iter()
-        .enumerate()
-        .map(|(i, c)| {
-            format!(
-                "{buffer}[{base} + {}u] = _sg_gl_Position.{c}; ",
-                POSITION_OFFSET + i as u32
-            )
-        })
-        .collect()
 }
 
 /// The geometry shader as compute: one invocation per (instance, input primitive, GS
@@ -163,7 +146,7 @@ pub fn geometry_stage(
         .collect();
     let prelude = format!(
         "layout(local_size_x = {WORKGROUP}) in; \
-         layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ float _sg_vs_out[]; }}; \
+         layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
          layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }}; \
          layout(std430, set = 1, binding = 2) buffer _sg_GeometryVertices {{ vec4 _sg_gs_vertices[]; }}; \
          layout(std430, set = 1, binding = 3) buffer _sg_GeometryTriangles {{ uvec4 _sg_gs_triangles[]; }}; \
@@ -217,13 +200,10 @@ pub fn geometry_stage(
             loads.push_str(&format!(
                 "        {}[_sg_k] = {};\n",
                 input.variable,
-                field.load("_sg_vs_out", "_sg_in_base")
+                field.load_vec4("_sg_vs_out", "_sg_in_base")
             ));
         }
     }
-    let position_load: Vec<String> = (0..4)
-        .map(|i| format!("_sg_vs_out[_sg_in_base + {}u]", POSITION_OFFSET + i))
-        .collect();
     let epilogue = format!(
         "void main() {{
     uint _sg_id = gl_GlobalInvocationID.x + _sg_first;
@@ -237,16 +217,16 @@ pub fn geometry_stage(
     _sg_gl_PrimitiveIDIn = int(_sg_primitive);
     for (uint _sg_k = 0u; _sg_k < {corners}u; _sg_k++) {{
         uint _sg_in_vertex = _sg_instance * _sg_vertex_count + _sg_indices[_sg_primitive * {corners}u + _sg_k];
-        uint _sg_in_base = _sg_in_vertex * {upstream_stride}u;
-        _sg_gl_in_Position[_sg_k] = vec4({position_load});
+        uint _sg_in_base = _sg_in_vertex * {upstream_stride4}u;
+        _sg_gl_in_Position[_sg_k] = _sg_vs_out[_sg_in_base + {position4}u];
 {loads}    }}
     _sg_student_main();
     _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, _sg_stored);
 }}
 ",
         invocations = layout.invocations,
-        upstream_stride = upstream.stride,
-        position_load = position_load.join(", "),
+        upstream_stride4 = upstream.stride / 4,
+        position4 = POSITION_OFFSET / 4,
     );
     (prelude, epilogue)
 }
@@ -264,7 +244,7 @@ pub fn assembly_shader(record: &Record) -> String {
     format!(
         "#version 450 core
 layout(local_size_x = {WORKGROUP}) in;
-layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ float _sg_vs_out[]; }};
+layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }};
 layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }};
 layout(std430, set = 1, binding = 2) buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
 layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts {{ uvec4 _sg_group_counts[]; }};
@@ -283,8 +263,11 @@ void main() {{
         uint a = base + _sg_indices[primitive * 3u];
         uint b = base + _sg_indices[primitive * 3u + 1u];
         uint c = base + _sg_indices[primitive * 3u + 2u];
-        uint layer = floatBitsToUint(_sg_vs_out[c * {stride}u + {LAYER_OFFSET}u]);
-        bool culled = (_sg_outcode({pa}) & _sg_outcode({pb}) & _sg_outcode({pc})) != 0u;
+        uint layer = floatBitsToUint(_sg_vs_out[c * {stride4}u + {layer4}u].{layer_component});
+        vec4 pa = _sg_vs_out[a * {stride4}u + {position4}u];
+        vec4 pb = _sg_vs_out[b * {stride4}u + {position4}u];
+        vec4 pc = _sg_vs_out[c * {stride4}u + {position4}u];
+        bool culled = (_sg_outcode(pa) & _sg_outcode(pb) & _sg_outcode(pc)) != 0u;
         if (!culled || _sg_write_all != 0u) {{
             _sg_triangles[t * {ASSEMBLY_RANGE}u + stored] = uvec4(c, a, culled ? b | {CULLED}u : b, layer);
             stored += 1u;
@@ -293,10 +276,10 @@ void main() {{
     _sg_group_counts[t] = uvec4(0u, 0u, end - begin, stored);
 }}
 ",
-        stride = record.stride,
-        pa = position_load("_sg_vs_out", "a", record.stride),
-        pb = position_load("_sg_vs_out", "b", record.stride),
-        pc = position_load("_sg_vs_out", "c", record.stride),
+        stride4 = record.stride / 4,
+        position4 = POSITION_OFFSET / 4,
+        layer4 = LAYER_OFFSET / 4,
+        layer_component = ["x", "y", "z", "w"][(LAYER_OFFSET % 4) as usize],
     )
 }
 

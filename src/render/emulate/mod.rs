@@ -940,9 +940,7 @@ enum ReadbackKind {
     /// Primitive assembly's counts per range of primitives (the last two as above).
     GroupCounts,
     /// Triangle slots in groups of this size, of which the last counts say how many are used.
-    Triangles {
-        group_size: u32,
-    },
+    Triangles { group_size: u32 },
     /// Vertex records of this many words.
     Vertices(u32),
 }

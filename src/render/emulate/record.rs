@@ -28,11 +28,6 @@ impl Field {
         })
     }
 
-    /// GLSL that reads this field from `buffer[base + offset...]` as its own type.
-    pub fn load(&self, buffer: &str, base: &str) -> String {
-        self.load_words(|at| format!("{buffer}[{base} + {at}u]"))
-    }
-
     /// Builds the field's value from its words, `word(offset)` being the GLSL of one.
     fn load_words(&self, word: impl Fn(u32) -> String) -> String {
         let words: Vec<String> = (0..self.components)
@@ -54,26 +49,6 @@ impl Field {
             _ => format!("vec{}", self.components),
         };
         format!("{constructor}({})", words.join(", "))
-    }
-
-    /// GLSL statements that store `value` into `buffer[base + offset...]`.
-    pub fn store(&self, buffer: &str, base: &str, value: &str) -> String {
-        let swizzle = ["x", "y", "z", "w"];
-        (0..self.components)
-            .map(|i| {
-                let component = if self.components == 1 {
-                    value.to_owned()
-                } else {
-                    format!("{value}.{}", swizzle[i as usize])
-                };
-                let bits = match self.scalar {
-                    Scalar::Int => format!("intBitsToFloat({component})"),
-                    Scalar::UInt => format!("uintBitsToFloat({component})"),
-                    _ => component,
-                };
-                format!("{buffer}[{base} + {}u] = {bits}; ", self.offset + i)
-            })
-            .collect()
     }
 }
 
@@ -212,12 +187,19 @@ mod tests {
             components: 2,
         };
         assert_eq!(
-            field.load("b", "i"),
-            "ivec2(floatBitsToInt(b[i + 5u]), floatBitsToInt(b[i + 6u]))"
+            field.load_vec4("b", "i"),
+            "ivec2(floatBitsToInt(b[i + 1u].y), floatBitsToInt(b[i + 1u].z))"
         );
+        let record = Record {
+            fields: vec![field],
+            stride: 8,
+        };
         assert_eq!(
-            field.store("b", "i", "v"),
-            "b[i + 5u] = intBitsToFloat(v.x); b[i + 6u] = intBitsToFloat(v.y); "
+            record.vec4_values("p", "l", |key| (key == "k").then(|| "v".to_owned())),
+            [
+                "vec4(p.x, p.y, p.z, p.w)",
+                "vec4(intBitsToFloat(l), intBitsToFloat(v.x), intBitsToFloat(v.y), 0.0)"
+            ]
         );
     }
 }
