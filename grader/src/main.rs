@@ -423,6 +423,12 @@ fn bless(common: &CommonArgs, names: &[String], reference: &Path) -> Result<Outc
                         Some(error) if error <= 1.0 / 65535.0 => {
                             println!("{:<14} {image:<12} unchanged", task.name)
                         }
+                        // The comparison reports a golden of another size as an infinite
+                        // difference.
+                        Some(error) if error.is_infinite() => println!(
+                            "{:<14} {image:<12} changed size (the task's render settings changed)",
+                            task.name
+                        ),
                         Some(error) => println!(
                             "{:<14} {image:<12} changed, largest difference {error:.4}",
                             task.name
@@ -729,7 +735,11 @@ fn study(args: &StudyArgs) -> Result<Outcome> {
     let table = study::table(&rows);
     std::fs::write(
         &args.out,
-        format!("Study on {}\n\n{table}", grader.gpu.adapter),
+        format!(
+            "Study on {}\n\nAll tasks together:\n\n{}\nPer task:\n\n{table}",
+            grader.gpu.adapter,
+            study::summary(&rows)
+        ),
     )?;
     std::fs::write(&json, serde_json::to_string_pretty(&rows)?)?;
     if let Some(parent) = args.plot.parent() {

@@ -278,6 +278,42 @@ pub fn table(rows: &[StudyRow]) -> String {
     out
 }
 
+/// The study summed over tasks: per size, sample count and preset, the bugs caught, the false
+/// failures, and the mean time per grading (weighted by each task's cases).
+pub fn summary(rows: &[StudyRow]) -> String {
+    let mut keys: Vec<(u32, u32, Option<usize>, &str)> = rows
+        .iter()
+        .map(|r| {
+            let preset = PRESETS.iter().position(|(p, _)| *p == r.preset);
+            (r.cube_size, r.samples, preset, r.preset.as_str())
+        })
+        .collect();
+    keys.sort_unstable();
+    keys.dedup();
+    let mut out = String::from("| cube | samples | preset | bugs caught | false failures | mean ms per grading |\n|---|---|---|---|---|---|\n");
+    for (size, samples, _, preset) in keys {
+        let part: Vec<&StudyRow> = rows
+            .iter()
+            .filter(|r| r.cube_size == size && r.samples == samples && r.preset == preset)
+            .collect();
+        let sum = |f: fn(&StudyRow) -> usize| part.iter().map(|r| f(r)).sum::<usize>();
+        let cases = sum(|r| r.bugs + r.correct).max(1);
+        let ms = part
+            .iter()
+            .map(|r| r.ms_per_grading * (r.bugs + r.correct) as f64)
+            .sum::<f64>()
+            / cases as f64;
+        out.push_str(&format!(
+            "| {size} | {samples} | {preset} | {}/{} | {}/{} | {ms:.0} |\n",
+            sum(|r| r.bugs_caught),
+            sum(|r| r.bugs),
+            sum(|r| r.false_failures),
+            sum(|r| r.correct),
+        ));
+    }
+    out
+}
+
 /// A plot of the share of seeded bugs caught and of false failures against cube size, one
 /// line per preset (all tasks together).
 pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::Error>> {

@@ -93,9 +93,13 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
 }
 
 /// The geometry shader as compute: one invocation per (instance, input primitive, GS
-/// invocation). `EmitVertex()` stores the outputs into this invocation's vertex slots and,
-/// once a strip has three vertices, a triangle into its triangle slots, so GL's order (by
-/// primitive, then invocation, then emission) is the slot order and no atomics are needed.
+/// invocation). `EmitVertex()` keeps the outputs of the strip's last three vertices in
+/// registers and, once the strip has three, stores the triangle into this invocation's
+/// triangle slots, so GL's order (by primitive, then invocation, then emission) is the slot
+/// order and no atomics are needed. A plain update stores only the triangles that can cover
+/// a pixel, and with them the vertices they use; an inspected update (`_sg_write_all`)
+/// stores every vertex and every triangle, the others flagged [`CULLED`]. The counts say
+/// how many slots each invocation filled.
 pub fn geometry_stage(
     declarations: &Declarations,
     layout: &GeometryLayout,
