@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::run::{Expected, Grader};
-use super::task::TaskSpec;
+use super::task::{Method, TaskSpec};
 use super::Status;
 
 /// A corpus case's submission: the files the case folder holds, and the reference's for the
@@ -140,7 +140,11 @@ pub fn run(
             let mut row = StudyRow {
                 task: task.name.clone(),
                 cube_size: size,
-                view_size: graded.render.view_size,
+                // Only the reflection tasks render main views; a layered task's faces are all.
+                view_size: match task.method {
+                    Method::Reflection => graded.render.view_size,
+                    Method::Layered => 0,
+                },
                 samples,
                 preset: preset.to_owned(),
                 bugs: 0,
@@ -264,7 +268,11 @@ pub fn table(rows: &[StudyRow]) -> String {
             "| {} | {} | {} | {} | {} | {}/{} | {}/{} | {:.1} | {} |\n",
             row.task,
             row.cube_size,
-            row.view_size,
+            if row.view_size == 0 {
+                "-".to_owned()
+            } else {
+                row.view_size.to_string()
+            },
             row.samples,
             row.preset,
             row.bugs_caught,
@@ -314,118 +322,181 @@ pub fn summary(rows: &[StudyRow]) -> String {
     out
 }
 
-/// A plot of the share of seeded bugs caught and of false failures against cube size, one
-/// line per preset (all tasks together).
+/// The study's plot, all tasks together: on the left the errors (seeded bugs missed plus
+/// correct solutions failed) against cube size, one line per preset and sample count; on
+/// the right the mean time per grading against cube size, one line per sample count (the
+/// default preset). Together they show the trade: the cheapest size whose errors are zero.
 pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::Error>> {
     use plotters::prelude::*;
     let labelled = crate::bench::plot::register_font();
-    let root = BitMapBackend::new(path, (800, 420)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1000, 420)).into_drawing_area();
     root.fill(&WHITE)?;
-    let sizes: Vec<u32> = {
-        let mut s: Vec<u32> = rows.iter().map(|r| r.cube_size).collect();
-        s.sort_unstable();
-        s.dedup();
-        s
+    let (left, right) = root.split_horizontally(520);
+    let distinct = |f: fn(&StudyRow) -> u32| -> Vec<u32> {
+        let mut v: Vec<u32> = rows.iter().map(f).collect();
+        v.sort_unstable();
+        v.dedup();
+        v
     };
+    let sizes = distinct(|r| r.cube_size);
+    let sample_counts = distinct(|r| r.samples);
     let (low, high) = (
-        *sizes.first().unwrap_or(&64) as f64,
-        *sizes.last().unwrap_or(&1024) as f64,
+        f64::from(*sizes.first().unwrap_or(&64)),
+        f64::from(*sizes.last().unwrap_or(&1024)),
     );
-    let mut builder = ChartBuilder::on(&root);
-    builder
-        .margin(16)
-        .x_label_area_size(if labelled { 40 } else { 8 })
-        .y_label_area_size(if labelled { 50 } else { 8 });
-    if labelled {
-        builder.caption(
-            "seeded bugs caught (solid) and false failures (dashed), all tasks",
-            ("sans-serif", 16),
-        );
-    }
-    let mut chart = builder.build_cartesian_2d((low * 0.8..high * 1.25).log_scale(), 0.0..1.05)?;
-    let mut mesh = chart.configure_mesh();
-    if labelled {
-        mesh.x_desc("cube face size").y_desc("share");
-    } else {
-        mesh.disable_x_axis().disable_y_axis();
-    }
-    mesh.draw()?;
+    // Sums over tasks for one setting, or None where the study did not run it.
+    let total = |size: u32, samples: u32, preset: &str| -> Option<(usize, f64, usize)> {
+        let part: Vec<&StudyRow> = rows
+            .iter()
+            .filter(|r| r.cube_size == size && r.samples == samples && r.preset == preset)
+            .collect();
+        if part.is_empty() {
+            return None;
+        }
+        let errors = part
+            .iter()
+            .map(|r| r.bugs - r.bugs_caught + r.false_failures)
+            .sum();
+        let cases: usize = part.iter().map(|r| r.bugs + r.correct).sum();
+        let ms = part
+            .iter()
+            .map(|r| r.ms_per_grading * (r.bugs + r.correct) as f64)
+            .sum::<f64>()
+            / cases.max(1) as f64;
+        Some((errors, ms, cases))
+    };
     let colors = [
         RGBColor(214, 39, 40),
         RGBColor(30, 30, 30),
         RGBColor(31, 119, 180),
     ];
-    let sample_counts: Vec<u32> = {
-        let mut s: Vec<u32> = rows.iter().map(|r| r.samples).collect();
-        s.sort_unstable();
-        s.dedup();
-        s
-    };
-    let lines = PRESETS
-        .iter()
-        .enumerate()
-        .flat_map(|(index, (preset, _))| sample_counts.iter().map(move |&n| (index, *preset, n)));
-    for (index, preset, samples) in lines {
-        // One colour per preset; four samples draw thicker than one.
-        let color = colors[index % colors.len()];
-        let width = if samples > 1 { 4 } else { 2 };
-        let label = format!(
-            "{preset}, {samples} sample{}",
-            if samples > 1 { "s" } else { "" }
-        );
-        let share = |caught: fn(&StudyRow) -> (usize, usize)| -> Vec<(f64, f64)> {
-            sizes
-                .iter()
-                .filter(|&&size| {
-                    rows.iter()
-                        .any(|r| r.cube_size == size && r.preset == preset && r.samples == samples)
-                })
-                .map(|&size| {
-                    let (hit, all) = rows
-                        .iter()
-                        .filter(|r| {
-                            r.cube_size == size && r.preset == preset && r.samples == samples
-                        })
-                        .map(caught)
-                        .fold((0, 0), |(a, b), (c, d)| (a + c, b + d));
-                    (
-                        size as f64,
-                        if all == 0 {
-                            0.0
-                        } else {
-                            hit as f64 / all as f64
-                        },
-                    )
-                })
-                .collect()
-        };
-        let caught = share(|r| (r.bugs_caught, r.bugs));
-        if caught.is_empty() {
-            continue;
-        }
-        let series =
-            chart.draw_series(LineSeries::new(caught.clone(), color.stroke_width(width)))?;
+    let sizes_axis = |builder: &mut ChartBuilder<'_, '_, BitMapBackend<'_>>, caption: &str| {
+        builder
+            .margin(16)
+            .x_label_area_size(if labelled { 40 } else { 8 })
+            .y_label_area_size(if labelled { 50 } else { 8 });
         if labelled {
-            series.label(label).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
-            });
+            builder.caption(caption, ("sans-serif", 15));
         }
-        chart.draw_series(caught.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
-        let false_failures = share(|r| (r.false_failures, r.correct));
-        chart.draw_series(DashedLineSeries::new(
-            false_failures,
-            6,
-            4,
-            color.stroke_width(1),
-        ))?;
+    };
+    let mut max_errors = 1;
+    for (preset, _) in PRESETS {
+        for &size in &sizes {
+            for &samples in &sample_counts {
+                if let Some((errors, _, _)) = total(size, samples, preset) {
+                    max_errors = max_errors.max(errors);
+                }
+            }
+        }
+    }
+    let mut builder = ChartBuilder::on(&left);
+    sizes_axis(&mut builder, "errors: bugs missed + false failures");
+    let mut chart = builder.build_cartesian_2d(
+        (low * 0.8..high * 1.25).log_scale(),
+        -0.2..(max_errors as f64 + 0.5),
+    )?;
+    let mut mesh = chart.configure_mesh();
+    if labelled {
+        mesh.x_desc("cube face size")
+            .y_desc("errors")
+            .x_labels(5)
+            .y_labels(max_errors + 2)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"));
+    } else {
+        mesh.disable_x_axis().disable_y_axis();
+    }
+    mesh.draw()?;
+    for (index, (preset, _)) in PRESETS.iter().enumerate() {
+        for &samples in &sample_counts {
+            let points: Vec<(f64, f64)> = sizes
+                .iter()
+                .filter_map(|&size| {
+                    total(size, samples, preset).map(|(e, _, _)| (f64::from(size), e as f64))
+                })
+                .collect();
+            if points.is_empty() {
+                continue;
+            }
+            let color = colors[index % colors.len()];
+            let width = if samples > 1 { 4 } else { 2 };
+            let series =
+                chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(width)))?;
+            if labelled {
+                let label = format!(
+                    "{preset}, {samples} sample{}",
+                    if samples > 1 { "s" } else { "" }
+                );
+                series.label(label).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
+                });
+            }
+            chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+        }
     }
     if labelled {
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 12))
+            .draw()?;
+    }
+    let times: Vec<(u32, u32, f64)> = sizes
+        .iter()
+        .flat_map(|&size| {
+            sample_counts
+                .iter()
+                .filter_map(move |&n| total(size, n, "default").map(|(_, ms, _)| (size, n, ms)))
+        })
+        .collect();
+    let max_ms = times.iter().map(|t| t.2).fold(1.0, f64::max);
+    let min_ms = times
+        .iter()
+        .map(|t| t.2)
+        .fold(f64::INFINITY, f64::min)
+        .max(0.1);
+    let mut builder = ChartBuilder::on(&right);
+    sizes_axis(&mut builder, "mean time per grading (default preset)");
+    let mut chart = builder.build_cartesian_2d(
+        (low * 0.8..high * 1.25).log_scale(),
+        (min_ms * 0.7..max_ms * 1.4).log_scale(),
+    )?;
+    let mut mesh = chart.configure_mesh();
+    if labelled {
+        mesh.x_desc("cube face size")
+            .y_desc("ms")
+            .x_labels(5)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"));
+    } else {
+        mesh.disable_x_axis().disable_y_axis();
+    }
+    mesh.draw()?;
+    for &samples in &sample_counts {
+        let points: Vec<(f64, f64)> = times
+            .iter()
+            .filter(|t| t.1 == samples)
+            .map(|t| (f64::from(t.0), t.2))
+            .collect();
+        let color = if samples > 1 { colors[2] } else { colors[1] };
+        let series = chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?;
+        if labelled {
+            let label = format!("{samples} sample{}", if samples > 1 { "s" } else { "" });
+            series.label(label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        }
+        chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+    }
+    if labelled {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font(("sans-serif", 12))
             .draw()?;
     }
     root.present()?;

@@ -200,16 +200,7 @@ impl Target {
         };
         encoder.copy_texture_to_texture(
             m.resolved.as_image_copy(),
-            wgpu::TexelCopyTextureInfo {
-                texture: &self.color,
-                mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: 0,
-                    y: 0,
-                    z: layer,
-                },
-                aspect: wgpu::TextureAspect::All,
-            },
+            layer_of(&self.color, layer),
             wgpu::Extent3d {
                 width: self.size,
                 height: self.height,
@@ -255,19 +246,9 @@ impl Target {
         });
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         for layer in 0..6 {
-            let at = |texture| wgpu::TexelCopyTextureInfo {
-                texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: 0,
-                    y: 0,
-                    z: layer,
-                },
-                aspect: wgpu::TextureAspect::All,
-            };
             encoder.copy_texture_to_texture(
-                at(&self.color),
-                at(&copy),
+                layer_of(&self.color, layer),
+                layer_of(&copy, layer),
                 wgpu::Extent3d {
                     width: self.size,
                     height: self.height,
@@ -282,6 +263,20 @@ impl Target {
     /// Reads every layer back as linear float images.
     pub fn read(&self, gpu: &Gpu) -> Vec<FloatImage> {
         read_layers(gpu, &self.color, self.size, self.height, self.layers)
+    }
+}
+
+/// One whole layer of a texture, as a copy's source or destination.
+fn layer_of(texture: &wgpu::Texture, layer: u32) -> wgpu::TexelCopyTextureInfo<'_> {
+    wgpu::TexelCopyTextureInfo {
+        texture,
+        mip_level: 0,
+        origin: wgpu::Origin3d {
+            x: 0,
+            y: 0,
+            z: layer,
+        },
+        aspect: wgpu::TextureAspect::All,
     }
 }
 
@@ -307,16 +302,7 @@ pub fn read_layers(
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     for layer in 0..layers {
         encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: 0,
-                    y: 0,
-                    z: layer,
-                },
-                aspect: wgpu::TextureAspect::All,
-            },
+            layer_of(texture, layer),
             wgpu::TexelCopyBufferInfo {
                 buffer: &buffer,
                 layout: wgpu::TexelCopyBufferLayout {
@@ -386,16 +372,7 @@ pub fn upload(gpu: &Gpu, label: &str, images: &[FloatImage]) -> wgpu::Texture {
             .flat_map(|p| p.iter().flat_map(|&c| half::f16::from_f32(c).to_le_bytes()))
             .collect();
         gpu.queue.write_texture(
-            wgpu::TexelCopyTextureInfo {
-                texture: &texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: 0,
-                    y: 0,
-                    z: layer as u32,
-                },
-                aspect: wgpu::TextureAspect::All,
-            },
+            layer_of(&texture, layer as u32),
             &bytes,
             wgpu::TexelCopyBufferLayout {
                 offset: 0,
