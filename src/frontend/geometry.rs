@@ -61,6 +61,13 @@ pub struct GeometryLayout {
 }
 
 impl GeometryLayout {
+    /// Triangle slots one invocation needs: a strip of `max_vertices` vertices holds
+    /// `max_vertices - 2` triangles, and separate strips hold fewer (at least one slot, so
+    /// that slot arithmetic never divides by zero).
+    pub fn max_triangles(&self) -> u32 {
+        self.max_vertices.saturating_sub(2).max(1)
+    }
+
     /// Reads the layouts and checks them against GL 4.5's limits.
     pub fn from_declarations(
         declarations: &Declarations,

@@ -36,6 +36,17 @@ pub const ATTRIBUTE_WORDS: [(&str, u32, u32); 3] =
     [("position", 0, 3), ("normal", 3, 3), ("tex_coord", 6, 2)];
 pub const VERTEX_WORDS: u32 = 8;
 
+/// GLSL of a stage's outputs (its `gl_Position`, `gl_Layer` and the user outputs the record
+/// keeps) as the record's `vec4`s, for wide stores.
+fn output_vec4s(declarations: &Declarations, record: &Record) -> Vec<String> {
+    record.vec4_values("_sg_gl_Position", "_sg_gl_Layer", |key| {
+        declarations
+            .varyings(Direction::Out)
+            .find(|output| output.key == key)
+            .map(|output| output.variable.clone())
+    })
+}
+
 /// The vertex shader as compute: one invocation per (instance, vertex), attributes pulled
 /// from the mesh, outputs stored as a [`Record`] at `instance * vertex_count + vertex`.
 pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, String) {
@@ -61,17 +72,7 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
         }
     }
     // Whole vec4s: one wide store (and one bounds check) per four words.
-    let outputs: Vec<(&str, &str)> = declarations
-        .varyings(Direction::Out)
-        .map(|output| (output.key.as_str(), output.variable.as_str()))
-        .collect();
-    let stores: String = record
-        .vec4_values("_sg_gl_Position", "_sg_gl_Layer", |key| {
-            outputs
-                .iter()
-                .find(|(k, _)| *k == key)
-                .map(|(_, variable)| variable.to_string())
-        })
+    let stores: String = output_vec4s(declarations, record)
         .iter()
         .enumerate()
         .map(|(k, value)| format!("    _sg_vs_out[_sg_dst + {k}u] = {value};\n"))
@@ -107,17 +108,8 @@ pub fn geometry_stage(
     record: &Record,
 ) -> (String, String) {
     let max_vertices = layout.max_vertices;
-    let max_triangles = max_vertices.saturating_sub(2).max(1);
-    let outputs: Vec<(&str, &str)> = declarations
-        .varyings(Direction::Out)
-        .map(|output| (output.key.as_str(), output.variable.as_str()))
-        .collect();
-    let words = record.vec4_values("_sg_gl_Position", "_sg_gl_Layer", |key| {
-        outputs
-            .iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, variable)| variable.to_string())
-    });
+    let max_triangles = layout.max_triangles();
+    let words = output_vec4s(declarations, record);
     let wide = words.len();
     // The record of the vertex just emitted (r0) and of the two before it in the strip (r1,
     // r2), kept in registers so that a vertex is written only once a triangle that can

@@ -254,6 +254,13 @@ pub struct EmulatedProgram {
     scratch: RefCell<HashMap<&'static str, wgpu::Buffer>>,
 }
 
+/// Slots come in groups, of which the groups' counts say how many are used: a
+/// geometry-shader invocation's triangle capacity, or the primitives one assembly thread
+/// walks.
+fn slot_group_size(geometry: Option<&GeometryLayout>) -> u32 {
+    geometry.map_or(generate::ASSEMBLY_RANGE, GeometryLayout::max_triangles)
+}
+
 fn unsupported(file: &crate::frontend::SourceFile, message: String) -> ProgramError {
     ProgramError::Shader(FrontendError::Invalid(Diagnostics {
         file: file.clone(),
@@ -424,12 +431,7 @@ impl EmulatedProgram {
             Binding::ReadWrite,
             Binding::Uniform,
         ];
-        // Slots come in groups, of which the groups' counts say how many are used: a
-        // geometry-shader invocation's triangle capacity, or a range of primitives.
-        let group_size = match &geometry_stage {
-            Some((_, layout, _)) => layout.max_vertices.saturating_sub(2).max(1),
-            None => generate::ASSEMBLY_RANGE,
-        };
+        let group_size = slot_group_size(geometry_stage.as_ref().map(|(_, layout, _)| layout));
         let compaction_stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
             let module = generated_module(
                 naga::ShaderStage::Compute,
@@ -472,10 +474,9 @@ impl EmulatedProgram {
     /// Triangle slots per group: a geometry-shader invocation's capacity, or the primitives
     /// one assembly thread walks.
     fn group_size(&self) -> u64 {
-        match &self.geometry {
-            Some((_, layout, _)) => u64::from(layout.max_vertices.saturating_sub(2).max(1)),
-            None => u64::from(generate::ASSEMBLY_RANGE),
-        }
+        u64::from(slot_group_size(
+            self.geometry.as_ref().map(|(_, layout, _)| layout),
+        ))
     }
 
     /// Slot groups for `primitives` input primitives (per instance).
