@@ -101,6 +101,10 @@ struct BenchArgs {
     /// The shaders to time (default: the reference solutions).
     #[arg(long, default_value = "reference_shaders")]
     shaders: PathBuf,
+    /// Also time each stage of every update (vertex, geometry, compaction, raster), each
+    /// submitted on its own, after the timed runs: where the time goes.
+    #[arg(long)]
+    stages: bool,
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
     /// Where the plot goes.
@@ -458,6 +462,7 @@ fn bench(args: &BenchArgs) -> Result<Outcome> {
         sizes: args.sizes.clone(),
         samples: args.samples.clone(),
         runs: args.runs.max(1),
+        stages: args.stages,
         ..Default::default()
     };
     if !args.methods.is_empty() {

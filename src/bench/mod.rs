@@ -8,6 +8,7 @@
 
 pub mod plot;
 
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
 
@@ -15,6 +16,7 @@ use glam::{Mat4, Vec3};
 
 use crate::frontend::{self, InputLimits, ParsedShader, Stage};
 use crate::grading::GraderData;
+use crate::render::clock::StageClock;
 use crate::render::emulate::{EmulatedDraw, EmulatedProgram};
 use crate::render::mesh::Mesh;
 use crate::render::passes::{encode_layer, face_camera, Draw};
@@ -41,6 +43,8 @@ pub struct BenchConfig {
     pub samples: Vec<u32>,
     pub runs: u32,
     pub methods: Vec<String>,
+    /// Also time each stage of every update on its own (see [`StageClock`]).
+    pub stages: bool,
 }
 
 impl Default for BenchConfig {
@@ -51,6 +55,7 @@ impl Default for BenchConfig {
             samples: vec![1],
             runs: 5,
             methods: METHODS.iter().map(|m| m.to_string()).collect(),
+            stages: false,
         }
     }
 }
@@ -66,6 +71,10 @@ pub struct BenchRun {
     pub max_ms: f64,
     /// GPU time between timestamps around the whole update, where the device has them.
     pub gpu_median_ms: Option<f64>,
+    /// With `--stages`: the median time of each stage (clear, vertex, geometry or assembly,
+    /// compaction, raster), each stage submitted and waited for on its own.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub stages_ms: BTreeMap<String, f64>,
     pub emulated: bool,
 }
 
@@ -206,6 +215,47 @@ fn statistics(mut samples: Vec<f64>) -> (f64, f64, f64) {
     (median, samples[0], samples[samples.len() - 1])
 }
 
+/// Records one cube-map update by `built` of `mesh` around the centre; a `clock` hears
+/// where each stage ends.
+#[allow(clippy::too_many_arguments)]
+fn encode_update<'a>(
+    gpu: &Gpu,
+    encoder: &mut wgpu::CommandEncoder,
+    built: &'a Built,
+    target: &Target,
+    mesh: &'a GpuMesh,
+    object: &Values,
+    textures: std::collections::HashMap<&'static str, BoundTexture<'a>>,
+    clock: Option<&mut StageClock>,
+) -> Result<(), BenchError> {
+    match built {
+        Built::SixPasses(program) => {
+            for face in 0..6 {
+                let draw = Draw {
+                    program,
+                    mesh,
+                    values: face_camera(face, Vec3::ZERO).merged(object),
+                    textures: textures.clone(),
+                    instances: 1,
+                };
+                encode_layer(gpu, encoder, target, face as u32, &[draw])?;
+            }
+            if let Some(clock) = clock {
+                clock.mark(gpu, encoder, "raster");
+            }
+        }
+        Built::Layered(program) => {
+            let draw = EmulatedDraw {
+                mesh,
+                values: cube_values(Vec3::ZERO).merged(object),
+                textures,
+            };
+            program.encode_into(gpu, encoder, target, &[draw], false, clock)?;
+        }
+    }
+    Ok(())
+}
+
 /// Runs the benchmark; `progress` hears one line per measurement.
 pub fn run(
     gpu: &Gpu,
@@ -253,18 +303,18 @@ pub fn run(
             for (method, _, built) in programs.iter().filter(|(_, n, _)| *n == samples) {
                 let mut wall = Vec::new();
                 let mut gpu_times = Vec::new();
+                let textures = || {
+                    let mut map = std::collections::HashMap::new();
+                    map.insert(
+                        "object_texture",
+                        BoundTexture {
+                            view: &texture,
+                            sampler: &sampler,
+                        },
+                    );
+                    map
+                };
                 for iteration in 0..=config.runs {
-                    let textures = || {
-                        let mut map = std::collections::HashMap::new();
-                        map.insert(
-                            "object_texture",
-                            BoundTexture {
-                                view: &texture,
-                                sampler: &sampler,
-                            },
-                        );
-                        map
-                    };
                     let queries = timestamps.then(|| {
                         gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
                             label: None,
@@ -277,28 +327,16 @@ pub fn run(
                     if let Some(queries) = &queries {
                         encoder.write_timestamp(queries, 0);
                     }
-                    match built {
-                        Built::SixPasses(program) => {
-                            for face in 0..6 {
-                                let draw = Draw {
-                                    program,
-                                    mesh: &gpu_mesh,
-                                    values: face_camera(face, Vec3::ZERO).merged(&object),
-                                    textures: textures(),
-                                    instances: 1,
-                                };
-                                encode_layer(gpu, &mut encoder, &target, face as u32, &[draw])?;
-                            }
-                        }
-                        Built::Layered(program) => {
-                            let draw = EmulatedDraw {
-                                mesh: &gpu_mesh,
-                                values: cube_values(Vec3::ZERO).merged(&object),
-                                textures: textures(),
-                            };
-                            program.encode_into(gpu, &mut encoder, &target, &[draw], false)?;
-                        }
-                    }
+                    encode_update(
+                        gpu,
+                        &mut encoder,
+                        built,
+                        &target,
+                        &gpu_mesh,
+                        &object,
+                        textures(),
+                        None,
+                    )?;
                     let resolved = queries.as_ref().map(|queries| {
                         encoder.write_timestamp(queries, 1);
                         let resolve = gpu.device.create_buffer(&wgpu::BufferDescriptor {
@@ -335,6 +373,25 @@ pub fn run(
                         gpu_times.extend(gpu_ms.filter(|t| *t > 0.0));
                     }
                 }
+                // The breakdown runs apart from the timed runs: it submits once per stage.
+                let mut stage_times: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
+                for _ in 0..if config.stages { config.runs } else { 0 } {
+                    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+                    let mut clock = StageClock::start(gpu, &mut encoder);
+                    encode_update(
+                        gpu,
+                        &mut encoder,
+                        built,
+                        &target,
+                        &gpu_mesh,
+                        &object,
+                        textures(),
+                        Some(&mut clock),
+                    )?;
+                    for (stage, ms) in clock.stage_ms() {
+                        stage_times.entry(stage).or_default().push(*ms);
+                    }
+                }
                 let (median_ms, min_ms, max_ms) = statistics(wall);
                 let run = BenchRun {
                     method: method.clone(),
@@ -345,6 +402,10 @@ pub fn run(
                     min_ms,
                     max_ms,
                     gpu_median_ms: (!gpu_times.is_empty()).then(|| statistics(gpu_times).0),
+                    stages_ms: stage_times
+                        .into_iter()
+                        .map(|(stage, times)| (stage.to_owned(), statistics(times).0))
+                        .collect(),
                     emulated: matches!(built, Built::Layered(_)),
                 };
                 progress(&run);
@@ -399,6 +460,29 @@ impl BenchReport {
                 run.gpu_median_ms.map_or("-".into(), |t| format!("{t:.2}")),
                 six.map_or("-".into(), |s| format!("{:.2}x", run.median_ms / s)),
             ));
+        }
+        let staged: Vec<&BenchRun> = self
+            .runs
+            .iter()
+            .filter(|r| !r.stages_ms.is_empty())
+            .collect();
+        if !staged.is_empty() {
+            out.push_str("\nms per stage, each submitted on its own (median of the runs):\n");
+            for run in staged {
+                let stages: Vec<String> = run
+                    .stages_ms
+                    .iter()
+                    .map(|(stage, ms)| format!("{stage} {ms:.2}"))
+                    .collect();
+                out.push_str(&format!(
+                    "{:<22} {:>10} {:>6} {:>7}   {}\n",
+                    run.method,
+                    run.triangles,
+                    run.size,
+                    run.samples,
+                    stages.join(", ")
+                ));
+            }
         }
         out
     }

@@ -1,6 +1,7 @@
 //! The renderer: device, scenes, programs, passes and read-back. It never compares: it
 //! returns float images, and [`crate::compare`] judges them.
 
+pub mod clock;
 pub mod cube;
 pub mod device;
 pub mod emulate;

@@ -61,6 +61,7 @@ impl Values {
 }
 
 /// A texture and its sampler, offered by name.
+#[derive(Clone, Copy)]
 pub struct BoundTexture<'a> {
     pub view: &'a wgpu::TextureView,
     pub sampler: &'a wgpu::Sampler,

@@ -148,7 +148,7 @@ pub fn geometry_stage(
          layout(std430, set = 1, binding = 3) buffer _sg_GeometryTriangles {{ uvec4 _sg_gs_triangles[]; }}; \
          layout(std430, set = 1, binding = 4) buffer _sg_GeometryCounts {{ uvec4 _sg_gs_counts[]; }}; \
          layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_write_all; uint _sg_u2; uint _sg_u3; }}; \
-         uint _sg_slot = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; \
+         uint _sg_slot = 0u; uint _sg_column = 0u; uint _sg_rows = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; \
          uint _sg_outside1 = 0u; uint _sg_outside2 = 0u; \
          bool _sg_written1 = false; bool _sg_written2 = false; \
          {r0}{r1}{r2} \
@@ -156,20 +156,20 @@ pub fn geometry_stage(
          void _sg_store(uint vertex, {params}) {{ {store_body}}} \
          void _sg_EmitVertex() {{ \
            if (_sg_emitted >= {max_vertices}u) {{ _sg_dropped += 1u; return; }} \
-           uint _sg_vertex = _sg_slot * {max_vertices}u + _sg_emitted; \
+           uint _sg_vertex = _sg_emitted * _sg_rows + _sg_column; \
            {fill} \
            bool _sg_written0 = _sg_write_all != 0u; \
            if (_sg_written0) {{ _sg_store(_sg_vertex, {a0}); }} \
            uint _sg_outside = _sg_outcode(_sg_gl_Position); \
            _sg_emitted += 1u; _sg_strip += 1u; \
            if (_sg_strip >= 3u && _sg_triangles < {max_triangles}u) {{ \
-             uint _sg_a = _sg_vertex - 2u; uint _sg_b = _sg_vertex - 1u; \
-             if (((_sg_strip - 3u) & 1u) == 1u) {{ _sg_a = _sg_vertex - 1u; _sg_b = _sg_vertex - 2u; }} \
+             uint _sg_a = _sg_vertex - 2u * _sg_rows; uint _sg_b = _sg_vertex - _sg_rows; \
+             if (((_sg_strip - 3u) & 1u) == 1u) {{ _sg_a = _sg_vertex - _sg_rows; _sg_b = _sg_vertex - 2u * _sg_rows; }} \
              bool _sg_culled = (_sg_outside & _sg_outside1 & _sg_outside2) != 0u; \
              if (_sg_culled) {{ _sg_b = _sg_b | {CULLED}u; }} else {{ \
                if (!_sg_written0) {{ _sg_store(_sg_vertex, {a0}); _sg_written0 = true; }} \
-               if (!_sg_written1) {{ _sg_store(_sg_vertex - 1u, {a1}); _sg_written1 = true; }} \
-               if (!_sg_written2) {{ _sg_store(_sg_vertex - 2u, {a2}); _sg_written2 = true; }} \
+               if (!_sg_written1) {{ _sg_store(_sg_vertex - _sg_rows, {a1}); _sg_written1 = true; }} \
+               if (!_sg_written2) {{ _sg_store(_sg_vertex - 2u * _sg_rows, {a2}); _sg_written2 = true; }} \
              }} \
              if (!_sg_culled || _sg_write_all != 0u) {{ \
                _sg_gs_triangles[_sg_slot * {max_triangles}u + _sg_stored] = uvec4(_sg_vertex, _sg_a, _sg_b, uint(_sg_gl_Layer)); \
@@ -206,6 +206,13 @@ pub fn geometry_stage(
     if (_sg_id >= _sg_total) {{ return; }}
     _sg_slot = _sg_id - _sg_first;
     uint _sg_invocation = _sg_id % {invocations}u;
+    // Vertex records are stored emission-major: the k-th vertex of every invocation of
+    // this dispatch in one run, each run ordered by GS invocation, then primitive. A face's
+    // vertices then lie in a few sequential runs (whatever method sends them there), which
+    // the rasteriser's vertex fetch streams, where slot-major records would put a face's
+    // few vertices in every invocation's block and miss the cache on nearly every one.
+    _sg_rows = _sg_total - _sg_first;
+    _sg_column = _sg_invocation * (_sg_rows / {invocations}u) + _sg_slot / {invocations}u;
     uint _sg_primitive_global = _sg_id / {invocations}u;
     uint _sg_instance = _sg_primitive_global / _sg_primitive_count;
     uint _sg_primitive = _sg_primitive_global % _sg_primitive_count;
@@ -279,13 +286,33 @@ void main() {{
     )
 }
 
+/// How the rasteriser's pass-through vertex shader reads the vertex records.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RecordFetch {
+    /// As vertex attributes, one `uvec4` per four words: the driver's vertex fetch loads
+    /// each in one wide load, where a CPU driver splits storage-buffer loads into one
+    /// bounds-checked load per word and lane (llvmpipe does; profiled in docs/performance.md).
+    Attributes,
+    /// From a storage buffer, for records with more `vec4`s than the device has vertex
+    /// attributes.
+    Storage,
+}
+
 /// The pass-through vertex shader of the rasterisation. The compaction wrote each face's
 /// triangles as an index list into the vertex records, so vertex `i` of the indexed draw is
 /// record `i`, and the rasteriser's vertex cache shares vertices as it would natively. Its
 /// outputs feed the fragment shader at the fragment shader's own input locations.
-pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Result<String, String> {
+pub fn raster_shader(
+    record: &Record,
+    fragment_inputs: &[StageVarying],
+    fetch: RecordFetch,
+) -> Result<String, String> {
     let mut declarations = String::new();
     let mut stores = String::new();
+    let (source, base) = match fetch {
+        RecordFetch::Attributes => ("_sg_record", "0u"),
+        RecordFetch::Storage => ("_sg_vertices", "base"),
+    };
     for (index, input) in fragment_inputs.iter().enumerate() {
         let field: &Field = record.field(&input.key).ok_or_else(|| {
             format!(
@@ -301,19 +328,41 @@ pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Resul
         ));
         stores.push_str(&format!(
             "    _sg_out{index} = {};\n",
-            field.load_vec4("_sg_vertices", "base")
+            field.load_vec4(source, base)
         ));
     }
+    let wide = record.stride / 4;
+    let (inputs, fetched) = match fetch {
+        // Unsigned attributes carry every word's bits unchanged (a float format could meet
+        // denormal flushing on the way); the words are reinterpreted here.
+        RecordFetch::Attributes => (
+            (0..wide)
+                .map(|k| format!("layout(location = {k}) in uvec4 _sg_word{k};\n"))
+                .collect::<String>(),
+            format!(
+                "    vec4 _sg_record[{wide}] = vec4[{wide}]({});\n",
+                (0..wide)
+                    .map(|k| format!("uintBitsToFloat(_sg_word{k})"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ),
+        RecordFetch::Storage => (
+            "layout(std430, set = 1, binding = 0) readonly buffer _sg_Vertices { vec4 _sg_vertices[]; };\n"
+                .to_owned(),
+            format!(
+                "    uint base = uint(gl_VertexIndex) * {}u;\n",
+                record.stride / 4
+            ),
+        ),
+    };
     Ok(format!(
         "#version 450 core
-layout(std430, set = 1, binding = 0) readonly buffer _sg_Vertices {{ vec4 _sg_vertices[]; }};
-{declarations}
+{inputs}{declarations}
 void main() {{
-    uint base = uint(gl_VertexIndex) * {stride4}u;
-    gl_Position = _sg_vertices[base + {position}u];
+{fetched}    gl_Position = {source}[{base} + {position}u];
 {stores}}}
 ",
-        stride4 = record.stride / 4,
         position = POSITION_OFFSET / 4,
     ))
 }
