@@ -8,7 +8,7 @@ use glam::{Mat4, Vec3};
 use shadergrade::bench::six_spheres;
 use shadergrade::compare::{self, FloatImage, Thresholds};
 use shadergrade::frontend::{self, InputLimits, Stage};
-use shadergrade::render::emulate::{EmulatedDraw, EmulatedProgram, RecordFetch};
+use shadergrade::render::emulate::{EmulatedDraw, EmulatedProgram};
 use shadergrade::render::passes::{encode_layer, face_camera, Draw};
 use shadergrade::render::program::BoundTexture;
 use shadergrade::render::scene::{cube_values, GpuMesh};
@@ -127,18 +127,6 @@ impl Fixture {
         chunk_limit: Option<u64>,
         inspect: bool,
     ) -> Vec<FloatImage> {
-        self.layered_fetching(method, mesh, size, chunk_limit, inspect, None)
-    }
-
-    fn layered_fetching(
-        &self,
-        method: &Method,
-        mesh: &GpuMesh,
-        size: u32,
-        chunk_limit: Option<u64>,
-        inspect: bool,
-        fetch: Option<RecordFetch>,
-    ) -> Vec<FloatImage> {
         let geometry = method.geometry.map(|path| parsed(&root().join(path)));
         let mut program = EmulatedProgram::new(
             &self.gpu,
@@ -150,10 +138,6 @@ impl Fixture {
         )
         .unwrap();
         program.chunk_limit = chunk_limit;
-        if let Some(fetch) = fetch {
-            program.set_record_fetch(&self.gpu, fetch).unwrap();
-            assert_eq!(program.record_fetch(), fetch);
-        }
         let target = Target::new(&self.gpu, "layered", size, size, 6);
         let draw = EmulatedDraw {
             mesh,
@@ -273,41 +257,4 @@ fn culling_changes_no_pixel_on_vulkan() {
 #[test]
 fn culling_changes_no_pixel_on_gl() {
     culling_changes_no_pixel(BackendChoice::Gl);
-}
-
-/// The rasteriser reads the vertex records as vertex attributes where they fit the device's
-/// attributes, and from a storage buffer otherwise: both ways, in chunks too, give the same
-/// pixels for every method.
-fn record_fetch_changes_no_pixel(backend: BackendChoice) {
-    let fixture = Fixture::new(backend);
-    let gpu_mesh = GpuMesh::new(&fixture.gpu, "fetched", &six_spheres(3_000));
-    for method in &METHODS {
-        let what = format!("{} {:?}", method.vertex, method.geometry);
-        let fetched = |fetch, chunk| {
-            fixture.layered_fetching(method, &gpu_mesh, 48, chunk, false, Some(fetch))
-        };
-        let attributes = fetched(RecordFetch::Attributes, None);
-        assert_eq!(
-            attributes,
-            fetched(RecordFetch::Storage, None),
-            "{what} on {}",
-            fixture.gpu.adapter
-        );
-        assert_eq!(
-            attributes,
-            fetched(RecordFetch::Attributes, Some(97)),
-            "{what} in chunks on {}",
-            fixture.gpu.adapter
-        );
-    }
-}
-
-#[test]
-fn record_fetch_changes_no_pixel_on_vulkan() {
-    record_fetch_changes_no_pixel(BackendChoice::Vulkan);
-}
-
-#[test]
-fn record_fetch_changes_no_pixel_on_gl() {
-    record_fetch_changes_no_pixel(BackendChoice::Gl);
 }

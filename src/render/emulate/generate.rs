@@ -286,33 +286,13 @@ void main() {{
     )
 }
 
-/// How the rasteriser's pass-through vertex shader reads the vertex records.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RecordFetch {
-    /// As vertex attributes, one `uvec4` per four words: the driver's vertex fetch loads
-    /// each in one wide load, where a CPU driver splits storage-buffer loads into one
-    /// bounds-checked load per word and lane (llvmpipe does; profiled in docs/performance.md).
-    Attributes,
-    /// From a storage buffer, for records with more `vec4`s than the device has vertex
-    /// attributes.
-    Storage,
-}
-
 /// The pass-through vertex shader of the rasterisation. The compaction wrote each face's
 /// triangles as an index list into the vertex records, so vertex `i` of the indexed draw is
 /// record `i`, and the rasteriser's vertex cache shares vertices as it would natively. Its
 /// outputs feed the fragment shader at the fragment shader's own input locations.
-pub fn raster_shader(
-    record: &Record,
-    fragment_inputs: &[StageVarying],
-    fetch: RecordFetch,
-) -> Result<String, String> {
+pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Result<String, String> {
     let mut declarations = String::new();
     let mut stores = String::new();
-    let (source, base) = match fetch {
-        RecordFetch::Attributes => ("_sg_record", "0u"),
-        RecordFetch::Storage => ("_sg_vertices", "base"),
-    };
     for (index, input) in fragment_inputs.iter().enumerate() {
         let field: &Field = record.field(&input.key).ok_or_else(|| {
             format!(
@@ -328,41 +308,19 @@ pub fn raster_shader(
         ));
         stores.push_str(&format!(
             "    _sg_out{index} = {};\n",
-            field.load_vec4(source, base)
+            field.load_vec4("_sg_vertices", "base")
         ));
     }
-    let wide = record.stride / 4;
-    let (inputs, fetched) = match fetch {
-        // Unsigned attributes carry every word's bits unchanged (a float format could meet
-        // denormal flushing on the way); the words are reinterpreted here.
-        RecordFetch::Attributes => (
-            (0..wide)
-                .map(|k| format!("layout(location = {k}) in uvec4 _sg_word{k};\n"))
-                .collect::<String>(),
-            format!(
-                "    vec4 _sg_record[{wide}] = vec4[{wide}]({});\n",
-                (0..wide)
-                    .map(|k| format!("uintBitsToFloat(_sg_word{k})"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        ),
-        RecordFetch::Storage => (
-            "layout(std430, set = 1, binding = 0) readonly buffer _sg_Vertices { vec4 _sg_vertices[]; };\n"
-                .to_owned(),
-            format!(
-                "    uint base = uint(gl_VertexIndex) * {}u;\n",
-                record.stride / 4
-            ),
-        ),
-    };
     Ok(format!(
         "#version 450 core
-{inputs}{declarations}
+layout(std430, set = 1, binding = 0) readonly buffer _sg_Vertices {{ vec4 _sg_vertices[]; }};
+{declarations}
 void main() {{
-{fetched}    gl_Position = {source}[{base} + {position}u];
+    uint base = uint(gl_VertexIndex) * {stride4}u;
+    gl_Position = _sg_vertices[base + {position}u];
 {stores}}}
 ",
+        stride4 = record.stride / 4,
         position = POSITION_OFFSET / 4,
     ))
 }

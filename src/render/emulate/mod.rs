@@ -37,7 +37,6 @@ use super::program::{
 };
 use super::scene::GpuMesh;
 use super::target::Target;
-pub use generate::RecordFetch;
 use generate::{UNUSED, WORKGROUP};
 use record::Record;
 
@@ -173,93 +172,6 @@ fn generated_module(
     Ok(module)
 }
 
-/// The render pipeline that draws the emitted triangles into a face: the generated
-/// pass-through vertex shader and the student's fragment shader.
-struct Rasteriser {
-    pipeline: wgpu::RenderPipeline,
-    /// Group 1: the vertex records, where they are read from a storage buffer.
-    layout1: wgpu::BindGroupLayout,
-    fetch: RecordFetch,
-}
-
-enum RasteriserError {
-    /// The fragment shader reads what the stage before it does not write.
-    Unsupported(String),
-    Program(ProgramError),
-}
-
-impl RasteriserError {
-    /// The error as the student sees it, on the fragment shader's file.
-    fn on(self, fragment: &crate::frontend::SourceFile) -> ProgramError {
-        match self {
-            RasteriserError::Unsupported(message) => unsupported(fragment, message),
-            RasteriserError::Program(error) => error,
-        }
-    }
-}
-
-impl Rasteriser {
-    fn new(
-        gpu: &Gpu,
-        label: &str,
-        record: &Record,
-        fragment: &CompiledShader,
-        layout0: &wgpu::BindGroupLayout,
-        fetch: RecordFetch,
-        samples: u32,
-    ) -> Result<Rasteriser, RasteriserError> {
-        let text = generate::raster_shader(record, &fragment.reflection.inputs, fetch)
-            .map_err(RasteriserError::Unsupported)?;
-        let program = |error| RasteriserError::Program(error);
-        let module =
-            generated_module(naga::ShaderStage::Vertex, &text, "rasteriser").map_err(program)?;
-        let storage: &[Binding] = match fetch {
-            RecordFetch::Attributes => &[],
-            RecordFetch::Storage => &[Binding::ReadOnly],
-        };
-        let layout1 = generated_layout(gpu, label, storage, wgpu::ShaderStages::VERTEX);
-        let attributes: Vec<wgpu::VertexAttribute> = (0..record.stride / 4)
-            .map(|k| wgpu::VertexAttribute {
-                format: wgpu::VertexFormat::Uint32x4,
-                offset: u64::from(k) * 16,
-                shader_location: k,
-            })
-            .collect();
-        let buffers = match fetch {
-            RecordFetch::Attributes => vec![Some(wgpu::VertexBufferLayout {
-                array_stride: u64::from(record.stride) * 4,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &attributes,
-            })],
-            RecordFetch::Storage => Vec::new(),
-        };
-        let pipeline_layout = gpu
-            .device
-            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: &[Some(layout0), Some(&layout1)],
-                immediate_size: 0,
-            });
-        let vertex =
-            shader_module(gpu, &format!("{label} rasteriser"), &module).map_err(program)?;
-        let pipeline = render_pipeline(
-            gpu,
-            label,
-            &pipeline_layout,
-            &vertex,
-            &buffers,
-            fragment,
-            samples,
-        )
-        .map_err(program)?;
-        Ok(Rasteriser {
-            pipeline,
-            layout1,
-            fetch,
-        })
-    }
-}
-
 /// What the emulation saw the student's shaders emit; only an emulated stage can say.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct EmissionReport {
@@ -329,10 +241,10 @@ pub struct EmulatedProgram {
     geometry: Option<(ComputeStage, GeometryLayout, Record)>,
     assembly: Option<ComputeStage>,
     compaction: [ComputeStage; 3],
-    raster: Rasteriser,
-    raster_record: Record,
+    raster: wgpu::RenderPipeline,
     raster_layout0: wgpu::BindGroupLayout,
     raster_slots0: BTreeMap<u32, Slot>,
+    raster_layout1: wgpu::BindGroupLayout,
     /// Words per vertex of the records the rasteriser reads.
     raster_stride: u32,
     /// An upper bound on the primitives per chunk below the device's own (for tests of
@@ -443,7 +355,6 @@ impl EmulatedProgram {
                 );
                 let compiled =
                     geometry.compile(&plans[1], &StageForm::Emulated { prelude, epilogue })?;
-
                 let stage = ComputeStage::new(
                     gpu,
                     &format!("{label} geometry"),
@@ -485,24 +396,33 @@ impl EmulatedProgram {
         };
         let fragment_compiled =
             fragment.compile(plans.last().expect("a fragment plan"), &StageForm::Native)?;
+        let raster_text =
+            generate::raster_shader(&raster_record, &fragment_compiled.reflection.inputs)
+                .map_err(|message| unsupported(&fragment.file, message))?;
+        let raster_module =
+            generated_module(naga::ShaderStage::Vertex, &raster_text, "rasteriser")?;
         let (raster_slots0, stages) =
             collect_slots(&[(&fragment_compiled.reflection, wgpu::ShaderStages::FRAGMENT)]);
         let raster_layout0 = layout_for(gpu, label, &raster_slots0, &stages);
-        let fetch = if raster_record.stride / 4 <= gpu.limits.max_vertex_attributes {
-            RecordFetch::Attributes
-        } else {
-            RecordFetch::Storage
-        };
-        let rasteriser = Rasteriser::new(
+        let raster_layout1 =
+            generated_layout(gpu, label, &[Binding::ReadOnly], wgpu::ShaderStages::VERTEX);
+        let pipeline_layout = gpu
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(&raster_layout0), Some(&raster_layout1)],
+                immediate_size: 0,
+            });
+        let raster_vertex = shader_module(gpu, &format!("{label} rasteriser"), &raster_module)?;
+        let raster = render_pipeline(
             gpu,
             label,
-            &raster_record,
+            &pipeline_layout,
+            &raster_vertex,
+            &[],
             &fragment_compiled,
-            &raster_layout0,
-            fetch,
             samples,
-        )
-        .map_err(|error| error.on(&fragment.file))?;
+        )?;
         shaders.push(fragment_compiled);
         let compaction_bindings = [
             Binding::ReadOnly,
@@ -543,39 +463,13 @@ impl EmulatedProgram {
             geometry: geometry_stage,
             assembly,
             compaction,
-            raster: rasteriser,
-            raster_record,
+            raster,
             raster_layout0,
             raster_slots0,
+            raster_layout1,
             chunk_limit: None,
             scratch: RefCell::new(HashMap::new()),
         })
-    }
-
-    /// How the rasteriser reads the vertex records.
-    pub fn record_fetch(&self) -> RecordFetch {
-        self.raster.fetch
-    }
-
-    /// Rebuilds the rasteriser to read the vertex records the other way. The choice is the
-    /// device's (attributes where the record fits its vertex attributes); this lets a test
-    /// hold both ways to the same pixels.
-    pub fn set_record_fetch(&mut self, gpu: &Gpu, fetch: RecordFetch) -> Result<(), ProgramError> {
-        let fragment = self
-            .shaders
-            .last()
-            .expect("the fragment shader is compiled last");
-        self.raster = Rasteriser::new(
-            gpu,
-            &self.label,
-            &self.raster_record,
-            fragment,
-            &self.raster_layout0,
-            fetch,
-            self.samples,
-        )
-        .map_err(|error| error.on(&fragment.file))?;
-        Ok(())
     }
 
     /// Triangle slots per group: a geometry-shader invocation's capacity, or the primitives
@@ -774,7 +668,7 @@ impl EmulatedProgram {
                     gpu,
                     "vertex records",
                     vertices * u64::from(self.vertex_record.stride) * 4,
-                    wgpu::BufferUsages::VERTEX,
+                    wgpu::BufferUsages::empty(),
                 );
                 // 1. The vertex shader, in dispatches the device can take.
                 let vertex_group0 = bind_group(
@@ -837,7 +731,7 @@ impl EmulatedProgram {
                                 * u64::from(layout.max_vertices)
                                 * u64::from(record.stride)
                                 * 4,
-                            wgpu::BufferUsages::VERTEX,
+                            wgpu::BufferUsages::empty(),
                         ),
                         self.scratch(
                             gpu,
@@ -1027,21 +921,13 @@ impl EmulatedProgram {
                         }
                     }
                     mark(encoder, "compaction");
-                    let group1 = match self.raster.fetch {
-                        RecordFetch::Attributes => Self::group(gpu, &self.raster.layout1, &[]),
-                        RecordFetch::Storage => {
-                            Self::group(gpu, &self.raster.layout1, &[vertex_source])
-                        }
-                    };
+                    let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
                     for layer in 0..6u32 {
                         let mut pass =
                             target.begin_layer_pass(encoder, layer, true, "emulated layer");
-                        pass.set_pipeline(&self.raster.pipeline);
+                        pass.set_pipeline(&self.raster);
                         pass.set_bind_group(0, &raster_group0, &[]);
                         pass.set_bind_group(1, &group1, &[]);
-                        if self.raster.fetch == RecordFetch::Attributes {
-                            pass.set_vertex_buffer(0, vertex_source.slice(..));
-                        }
                         pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                         pass.draw_indexed_indirect(&arguments, u64::from(layer) * 20);
                         drop(pass);
