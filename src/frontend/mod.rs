@@ -18,6 +18,7 @@ pub mod source;
 pub mod splice;
 pub mod stage;
 pub mod types;
+pub mod unroll;
 
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
@@ -93,6 +94,25 @@ pub struct CompiledShader {
     pub module: naga::Module,
     pub info: naga::valid::ModuleInfo,
     pub reflection: Reflection,
+}
+
+/// The module of `text` with its constant loops unrolled, if there were any and naga
+/// accepts the result.
+fn unrolled_module(
+    text: &str,
+    stage: naga::ShaderStage,
+) -> Option<(naga::Module, naga::valid::ModuleInfo)> {
+    let unrolled = unroll::unroll_constant_loops(text)?;
+    let module = naga::front::glsl::Frontend::default()
+        .parse(&naga::front::glsl::Options::from(stage), &unrolled)
+        .ok()?;
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        validation_capabilities(),
+    )
+    .validate(&module)
+    .ok()?;
+    Some((module, info))
 }
 
 fn invalid(file: &SourceFile, items: Vec<Diagnostic>) -> FrontendError {
@@ -386,6 +406,14 @@ impl ParsedShader {
             );
             self.collect_translated(vec![translated], &generated)
         })?;
+        // A stage run as compute gets its constant loops unrolled (see [`unroll`]); the
+        // diagnostics above came from the text as written, and a text that naga does not
+        // take after unrolling is simply not used.
+        let (module, info) = if form.is_emulated() {
+            unrolled_module(&generated.text, naga_stage).unwrap_or((module, info))
+        } else {
+            (module, info)
+        };
         let reflection = reflect::reflect(
             self.stage,
             &module,
