@@ -98,7 +98,7 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
 /// registers and, once the strip has three, stores the triangle into this invocation's
 /// triangle slots, so GL's order (by primitive, then invocation, then emission) is the slot
 /// order and no atomics are needed. A plain update stores only the triangles that can cover
-/// a pixel, and with them the vertices they use; an inspected update (`_sg_write_all`)
+/// a pixel, and with them the vertices they use; the `inspect` variant (an inspected update)
 /// stores every vertex and every triangle, the others flagged [`CULLED`]. The counts say
 /// how many slots each invocation filled.
 pub fn geometry_stage(
@@ -106,6 +106,7 @@ pub fn geometry_stage(
     layout: &GeometryLayout,
     upstream: &Record,
     record: &Record,
+    inspect: bool,
 ) -> (String, String) {
     let max_vertices = layout.max_vertices;
     let max_triangles = layout.max_triangles();
@@ -147,7 +148,8 @@ pub fn geometry_stage(
          layout(std430, set = 1, binding = 2) buffer _sg_GeometryVertices {{ vec4 _sg_gs_vertices[]; }}; \
          layout(std430, set = 1, binding = 3) buffer _sg_GeometryTriangles {{ uvec4 _sg_gs_triangles[]; }}; \
          layout(std430, set = 1, binding = 4) buffer _sg_GeometryCounts {{ uvec4 _sg_gs_counts[]; }}; \
-         layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_write_all; uint _sg_u2; uint _sg_u3; }}; \
+         layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }}; \
+         const uint _sg_write_all = {write_all}u; \
          uint _sg_slot = 0u; uint _sg_column = 0u; uint _sg_rows = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; \
          uint _sg_outside1 = 0u; uint _sg_outside2 = 0u; \
          bool _sg_written1 = false; bool _sg_written2 = false; \
@@ -188,6 +190,7 @@ pub fn geometry_stage(
         a0 = args("r0"),
         a1 = args("r1"),
         a2 = args("r2"),
+        write_all = u32::from(inspect),
     );
     let corners = layout.input.vertex_count();
     let mut loads = String::new();
@@ -224,7 +227,12 @@ pub fn geometry_stage(
         _sg_gl_in_Position[_sg_k] = _sg_vs_out[_sg_in_base + {position4}u];
 {loads}    }}
     _sg_student_main();
-    _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, _sg_stored);
+    // The compaction reads only how many triangles were stored; the rest is for the report.
+    if (_sg_write_all != 0u) {{
+        _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, _sg_stored);
+    }} else {{
+        _sg_gs_counts[_sg_slot].w = _sg_stored;
+    }}
 }}
 ",
         invocations = layout.invocations,
@@ -243,7 +251,7 @@ pub const ASSEMBLY_RANGE: u32 = 16;
 /// triangle per (instance, triangle), the provoking (last) vertex first so that flat values
 /// and the layer come from it, as in GL. A plain update keeps only the triangles not wholly
 /// outside the clip volume; an inspected one keeps every triangle, flagged.
-pub fn assembly_shader(record: &Record) -> String {
+pub fn assembly_shader(record: &Record, inspect: bool) -> String {
     format!(
         "#version 450 core
 layout(local_size_x = {WORKGROUP}) in;
@@ -251,7 +259,8 @@ layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ vec4 _
 layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }};
 layout(std430, set = 1, binding = 2) buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
 layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts {{ uvec4 _sg_group_counts[]; }};
-layout(std140, set = 1, binding = 4) uniform _sg_AssemblyDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_write_all; uint _sg_u2; uint _sg_u3; }};
+layout(std140, set = 1, binding = 4) uniform _sg_AssemblyDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }};
+const uint _sg_write_all = {write_all}u;
 {OUTCODE}
 void main() {{
     uint t = gl_GlobalInvocationID.x;
@@ -283,6 +292,7 @@ void main() {{
         position4 = POSITION_OFFSET / 4,
         layer4 = LAYER_OFFSET / 4,
         layer_component = ["x", "y", "z", "w"][(LAYER_OFFSET % 4) as usize],
+        write_all = u32::from(inspect),
     )
 }
 

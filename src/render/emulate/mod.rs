@@ -48,6 +48,25 @@ struct ComputeStage {
     layout1: wgpu::BindGroupLayout,
 }
 
+/// A generated stage compiled twice: for a plain update, and for an inspected one that
+/// also writes everything the report reads. Whether to write it is a constant of each
+/// variant rather than a uniform: a CPU driver runs both sides of every branch with lanes
+/// masked off, so a store behind a uniform `false` still costs a loop over every lane.
+struct Variants {
+    plain: ComputeStage,
+    inspect: ComputeStage,
+}
+
+impl Variants {
+    fn get(&self, inspect: bool) -> &ComputeStage {
+        if inspect {
+            &self.inspect
+        } else {
+            &self.plain
+        }
+    }
+}
+
 /// The kinds of generated bindings of group 1.
 #[derive(Clone, Copy)]
 enum Binding {
@@ -238,8 +257,8 @@ pub struct EmulatedProgram {
     pub samples: u32,
     vertex: ComputeStage,
     vertex_record: Record,
-    geometry: Option<(ComputeStage, GeometryLayout, Record)>,
-    assembly: Option<ComputeStage>,
+    geometry: Option<(Variants, GeometryLayout, Record)>,
+    assembly: Option<Variants>,
     compaction: [ComputeStage; 3],
     raster: wgpu::RenderPipeline,
     raster_layout0: wgpu::BindGroupLayout,
@@ -347,51 +366,67 @@ impl EmulatedProgram {
                     fragment_reads.iter().any(|k| k == key)
                 })
                 .map_err(|u| unsupported(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
-                let (prelude, epilogue) = generate::geometry_stage(
-                    &geometry.declarations,
-                    &layout,
-                    &vertex_record,
-                    &record,
-                );
-                let compiled =
-                    geometry.compile(&plans[1], &StageForm::Emulated { prelude, epilogue })?;
-                let stage = ComputeStage::new(
-                    gpu,
-                    &format!("{label} geometry"),
-                    Some(&compiled),
-                    &compiled.module,
-                    &[
-                        Binding::ReadOnly,
-                        Binding::ReadOnly,
-                        Binding::ReadWrite,
-                        Binding::ReadWrite,
-                        Binding::ReadWrite,
-                        Binding::Uniform,
-                    ],
-                )?;
-                shaders.push(compiled);
-                (Some((stage, layout, record.clone())), None, record)
+                let mut variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
+                    let (prelude, epilogue) = generate::geometry_stage(
+                        &geometry.declarations,
+                        &layout,
+                        &vertex_record,
+                        &record,
+                        inspect,
+                    );
+                    let compiled =
+                        geometry.compile(&plans[1], &StageForm::Emulated { prelude, epilogue })?;
+                    let stage = ComputeStage::new(
+                        gpu,
+                        &format!("{label} geometry"),
+                        Some(&compiled),
+                        &compiled.module,
+                        &[
+                            Binding::ReadOnly,
+                            Binding::ReadOnly,
+                            Binding::ReadWrite,
+                            Binding::ReadWrite,
+                            Binding::ReadWrite,
+                            Binding::Uniform,
+                        ],
+                    )?;
+                    if inspect {
+                        shaders.push(compiled);
+                    }
+                    Ok(stage)
+                };
+                let stages = Variants {
+                    plain: variant(false)?,
+                    inspect: variant(true)?,
+                };
+                (Some((stages, layout, record.clone())), None, record)
             }
             None => {
-                let module = generated_module(
-                    naga::ShaderStage::Compute,
-                    &generate::assembly_shader(&vertex_record),
-                    "primitive assembly",
-                )?;
-                let stage = ComputeStage::new(
-                    gpu,
-                    &format!("{label} assembly"),
-                    None,
-                    &module,
-                    &[
-                        Binding::ReadOnly,
-                        Binding::ReadOnly,
-                        Binding::ReadWrite,
-                        Binding::ReadWrite,
-                        Binding::Uniform,
-                    ],
-                )?;
-                (None, Some(stage), vertex_record.clone())
+                let variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
+                    let module = generated_module(
+                        naga::ShaderStage::Compute,
+                        &generate::assembly_shader(&vertex_record, inspect),
+                        "primitive assembly",
+                    )?;
+                    ComputeStage::new(
+                        gpu,
+                        &format!("{label} assembly"),
+                        None,
+                        &module,
+                        &[
+                            Binding::ReadOnly,
+                            Binding::ReadOnly,
+                            Binding::ReadWrite,
+                            Binding::ReadWrite,
+                            Binding::Uniform,
+                        ],
+                    )
+                };
+                let stages = Variants {
+                    plain: variant(false)?,
+                    inspect: variant(true)?,
+                };
+                (None, Some(stages), vertex_record.clone())
             }
         };
         let fragment_compiled =
@@ -632,10 +667,9 @@ impl EmulatedProgram {
                 target_samples: target.samples,
             });
         }
-        for layer in 0..6 {
-            super::passes::encode_layer(gpu, encoder, target, layer, &[])?;
-        }
-        mark(encoder, "clear");
+        // Each layer is cleared by the first pass that draws into it, not by a pass of its
+        // own: on a CPU driver a separate clear costs as much as a third of the vertex stage.
+        let mut cleared = [false; 6];
 
         let max_threads =
             u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
@@ -779,7 +813,8 @@ impl EmulatedProgram {
                     let slots = self.groups(count) * self.group_size();
                     let (vertex_source, group_counts, groups) =
                         match (&self.geometry, &self.assembly, &geometry_buffers) {
-                            (Some((stage, layout, _)), _, Some((gs_vertices, gs_counts))) => {
+                            (Some((stages, layout, _)), _, Some((gs_vertices, gs_counts))) => {
+                                let stage = stages.get(inspect);
                                 let invocations = count * u64::from(layout.invocations);
                                 let first_invocation =
                                     first_primitive * u64::from(layout.invocations);
@@ -791,10 +826,7 @@ impl EmulatedProgram {
                                         draw.mesh.vertex_count,
                                         first_invocation as u32,
                                         (first_invocation + invocations) as u32,
-                                        // Inspection reads every emitted vertex back; a
-                                        // plain update writes only those of triangles
-                                        // that can cover a pixel.
-                                        u32::from(inspect),
+                                        0,
                                         0,
                                         0,
                                     ],
@@ -834,7 +866,8 @@ impl EmulatedProgram {
                                 }
                                 (gs_vertices, gs_counts, invocations)
                             }
-                            (None, Some(stage), _) => {
+                            (None, Some(stages), _) => {
+                                let stage = stages.get(inspect);
                                 let uniform = Self::uniform(
                                     gpu,
                                     &[
@@ -843,7 +876,7 @@ impl EmulatedProgram {
                                         draw.mesh.vertex_count,
                                         first_primitive as u32,
                                         (first_primitive + count) as u32,
-                                        u32::from(inspect),
+                                        0,
                                         0,
                                         0,
                                     ],
@@ -923,8 +956,9 @@ impl EmulatedProgram {
                     mark(encoder, "compaction");
                     let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
                     for layer in 0..6u32 {
+                        let load = std::mem::replace(&mut cleared[layer as usize], true);
                         let mut pass =
-                            target.begin_layer_pass(encoder, layer, true, "emulated layer");
+                            target.begin_layer_pass(encoder, layer, load, "emulated layer");
                         pass.set_pipeline(&self.raster);
                         pass.set_bind_group(0, &raster_group0, &[]);
                         pass.set_bind_group(1, &group1, &[]);
@@ -937,6 +971,11 @@ impl EmulatedProgram {
                     first_primitive += count;
                 }
             }
+        }
+        // Layers no pass drew into (no draws, or empty meshes) are still cleared.
+        for layer in (0..6u32).filter(|&layer| !cleared[layer as usize]) {
+            super::passes::encode_layer(gpu, encoder, target, layer, &[])?;
+            mark(encoder, "clear");
         }
         Ok(readbacks)
     }
