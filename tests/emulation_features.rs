@@ -128,6 +128,23 @@ fn check(backend: BackendChoice) {
     );
     assert_eq!(invocations.triangles_per_layer, [2, 2, 2, 0, 0, 0]);
     assert_eq!(invocations.invocations, 6);
+    // A shader with a global of its own runs each invocation with fresh globals: every
+    // triangle counted its vertices from zero (the provoking vertex, first, is the third).
+    let global = emit(&gpu, "invocations_global_geometry.glsl", &mesh);
+    let counted: Vec<[f32; 3]> = global
+        .triangles
+        .iter()
+        .map(|t| t.positions.map(|p| p[2]))
+        .collect();
+    assert_eq!(counted, vec![[2.0, 0.0, 1.0]; 6], "{}", gpu.adapter);
+    let order_of = |report: &EmissionReport| -> Vec<(f32, f32)> {
+        report
+            .triangles
+            .iter()
+            .map(|t| (t.positions[0][0], t.positions[0][1]))
+            .collect()
+    };
+    assert_eq!(order_of(&global), order_of(&invocations));
     // Zero-area triangles are emitted and counted, and cover no pixel.
     let degenerate = emit(&gpu, "degenerate_geometry.glsl", &mesh);
     assert_eq!(degenerate.triangles_per_layer, [2, 2, 0, 0, 0, 0]);

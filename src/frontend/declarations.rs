@@ -296,6 +296,9 @@ pub struct Declarations {
     pub per_vertex_redeclarations: Vec<Range<usize>>,
     pub layouts: Vec<LayoutDeclaration>,
     pub functions: BTreeSet<String>,
+    /// Global variables of the shader's own (neither uniform, nor an input or output, nor
+    /// `const`): each invocation has fresh ones.
+    pub private_globals: Vec<String>,
     pub has_main: bool,
     /// Where the first global declaration starts: generated declarations go just before it.
     pub first_declaration: Option<usize>,
@@ -524,6 +527,9 @@ impl Declarations {
                 declaration: range,
                 members,
             });
+        } else if !q.constant && !q.buffer {
+            self.private_globals
+                .extend(declarators.into_iter().map(|(name, ..)| name));
         }
     }
 

@@ -107,7 +107,9 @@ pub fn geometry_stage(
     upstream: &Record,
     record: &Record,
     inspect: bool,
+    fused: bool,
 ) -> (String, String) {
+    let invocations = layout.invocations;
     let max_vertices = layout.max_vertices;
     let max_triangles = layout.max_triangles();
     let words = output_vec4s(declarations, record);
@@ -203,35 +205,62 @@ pub fn geometry_stage(
             ));
         }
     }
+    // With `fused`, one thread runs every GS invocation of its primitive in turn, so the
+    // inputs are loaded once, not once per invocation; the invocation number is then the
+    // counter of a constant loop, which the front end unrolls (each copy sees a constant
+    // `gl_InvocationID`). Only shaders whose invocations share nothing but their inputs
+    // may run so: the caller fuses none with a global variable of its own, since GL gives
+    // each invocation fresh globals and one thread would carry them over.
+    let (first_id, invocation_loop, id) = if fused {
+        (
+            format!("_sg_first + _sg_thread * {invocations}u"),
+            format!("for (uint _sg_invocation = 0u; _sg_invocation < {invocations}u; _sg_invocation++) {{"),
+            "_sg_first_id + _sg_invocation",
+        )
+    } else {
+        (
+            "_sg_first + _sg_thread".to_owned(),
+            format!("{{ uint _sg_invocation = _sg_first_id % {invocations}u;"),
+            "_sg_first_id",
+        )
+    };
     let epilogue = format!(
         "void main() {{
-    uint _sg_id = gl_GlobalInvocationID.x + _sg_first;
-    if (_sg_id >= _sg_total) {{ return; }}
-    _sg_slot = _sg_id - _sg_first;
-    uint _sg_invocation = _sg_id % {invocations}u;
-    // Vertex records are stored emission-major: the k-th vertex of every invocation of
-    // this dispatch in one run, each run ordered by GS invocation, then primitive. A face's
-    // vertices then lie in a few sequential runs (whatever method sends them there), which
-    // the rasteriser's vertex fetch streams, where slot-major records would put a face's
-    // few vertices in every invocation's block and miss the cache on nearly every one.
-    _sg_rows = _sg_total - _sg_first;
-    _sg_column = _sg_invocation * (_sg_rows / {invocations}u) + _sg_slot / {invocations}u;
-    uint _sg_primitive_global = _sg_id / {invocations}u;
+    uint _sg_thread = gl_GlobalInvocationID.x;
+    // The first invocation this thread runs (its only one without fusing).
+    uint _sg_first_id = {first_id};
+    if (_sg_first_id >= _sg_total) {{ return; }}
+    uint _sg_primitive_global = _sg_first_id / {invocations}u;
     uint _sg_instance = _sg_primitive_global / _sg_primitive_count;
     uint _sg_primitive = _sg_primitive_global % _sg_primitive_count;
-    _sg_gl_InvocationID = int(_sg_invocation);
-    _sg_gl_PrimitiveIDIn = int(_sg_primitive);
     for (uint _sg_k = 0u; _sg_k < {corners}u; _sg_k++) {{
         uint _sg_in_vertex = _sg_instance * _sg_vertex_count + _sg_indices[_sg_primitive * {corners}u + _sg_k];
         uint _sg_in_base = _sg_in_vertex * {upstream_stride4}u;
         _sg_gl_in_Position[_sg_k] = _sg_vs_out[_sg_in_base + {position4}u];
 {loads}    }}
-    _sg_student_main();
-    // The compaction reads only how many triangles were stored; the rest is for the report.
-    if (_sg_write_all != 0u) {{
-        _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, _sg_stored);
-    }} else {{
-        _sg_gs_counts[_sg_slot].w = _sg_stored;
+    _sg_gl_PrimitiveIDIn = int(_sg_primitive);
+    _sg_rows = _sg_total - _sg_first;
+    {invocation_loop}
+        uint _sg_id = {id};
+        _sg_slot = _sg_id - _sg_first;
+        // Vertex records are stored emission-major: the k-th vertex of every invocation of
+        // this dispatch in one run, each run ordered by GS invocation, then primitive. A
+        // face's vertices then lie in a few sequential runs (whatever method sends them
+        // there), which the rasteriser's vertex fetch streams, where slot-major records
+        // would put a face's few vertices in every invocation's block and miss the cache
+        // on nearly every one.
+        _sg_column = _sg_invocation * (_sg_rows / {invocations}u) + _sg_slot / {invocations}u;
+        _sg_gl_InvocationID = int(_sg_invocation);
+        _sg_emitted = 0u; _sg_dropped = 0u; _sg_strip = 0u; _sg_triangles = 0u; _sg_stored = 0u;
+        _sg_gl_Layer = 0; _sg_gl_Position = vec4(0.0);
+        _sg_student_main();
+        // The compaction reads only how many triangles were stored; the rest is for the
+        // report.
+        if (_sg_write_all != 0u) {{
+            _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, _sg_stored);
+        }} else {{
+            _sg_gs_counts[_sg_slot].w = _sg_stored;
+        }}
     }}
 }}
 ",

@@ -258,6 +258,8 @@ pub struct EmulatedProgram {
     vertex: ComputeStage,
     vertex_record: Record,
     geometry: Option<(Variants, GeometryLayout, Record)>,
+    /// One thread runs all GS invocations of its primitive (see `generate::geometry_stage`).
+    geometry_fused: bool,
     assembly: Option<Variants>,
     compaction: [ComputeStage; 3],
     raster: wgpu::RenderPipeline,
@@ -340,6 +342,7 @@ impl EmulatedProgram {
             &[Binding::ReadOnly, Binding::ReadWrite, Binding::Uniform],
         )?;
         let mut shaders = vec![vertex_compiled];
+        let mut geometry_fused = false;
         let (geometry_stage, assembly, raster_record) = match geometry {
             Some(geometry) => {
                 let layout = geometry
@@ -366,6 +369,11 @@ impl EmulatedProgram {
                     fragment_reads.iter().any(|k| k == key)
                 })
                 .map_err(|u| unsupported(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
+                // Invocations of one primitive run in one thread where nothing but their
+                // inputs is shared between them (see `generate::geometry_stage`).
+                let fused =
+                    layout.invocations > 1 && geometry.declarations.private_globals.is_empty();
+                geometry_fused = fused;
                 let mut variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
                     let (prelude, epilogue) = generate::geometry_stage(
                         &geometry.declarations,
@@ -373,6 +381,7 @@ impl EmulatedProgram {
                         &vertex_record,
                         &record,
                         inspect,
+                        fused,
                     );
                     let compiled =
                         geometry.compile(&plans[1], &StageForm::Emulated { prelude, epilogue })?;
@@ -496,6 +505,7 @@ impl EmulatedProgram {
             raster_stride: raster_record.stride,
             vertex_record,
             geometry: geometry_stage,
+            geometry_fused,
             assembly,
             compaction,
             raster,
@@ -852,7 +862,12 @@ impl EmulatedProgram {
                                     ],
                                 );
                                 let mut pass = encoder.begin_compute_pass(&Default::default());
-                                Self::dispatch(&mut pass, stage, &group0, &group1, invocations);
+                                let threads = if self.geometry_fused {
+                                    count
+                                } else {
+                                    invocations
+                                };
+                                Self::dispatch(&mut pass, stage, &group0, &group1, threads);
                                 drop(pass);
                                 mark(encoder, "geometry");
                                 if inspect {
