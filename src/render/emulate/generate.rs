@@ -52,7 +52,7 @@ fn output_vec4s(declarations: &Declarations, record: &Record) -> Vec<String> {
 pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, String) {
     let prelude = format!(
         "layout(local_size_x = {WORKGROUP}) in; \
-         layout(std430, set = 1, binding = 0) readonly buffer _sg_MeshVertices {{ float _sg_mesh[]; }}; \
+         layout(std430, set = 1, binding = 0) readonly buffer _sg_MeshVertices {{ vec4 _sg_mesh[]; }}; \
          layout(std430, set = 1, binding = 1) buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
          layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_instance_base; }}; "
     );
@@ -61,8 +61,16 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
         if let Some((_, offset, words)) =
             ATTRIBUTE_WORDS.iter().find(|(name, ..)| *name == input.key)
         {
+            let swizzle = ["x", "y", "z", "w"];
             let components: Vec<String> = (0..*words)
-                .map(|i| format!("_sg_mesh[_sg_src + {}u]", offset + i))
+                .map(|i| {
+                    let word = offset + i;
+                    format!(
+                        "_sg_vertex_words[{}].{}",
+                        word / 4,
+                        swizzle[(word % 4) as usize]
+                    )
+                })
                 .collect();
             loads.push_str(&format!(
                 "    {} = vec{words}({});\n",
@@ -83,12 +91,16 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
     if (_sg_id >= _sg_vertex_count * _sg_instance_count) {{ return; }}
     _sg_vertex_index = _sg_id % _sg_vertex_count;
     _sg_instance_index = _sg_instance_base + _sg_id / _sg_vertex_count;
-    uint _sg_src = _sg_vertex_index * {VERTEX_WORDS}u;
+    // Whole vec4s: a CPU driver loads lane by lane, once per access, whatever its width.
+    uint _sg_src = _sg_vertex_index * {vertex_vec4s}u;
+    vec4 _sg_vertex_words[{vertex_vec4s}];
+    for (uint _sg_j = 0u; _sg_j < {vertex_vec4s}u; _sg_j++) {{ _sg_vertex_words[_sg_j] = _sg_mesh[_sg_src + _sg_j]; }}
 {loads}    _sg_student_main();
     uint _sg_dst = _sg_id * {stride4}u;
 {stores}}}
 ",
         stride4 = record.stride / 4,
+        vertex_vec4s = VERTEX_WORDS / 4,
     );
     (prelude, epilogue)
 }
@@ -201,7 +213,7 @@ pub fn geometry_stage(
             loads.push_str(&format!(
                 "        {}[_sg_k] = {};\n",
                 input.variable,
-                field.load_vec4("_sg_vs_out", "_sg_in_base")
+                field.load_vec4("_sg_in_words", "0u")
             ));
         }
     }
@@ -236,7 +248,10 @@ pub fn geometry_stage(
     for (uint _sg_k = 0u; _sg_k < {corners}u; _sg_k++) {{
         uint _sg_in_vertex = _sg_instance * _sg_vertex_count + _sg_indices[_sg_primitive * {corners}u + _sg_k];
         uint _sg_in_base = _sg_in_vertex * {upstream_stride4}u;
-        _sg_gl_in_Position[_sg_k] = _sg_vs_out[_sg_in_base + {position4}u];
+        // Whole vec4s, each loaded once (those no input reads are left out by the driver).
+        vec4 _sg_in_words[{upstream_stride4}];
+        for (uint _sg_j = 0u; _sg_j < {upstream_stride4}u; _sg_j++) {{ _sg_in_words[_sg_j] = _sg_vs_out[_sg_in_base + _sg_j]; }}
+        _sg_gl_in_Position[_sg_k] = _sg_in_words[{position4}u];
 {loads}    }}
     _sg_gl_PrimitiveIDIn = int(_sg_primitive);
     _sg_rows = _sg_total - _sg_first;
@@ -347,7 +362,7 @@ pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Resul
         ));
         stores.push_str(&format!(
             "    _sg_out{index} = {};\n",
-            field.load_vec4("_sg_vertices", "base")
+            field.load_vec4("_sg_record", "0u")
         ));
     }
     Ok(format!(
@@ -356,7 +371,10 @@ layout(std430, set = 1, binding = 0) readonly buffer _sg_Vertices {{ vec4 _sg_ve
 {declarations}
 void main() {{
     uint base = uint(gl_VertexIndex) * {stride4}u;
-    gl_Position = _sg_vertices[base + {position}u];
+    // Whole vec4s, each loaded once, then taken apart.
+    vec4 _sg_record[{stride4}];
+    for (uint _sg_j = 0u; _sg_j < {stride4}u; _sg_j++) {{ _sg_record[_sg_j] = _sg_vertices[base + _sg_j]; }}
+    gl_Position = _sg_record[{position}u];
 {stores}}}
 ",
         stride4 = record.stride / 4,
