@@ -162,7 +162,7 @@ pub fn geometry_stage(
          layout(std430, set = 1, binding = 2) buffer _sg_GeometryVertices {{ vec4 _sg_gs_vertices[]; }}; \
          layout(std430, set = 1, binding = 3) buffer _sg_GeometryTriangles {{ uvec4 _sg_gs_triangles[]; }}; \
          layout(std430, set = 1, binding = 4) buffer _sg_GeometryCounts {{ uvec4 _sg_gs_counts[]; }}; \
-         layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }}; \
+         layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_invocations; uint _sg_u3; }}; \
          const uint _sg_write_all = {write_all}u; \
          uint _sg_slot = 0u; uint _sg_column = 0u; uint _sg_rows = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; \
          uint _sg_outside1 = 0u; uint _sg_outside2 = 0u; \
@@ -226,7 +226,7 @@ pub fn geometry_stage(
     let (first_id, invocation_loop, id) = if fused {
         (
             format!("_sg_first + _sg_thread * {invocations}u"),
-            format!("for (uint _sg_invocation = 0u; _sg_invocation < {invocations}u; _sg_invocation++) {{"),
+            "for (uint _sg_invocation = 0u; _sg_invocation < _sg_invocations; _sg_invocation++) {".to_owned(),
             "_sg_first_id + _sg_invocation",
         )
     } else {

@@ -837,7 +837,7 @@ impl EmulatedProgram {
                                         first_invocation as u32,
                                         (first_invocation + invocations) as u32,
                                         0,
-                                        0,
+                                        layout.invocations,
                                         0,
                                     ],
                                 );
