@@ -8,7 +8,7 @@ use glam::{Mat4, Vec3};
 use shadergrade::bench::six_spheres;
 use shadergrade::compare::{self, FloatImage, Thresholds};
 use shadergrade::frontend::{self, InputLimits, Stage};
-use shadergrade::render::emulate::{EmulatedDraw, EmulatedProgram};
+use shadergrade::render::emulate::{EmulatedDraw, EmulatedProgram, Tuning};
 use shadergrade::render::passes::{encode_layer, face_camera, Draw};
 use shadergrade::render::program::BoundTexture;
 use shadergrade::render::scene::{cube_values, GpuMesh};
@@ -127,14 +127,28 @@ impl Fixture {
         chunk_limit: Option<u64>,
         inspect: bool,
     ) -> Vec<FloatImage> {
+        self.layered_tuned(method, mesh, size, chunk_limit, inspect, Tuning::default())
+    }
+
+    fn layered_tuned(
+        &self,
+        method: &Method,
+        mesh: &GpuMesh,
+        size: u32,
+        chunk_limit: Option<u64>,
+        inspect: bool,
+        tuning: Tuning,
+    ) -> Vec<FloatImage> {
         let geometry = method.geometry.map(|path| parsed(&root().join(path)));
-        let mut program = EmulatedProgram::new(
+        let mut program = EmulatedProgram::tuned(
             &self.gpu,
             "layered",
             &parsed(&root().join(method.vertex)),
             geometry.as_ref(),
             &parsed(&root().join("grader/shaders/texture_to_cube_fragment.glsl")),
             method.instances,
+            1,
+            tuning,
         )
         .unwrap();
         program.chunk_limit = chunk_limit;
@@ -257,4 +271,51 @@ fn culling_changes_no_pixel_on_vulkan() {
 #[test]
 fn culling_changes_no_pixel_on_gl() {
     culling_changes_no_pixel(BackendChoice::Gl);
+}
+
+/// `grade bench` builds its programs for throughput (constant loops unrolled); grading
+/// builds them to compile fast. Both must draw the same pixels, plain, inspected and in
+/// chunks, for every method.
+fn tuning_changes_no_pixel(backend: BackendChoice) {
+    let fixture = Fixture::new(backend);
+    // The 18-vertex geometry shader's face loop is unrolled for throughput only.
+    let unrolled = |tuning| {
+        let program = EmulatedProgram::tuned(
+            &fixture.gpu,
+            "tuned",
+            &parsed(&root().join(METHODS[0].vertex)),
+            Some(&parsed(&root().join(METHODS[0].geometry.unwrap()))),
+            &parsed(&root().join("grader/shaders/texture_to_cube_fragment.glsl")),
+            1,
+            1,
+            tuning,
+        )
+        .unwrap();
+        program.shaders[1].unrolled
+    };
+    assert!(unrolled(Tuning::throughput()));
+    assert!(!unrolled(Tuning::default()));
+    let gpu_mesh = GpuMesh::new(&fixture.gpu, "tuned", &six_spheres(3_000));
+    for method in &METHODS {
+        let what = format!(
+            "{} {:?} on {}",
+            method.vertex, method.geometry, fixture.gpu.adapter
+        );
+        let graded = fixture.layered_tuned(method, &gpu_mesh, 48, None, false, Tuning::default());
+        for (chunk, inspect) in [(None, false), (None, true), (Some(97), false)] {
+            let fast =
+                fixture.layered_tuned(method, &gpu_mesh, 48, chunk, inspect, Tuning::throughput());
+            assert_eq!(graded, fast, "{what}, chunk {chunk:?}, inspect {inspect}");
+        }
+    }
+}
+
+#[test]
+fn tuning_changes_no_pixel_on_vulkan() {
+    tuning_changes_no_pixel(BackendChoice::Vulkan);
+}
+
+#[test]
+fn tuning_changes_no_pixel_on_gl() {
+    tuning_changes_no_pixel(BackendChoice::Gl);
 }

@@ -17,7 +17,7 @@ use glam::{Mat4, Vec3};
 use crate::frontend::{self, InputLimits, ParsedShader, Stage};
 use crate::grading::GraderData;
 use crate::render::clock::StageClock;
-use crate::render::emulate::{EmulatedDraw, EmulatedProgram};
+use crate::render::emulate::{EmulatedDraw, EmulatedProgram, Tuning};
 use crate::render::mesh::Mesh;
 use crate::render::passes::{encode_layer, face_camera, Draw};
 use crate::render::program::{BoundTexture, Value, Values};
@@ -160,7 +160,8 @@ fn build(
                    instances: u32|
      -> Result<Built, BenchError> {
         let fragment = framework("texture_to_cube_fragment.glsl")?;
-        EmulatedProgram::multisampled(
+        // Many updates of a large scene: worth the longer compile of unrolled loops.
+        EmulatedProgram::tuned(
             gpu,
             method,
             &vertex,
@@ -168,6 +169,7 @@ fn build(
             &fragment,
             instances,
             samples,
+            Tuning::throughput(),
         )
         .map(|p| Built::Layered(Box::new(p)))
         .map_err(program_error)

@@ -94,6 +94,8 @@ pub struct CompiledShader {
     pub module: naga::Module,
     pub info: naga::valid::ModuleInfo,
     pub reflection: Reflection,
+    /// Whether `module` was compiled from the text with its constant loops unrolled.
+    pub unrolled: bool,
 }
 
 /// The module of `text` with its constant loops unrolled, if there were any and naga
@@ -406,13 +408,15 @@ impl ParsedShader {
             );
             self.collect_translated(vec![translated], &generated)
         })?;
-        // A stage run as compute gets its constant loops unrolled (see [`unroll`]); the
+        // A stage run as compute may get its constant loops unrolled (see [`unroll`]); the
         // diagnostics above came from the text as written, and a text that naga does not
         // take after unrolling is simply not used.
-        let (module, info) = if form.is_emulated() {
-            unrolled_module(&generated.text, naga_stage).unwrap_or((module, info))
-        } else {
-            (module, info)
+        let unrolled = matches!(form, StageForm::Emulated { unroll: true, .. })
+            .then(|| unrolled_module(&generated.text, naga_stage))
+            .flatten();
+        let (module, info, unrolled) = match unrolled {
+            Some((module, info)) => (module, info, true),
+            None => (module, info, false),
         };
         let reflection = reflect::reflect(
             self.stage,
@@ -428,6 +432,7 @@ impl ParsedShader {
             module,
             info,
             reflection,
+            unrolled,
         })
     }
 

@@ -38,8 +38,13 @@ pub enum StageForm {
     /// A vertex or geometry shader run as a compute shader by the renderer's emulated
     /// stages: inputs and outputs become private globals, `prelude` (written by the
     /// renderer) declares the buffers and the generated functions, the student's `main` is
-    /// renamed to [`STUDENT_MAIN`], and `epilogue` holds the real `main`.
-    Emulated { prelude: String, epilogue: String },
+    /// renamed to [`STUDENT_MAIN`], and `epilogue` holds the real `main`. With `unroll`,
+    /// the module compiled has its constant loops unrolled ([`super::unroll`]).
+    Emulated {
+        prelude: String,
+        epilogue: String,
+        unroll: bool,
+    },
 }
 
 impl StageForm {

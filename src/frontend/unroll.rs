@@ -368,6 +368,24 @@ mod tests {
     }
 
     #[test]
+    fn naga_takes_a_constant_counter_as_an_index() {
+        let text = "#version 450 core\nlayout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { vec4 v[6]; };\nvoid main() { for (int face = 0; face < 6; face++) { v[face] = vec4(float(face)); } }\n";
+        let unrolled = unroll_constant_loops(text).unwrap();
+        let module = naga::front::glsl::Frontend::default()
+            .parse(
+                &naga::front::glsl::Options::from(naga::ShaderStage::Compute),
+                &unrolled,
+            )
+            .unwrap();
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .unwrap();
+    }
+
+    #[test]
     fn a_loop_inside_an_unrolled_one_stays_a_loop() {
         let text = "#version 450 core\nvoid main() {\nfor (int a = 0; a < 2; a++)\n{\n  for (int b = 0; b < 2; b++) { }\n}\nint after;\n}\n";
         let out = unroll_constant_loops(text).unwrap();

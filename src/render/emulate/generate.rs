@@ -226,7 +226,8 @@ pub fn geometry_stage(
     let (first_id, invocation_loop, id) = if fused {
         (
             format!("_sg_first + _sg_thread * {invocations}u"),
-            "for (uint _sg_invocation = 0u; _sg_invocation < _sg_invocations; _sg_invocation++) {".to_owned(),
+            "for (uint _sg_invocation = 0u; _sg_invocation < _sg_invocations; _sg_invocation++) {"
+                .to_owned(),
             "_sg_first_id + _sg_invocation",
         )
     } else {

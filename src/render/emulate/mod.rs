@@ -48,6 +48,23 @@ struct ComputeStage {
     layout1: wgpu::BindGroupLayout,
 }
 
+/// How to build an emulated program: for grading, where a program runs a few updates of
+/// small scenes and compiling it is most of the cost, or for throughput (`grade bench`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Tuning {
+    /// Unroll constant loops in the stages run as compute (see `frontend::unroll`): the
+    /// 18-vertex geometry stage then runs in ~14 ms instead of ~24 at 120k triangles on
+    /// lavapipe, but each of its pipelines takes ~86 ms to compile instead of ~22.
+    pub unroll_loops: bool,
+}
+
+impl Tuning {
+    /// For many updates of large scenes.
+    pub fn throughput() -> Tuning {
+        Tuning { unroll_loops: true }
+    }
+}
+
 /// A generated stage compiled twice: for a plain update, and for an inspected one that
 /// also writes everything the report reads. Whether to write it is a constant of each
 /// variant rather than a uniform: a CPU driver runs both sides of every branch with lanes
@@ -312,6 +329,35 @@ impl EmulatedProgram {
         instances: u32,
         samples: u32,
     ) -> Result<EmulatedProgram, ProgramError> {
+        EmulatedProgram::tuned(
+            gpu,
+            label,
+            vertex,
+            geometry,
+            fragment,
+            instances,
+            samples,
+            Tuning::default(),
+        )
+    }
+
+    /// [`EmulatedProgram::multisampled`] with a [`Tuning`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn tuned(
+        gpu: &Gpu,
+        label: &str,
+        vertex: &ParsedShader,
+        geometry: Option<&ParsedShader>,
+        fragment: &ParsedShader,
+        instances: u32,
+        samples: u32,
+        tuning: Tuning,
+    ) -> Result<EmulatedProgram, ProgramError> {
+        let form = |prelude: String, epilogue: String| StageForm::Emulated {
+            prelude,
+            epilogue,
+            unroll: tuning.unroll_loops,
+        };
         let chain: Vec<&ParsedShader> = std::iter::once(vertex)
             .chain(geometry)
             .chain(std::iter::once(fragment))
@@ -332,8 +378,7 @@ impl EmulatedProgram {
         })
         .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
         let (prelude, epilogue) = generate::vertex_stage(&vertex.declarations, &vertex_record);
-        let vertex_compiled =
-            vertex.compile(&plans[0], &StageForm::Emulated { prelude, epilogue })?;
+        let vertex_compiled = vertex.compile(&plans[0], &form(prelude, epilogue))?;
         let vertex_stage = ComputeStage::new(
             gpu,
             &format!("{label} vertex"),
@@ -383,8 +428,7 @@ impl EmulatedProgram {
                         inspect,
                         fused,
                     );
-                    let compiled =
-                        geometry.compile(&plans[1], &StageForm::Emulated { prelude, epilogue })?;
+                    let compiled = geometry.compile(&plans[1], &form(prelude, epilogue))?;
                     let stage = ComputeStage::new(
                         gpu,
                         &format!("{label} geometry"),
