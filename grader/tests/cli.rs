@@ -140,3 +140,41 @@ fn bench_json_covers_the_methods_and_sample_counts() {
     let refused = grade(&["bench", "--samples", "2", "--triangles", "600"]);
     assert_eq!(refused.status.code(), Some(2));
 }
+
+/// `grade bench --stages`: every run says how long each of its stages took, by the
+/// stages its method has.
+#[test]
+fn bench_stages_name_each_methods_stages() {
+    let plot = std::env::temp_dir().join(format!("shadergrade-stages-{}.png", std::process::id()));
+    let output = grade(&[
+        "bench",
+        "--triangles",
+        "600",
+        "--size",
+        "16",
+        "--runs",
+        "1",
+        "--stages",
+        "--format",
+        "json",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stdout(&output));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    for run in report["runs"].as_array().unwrap() {
+        let stages: Vec<&str> = run["stages_ms"]
+            .as_object()
+            .unwrap_or_else(|| panic!("no stages: {run}"))
+            .keys()
+            .map(String::as_str)
+            .collect();
+        let expected: &[&str] = match run["method"].as_str().unwrap() {
+            "six_passes" => &["raster"],
+            "instancing_vs_layer" => &["assembly", "compaction", "raster", "vertex"],
+            _ => &["compaction", "geometry", "raster", "vertex"],
+        };
+        assert_eq!(stages, expected, "{run}");
+        assert!(run["stages_ms"]["raster"].as_f64().unwrap() > 0.0, "{run}");
+    }
+}
