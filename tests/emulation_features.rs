@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use shadergrade::frontend::{self, InputLimits, Stage};
-use shadergrade::render::emulate::{EmissionReport, EmulatedDraw, EmulatedProgram};
+use shadergrade::render::emulate::{EmissionReport, EmulatedDraw, EmulatedProgram, Tuning};
 use shadergrade::render::mesh::{Mesh, Vertex};
 use shadergrade::render::scene::GpuMesh;
 use shadergrade::render::{BackendChoice, Gpu, Target, Values};
@@ -44,6 +44,8 @@ fn emit(gpu: &Gpu, geometry: &str, mesh: &Mesh) -> EmissionReport {
         Some(&parsed(geometry)),
         &parsed("plain_fragment.glsl"),
         1,
+        1,
+        Tuning::default(),
     )
     .unwrap_or_else(|e| panic!("{geometry}: {e}"));
     let mesh = GpuMesh::new(gpu, "test", mesh);

@@ -116,7 +116,7 @@ impl Fixture {
             geometry: Some("reference_shaders/texture_to_cube_geometry.glsl"),
             instances: 1,
         };
-        self.layered_with(&method, mesh, size, chunk_limit, false)
+        self.layered_with(&method, mesh, size, chunk_limit, false, Tuning::default())
     }
 
     fn layered_with(
@@ -126,21 +126,10 @@ impl Fixture {
         size: u32,
         chunk_limit: Option<u64>,
         inspect: bool,
-    ) -> Vec<FloatImage> {
-        self.layered_tuned(method, mesh, size, chunk_limit, inspect, Tuning::default())
-    }
-
-    fn layered_tuned(
-        &self,
-        method: &Method,
-        mesh: &GpuMesh,
-        size: u32,
-        chunk_limit: Option<u64>,
-        inspect: bool,
         tuning: Tuning,
     ) -> Vec<FloatImage> {
         let geometry = method.geometry.map(|path| parsed(&root().join(path)));
-        let mut program = EmulatedProgram::tuned(
+        let mut program = EmulatedProgram::new(
             &self.gpu,
             "layered",
             &parsed(&root().join(method.vertex)),
@@ -256,8 +245,8 @@ fn culling_changes_no_pixel(backend: BackendChoice) {
     let six = fixture.six_passes(&gpu_mesh, 48);
     for method in &METHODS {
         let what = format!("{} {:?}", method.vertex, method.geometry);
-        let plain = fixture.layered_with(method, &gpu_mesh, 48, None, false);
-        let inspected = fixture.layered_with(method, &gpu_mesh, 48, None, true);
+        let plain = fixture.layered_with(method, &gpu_mesh, 48, None, false, Tuning::default());
+        let inspected = fixture.layered_with(method, &gpu_mesh, 48, None, true, Tuning::default());
         assert_eq!(plain, inspected, "{what} on {}", fixture.gpu.adapter);
         assert_faces_match(&plain, &six, &what);
     }
@@ -280,7 +269,7 @@ fn tuning_changes_no_pixel(backend: BackendChoice) {
     let fixture = Fixture::new(backend);
     // The 18-vertex geometry shader's face loop is unrolled for throughput only.
     let unrolled = |tuning| {
-        let program = EmulatedProgram::tuned(
+        let program = EmulatedProgram::new(
             &fixture.gpu,
             "tuned",
             &parsed(&root().join(METHODS[0].vertex)),
@@ -301,10 +290,10 @@ fn tuning_changes_no_pixel(backend: BackendChoice) {
             "{} {:?} on {}",
             method.vertex, method.geometry, fixture.gpu.adapter
         );
-        let graded = fixture.layered_tuned(method, &gpu_mesh, 48, None, false, Tuning::default());
+        let graded = fixture.layered_with(method, &gpu_mesh, 48, None, false, Tuning::default());
         for (chunk, inspect) in [(None, false), (None, true), (Some(97), false)] {
             let fast =
-                fixture.layered_tuned(method, &gpu_mesh, 48, chunk, inspect, Tuning::throughput());
+                fixture.layered_with(method, &gpu_mesh, 48, chunk, inspect, Tuning::throughput());
             assert_eq!(graded, fast, "{what}, chunk {chunk:?}, inspect {inspect}");
         }
     }

@@ -93,32 +93,35 @@ fn list_shows_the_tasks() {
     assert!(stdout(&output).contains("reflection_fragment.glsl"));
 }
 
-/// `grade bench` in its JSON form, on a tiny scene: every method at one and four samples,
-/// each timed, the four layered ones marked emulated; and a sample count WebGPU does not
-/// offer is refused before anything runs.
-#[test]
-fn bench_json_covers_the_methods_and_sample_counts() {
-    let plot = std::env::temp_dir().join(format!("shadergrade-bench-{}.png", std::process::id()));
-    let plot = plot.to_str().unwrap();
-    let output = grade(&[
+/// `grade bench --format json` on a tiny scene (600 triangles, 16×16 faces, one run), with
+/// `extra` arguments; the plot goes to a temporary file named after `name`.
+fn bench_json(name: &str, extra: &[&str]) -> serde_json::Value {
+    let plot = std::env::temp_dir().join(format!("shadergrade-{name}-{}.png", std::process::id()));
+    let mut arguments = vec![
         "bench",
         "--triangles",
         "600",
         "--size",
         "16",
-        "--samples",
-        "1",
-        "--samples",
-        "4",
         "--runs",
         "1",
         "--format",
         "json",
         "--plot",
-        plot,
-    ]);
+        plot.to_str().unwrap(),
+    ];
+    arguments.extend_from_slice(extra);
+    let output = grade(&arguments);
     assert_eq!(output.status.code(), Some(0), "{}", stdout(&output));
-    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    serde_json::from_str(&stdout(&output)).unwrap()
+}
+
+/// `grade bench` in its JSON form, on a tiny scene: every method at one and four samples,
+/// each timed, the four layered ones marked emulated; and a sample count WebGPU does not
+/// offer is refused before anything runs.
+#[test]
+fn bench_json_covers_the_methods_and_sample_counts() {
+    let report = bench_json("samples", &["--samples", "1", "--samples", "4"]);
     let runs = report["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 10, "{report}");
     for samples in [1, 4] {
@@ -145,23 +148,7 @@ fn bench_json_covers_the_methods_and_sample_counts() {
 /// stages its method has.
 #[test]
 fn bench_stages_name_each_methods_stages() {
-    let plot = std::env::temp_dir().join(format!("shadergrade-stages-{}.png", std::process::id()));
-    let output = grade(&[
-        "bench",
-        "--triangles",
-        "600",
-        "--size",
-        "16",
-        "--runs",
-        "1",
-        "--stages",
-        "--format",
-        "json",
-        "--plot",
-        plot.to_str().unwrap(),
-    ]);
-    assert_eq!(output.status.code(), Some(0), "{}", stdout(&output));
-    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    let report = bench_json("stages", &["--stages"]);
     for run in report["runs"].as_array().unwrap() {
         let stages: Vec<&str> = run["stages_ms"]
             .as_object()

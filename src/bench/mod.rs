@@ -161,7 +161,7 @@ fn build(
      -> Result<Built, BenchError> {
         let fragment = framework("texture_to_cube_fragment.glsl")?;
         // Many updates of a large scene: worth the longer compile of unrolled loops.
-        EmulatedProgram::tuned(
+        EmulatedProgram::new(
             gpu,
             method,
             &vertex,
@@ -316,6 +316,19 @@ pub fn run(
                     );
                     map
                 };
+                let update = |encoder: &mut wgpu::CommandEncoder,
+                              clock: Option<&mut StageClock>| {
+                    encode_update(
+                        gpu,
+                        encoder,
+                        built,
+                        &target,
+                        &gpu_mesh,
+                        &object,
+                        textures(),
+                        clock,
+                    )
+                };
                 for iteration in 0..=config.runs {
                     let queries = timestamps.then(|| {
                         gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
@@ -329,16 +342,7 @@ pub fn run(
                     if let Some(queries) = &queries {
                         encoder.write_timestamp(queries, 0);
                     }
-                    encode_update(
-                        gpu,
-                        &mut encoder,
-                        built,
-                        &target,
-                        &gpu_mesh,
-                        &object,
-                        textures(),
-                        None,
-                    )?;
+                    update(&mut encoder, None)?;
                     let resolved = queries.as_ref().map(|queries| {
                         encoder.write_timestamp(queries, 1);
                         let resolve = gpu.device.create_buffer(&wgpu::BufferDescriptor {
@@ -380,16 +384,7 @@ pub fn run(
                 for _ in 0..if config.stages { config.runs } else { 0 } {
                     let mut encoder = gpu.device.create_command_encoder(&Default::default());
                     let mut clock = StageClock::start(gpu, &mut encoder);
-                    encode_update(
-                        gpu,
-                        &mut encoder,
-                        built,
-                        &target,
-                        &gpu_mesh,
-                        &object,
-                        textures(),
-                        Some(&mut clock),
-                    )?;
+                    update(&mut encoder, Some(&mut clock))?;
                     for (stage, ms) in clock.stage_ms() {
                         stage_times.entry(stage).or_default().push(*ms);
                     }

@@ -10,7 +10,7 @@ use std::time::Instant;
 use crate::compare::{self, FloatImage};
 use crate::frontend::{self, FrontendError, InputLimits, ParsedShader, Stage};
 use crate::render::cube::FACE_COUNT;
-use crate::render::emulate::{EmissionReport, EmulatedDraw, EmulatedProgram};
+use crate::render::emulate::{EmissionReport, EmulatedDraw, EmulatedProgram, Tuning};
 use crate::render::passes::{
     encode_layer, face_camera, scene_textures, six_pass_update, surroundings, Draw, Surroundings,
 };
@@ -232,7 +232,9 @@ impl Grader {
                     [vertex, fragment] => (vertex, None, fragment),
                     _ => return Err(internal("a layered program has a vertex, an optional geometry and a fragment shader")),
                 };
-                EmulatedProgram::multisampled(
+                // Grading compiles a program and runs it a few times on a small scene:
+                // built to compile fast.
+                EmulatedProgram::new(
                     &self.gpu,
                     label,
                     vertex,
@@ -240,6 +242,7 @@ impl Grader {
                     fragment,
                     settings.instances,
                     task.render.samples,
+                    Tuning::default(),
                 )
                 .map(|p| Built::Emulated(Box::new(p)))
                 .map_err(|e| program_problem(e, None))

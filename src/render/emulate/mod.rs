@@ -75,6 +75,16 @@ struct Variants {
 }
 
 impl Variants {
+    /// Both variants, the plain one first, from `variant(inspect)`.
+    fn build(
+        mut variant: impl FnMut(bool) -> Result<ComputeStage, ProgramError>,
+    ) -> Result<Variants, ProgramError> {
+        Ok(Variants {
+            plain: variant(false)?,
+            inspect: variant(true)?,
+        })
+    }
+
     fn get(&self, inspect: bool) -> &ComputeStage {
         if inspect {
             &self.inspect
@@ -83,6 +93,17 @@ impl Variants {
         }
     }
 }
+
+/// Group 1 of the geometry stage and of the compaction passes: two buffers read, three
+/// written, and the dispatch's uniform.
+const TWO_IN_THREE_OUT: [Binding; 6] = [
+    Binding::ReadOnly,
+    Binding::ReadOnly,
+    Binding::ReadWrite,
+    Binding::ReadWrite,
+    Binding::ReadWrite,
+    Binding::Uniform,
+];
 
 /// The kinds of generated bindings of group 1.
 #[derive(Clone, Copy)]
@@ -139,6 +160,16 @@ fn device_error(what: &str, error: Option<wgpu::Error>) -> Result<(), ProgramErr
 }
 
 impl ComputeStage {
+    /// The stage of a compiled shader of the student's, with its resources in group 0.
+    fn of_shader(
+        gpu: &Gpu,
+        label: &str,
+        shader: &CompiledShader,
+        bindings: &[Binding],
+    ) -> Result<ComputeStage, ProgramError> {
+        ComputeStage::new(gpu, label, Some(shader), &shader.module, bindings)
+    }
+
     fn new(
         gpu: &Gpu,
         label: &str,
@@ -308,42 +339,10 @@ fn unsupported(file: &crate::frontend::SourceFile, message: String) -> ProgramEr
 }
 
 impl EmulatedProgram {
-    pub fn new(
-        gpu: &Gpu,
-        label: &str,
-        vertex: &ParsedShader,
-        geometry: Option<&ParsedShader>,
-        fragment: &ParsedShader,
-        instances: u32,
-    ) -> Result<EmulatedProgram, ProgramError> {
-        EmulatedProgram::multisampled(gpu, label, vertex, geometry, fragment, instances, 1)
-    }
-
-    /// [`EmulatedProgram::new`] for targets with `samples` samples per pixel.
-    pub fn multisampled(
-        gpu: &Gpu,
-        label: &str,
-        vertex: &ParsedShader,
-        geometry: Option<&ParsedShader>,
-        fragment: &ParsedShader,
-        instances: u32,
-        samples: u32,
-    ) -> Result<EmulatedProgram, ProgramError> {
-        EmulatedProgram::tuned(
-            gpu,
-            label,
-            vertex,
-            geometry,
-            fragment,
-            instances,
-            samples,
-            Tuning::default(),
-        )
-    }
-
-    /// [`EmulatedProgram::multisampled`] with a [`Tuning`].
+    /// The emulated program of a vertex shader, an optional geometry shader and a fragment
+    /// shader, drawing `instances` instances into targets with `samples` samples per pixel.
     #[allow(clippy::too_many_arguments)]
-    pub fn tuned(
+    pub fn new(
         gpu: &Gpu,
         label: &str,
         vertex: &ParsedShader,
@@ -379,11 +378,10 @@ impl EmulatedProgram {
         .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
         let (prelude, epilogue) = generate::vertex_stage(&vertex.declarations, &vertex_record);
         let vertex_compiled = vertex.compile(&plans[0], &form(prelude, epilogue))?;
-        let vertex_stage = ComputeStage::new(
+        let vertex_stage = ComputeStage::of_shader(
             gpu,
             &format!("{label} vertex"),
-            Some(&vertex_compiled),
-            &vertex_compiled.module,
+            &vertex_compiled,
             &[Binding::ReadOnly, Binding::ReadWrite, Binding::Uniform],
         )?;
         let mut shaders = vec![vertex_compiled];
@@ -419,7 +417,7 @@ impl EmulatedProgram {
                 let fused =
                     layout.invocations > 1 && geometry.declarations.private_globals.is_empty();
                 geometry_fused = fused;
-                let mut variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
+                let variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
                     let (prelude, epilogue) = generate::geometry_stage(
                         &geometry.declarations,
                         &layout,
@@ -429,29 +427,18 @@ impl EmulatedProgram {
                         fused,
                     );
                     let compiled = geometry.compile(&plans[1], &form(prelude, epilogue))?;
-                    let stage = ComputeStage::new(
+                    let stage = ComputeStage::of_shader(
                         gpu,
                         &format!("{label} geometry"),
-                        Some(&compiled),
-                        &compiled.module,
-                        &[
-                            Binding::ReadOnly,
-                            Binding::ReadOnly,
-                            Binding::ReadWrite,
-                            Binding::ReadWrite,
-                            Binding::ReadWrite,
-                            Binding::Uniform,
-                        ],
+                        &compiled,
+                        &TWO_IN_THREE_OUT,
                     )?;
                     if inspect {
                         shaders.push(compiled);
                     }
                     Ok(stage)
                 };
-                let stages = Variants {
-                    plain: variant(false)?,
-                    inspect: variant(true)?,
-                };
+                let stages = Variants::build(variant)?;
                 (Some((stages, layout, record.clone())), None, record)
             }
             None => {
@@ -475,11 +462,7 @@ impl EmulatedProgram {
                         ],
                     )
                 };
-                let stages = Variants {
-                    plain: variant(false)?,
-                    inspect: variant(true)?,
-                };
-                (None, Some(stages), vertex_record.clone())
+                (None, Some(Variants::build(variant)?), vertex_record.clone())
             }
         };
         let fragment_compiled =
@@ -512,14 +495,6 @@ impl EmulatedProgram {
             samples,
         )?;
         shaders.push(fragment_compiled);
-        let compaction_bindings = [
-            Binding::ReadOnly,
-            Binding::ReadOnly,
-            Binding::ReadWrite,
-            Binding::ReadWrite,
-            Binding::ReadWrite,
-            Binding::Uniform,
-        ];
         let group_size = slot_group_size(geometry_stage.as_ref().map(|(_, layout, _)| layout));
         let compaction_stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
             let module = generated_module(
@@ -532,7 +507,7 @@ impl EmulatedProgram {
                 &format!("{label} {phase}"),
                 None,
                 &module,
-                &compaction_bindings,
+                &TWO_IN_THREE_OUT,
             )
         };
         let compaction = [
