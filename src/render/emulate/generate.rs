@@ -218,11 +218,12 @@ pub fn geometry_stage(
         }
     }
     // With `fused`, one thread runs every GS invocation of its primitive in turn, so the
-    // inputs are loaded once, not once per invocation; the invocation number is then the
-    // counter of a constant loop, which the front end unrolls (each copy sees a constant
-    // `gl_InvocationID`). Only shaders whose invocations share nothing but their inputs
-    // may run so: the caller fuses none with a global variable of its own, since GL gives
-    // each invocation fresh globals and one thread would carry them over.
+    // inputs are loaded once, not once per invocation. The loop's bound is a uniform, so
+    // that no tuning unrolls it: unrolled, the student's `main` would be inlined once per
+    // invocation, and compiling that cost more than it saved. Only shaders whose
+    // invocations share nothing but their inputs may run so: the caller fuses none with a
+    // global variable of its own, since GL gives each invocation fresh globals and one
+    // thread would carry them over.
     let (first_id, invocation_loop, id) = if fused {
         (
             format!("_sg_first + _sg_thread * {invocations}u"),
