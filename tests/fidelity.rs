@@ -4,7 +4,9 @@
 
 use std::path::PathBuf;
 
+use shadergrade::grading::task::Method;
 use shadergrade::grading::{study, Expected, Grader, GraderData, Status};
+use shadergrade::render::emulate::Tuning;
 use shadergrade::render::BackendChoice;
 
 fn root() -> PathBuf {
@@ -91,4 +93,51 @@ fn fidelity_corpus_on_vulkan() {
 #[test]
 fn fidelity_corpus_on_gl() {
     corpus(BackendChoice::Gl);
+}
+
+/// `grade bench` builds its programs with constant loops unrolled, grading without: every
+/// layered case of the corpus (a hundred students' ways of writing the same shaders, loops
+/// of every shape among them) must draw the same pictures and reach the same verdict both
+/// ways. On Vulkan only: the unrolling happens before any backend sees the shader.
+#[test]
+fn unrolling_changes_no_picture_in_the_corpus() {
+    let data = || GraderData::locate(Some(&root().join("grader"))).unwrap();
+    let graded = Grader::new(BackendChoice::Vulkan, data()).unwrap();
+    let mut unrolled = Grader::new(BackendChoice::Vulkan, data()).unwrap();
+    unrolled.tuning = Tuning::throughput();
+    let reference = Expected::Reference(root().join("reference_shaders"));
+    let mut compared = 0;
+    for task in graded.data.tasks().unwrap() {
+        let folder = root().join("tests/fidelity").join(&task.name);
+        let Ok(text) = std::fs::read_to_string(folder.join("cases.toml")) else {
+            continue;
+        };
+        if task.method != Method::Layered {
+            continue;
+        }
+        let cases: Cases = toml::from_str(&text).unwrap();
+        for case in &cases.case {
+            let staged = std::env::temp_dir()
+                .join(format!("shadergrade-unrolled-{}", std::process::id()))
+                .join(&task.name)
+                .join(&case.name);
+            let dir = study::stage_case(
+                &task,
+                &folder.join(&case.name),
+                &root().join("reference_shaders"),
+                &staged,
+            )
+            .unwrap();
+            let one = graded.grade(&task, &dir, &reference);
+            let other = unrolled.grade(&task, &dir, &reference);
+            let what = format!("{}/{}", task.name, case.name);
+            assert_eq!(one.status, other.status, "{what}");
+            assert_eq!(one.pictures.len(), other.pictures.len(), "{what}");
+            for (a, b) in one.pictures.iter().zip(&other.pictures) {
+                assert!(a.actual == b.actual, "{what}: the pictures differ");
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared >= 90, "only {compared} layered cases");
 }

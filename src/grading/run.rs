@@ -77,6 +77,9 @@ pub struct Grader {
     pub data: GraderData,
     pub device_ms: f64,
     pub limits: InputLimits,
+    /// How the emulated programs under test are built: to compile fast by default, since
+    /// a grading compiles a program and runs it a few times on a small scene.
+    pub tuning: Tuning,
     prepared: RefCell<HashMap<String, Rc<Prepared>>>,
     expected: RefCell<HashMap<(String, String), Rc<Rendering>>>,
 }
@@ -134,6 +137,7 @@ impl Grader {
             data,
             device_ms: ms(started),
             limits: InputLimits::default(),
+            tuning: Tuning::default(),
             prepared: RefCell::new(HashMap::new()),
             expected: RefCell::new(HashMap::new()),
         })
@@ -232,8 +236,6 @@ impl Grader {
                     [vertex, fragment] => (vertex, None, fragment),
                     _ => return Err(internal("a layered program has a vertex, an optional geometry and a fragment shader")),
                 };
-                // Grading compiles a program and runs it a few times on a small scene:
-                // built to compile fast.
                 EmulatedProgram::new(
                     &self.gpu,
                     label,
@@ -242,7 +244,7 @@ impl Grader {
                     fragment,
                     settings.instances,
                     task.render.samples,
-                    Tuning::default(),
+                    self.tuning,
                 )
                 .map(|p| Built::Emulated(Box::new(p)))
                 .map_err(|e| program_problem(e, None))
