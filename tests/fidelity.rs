@@ -2,10 +2,10 @@
 //! correct solutions written differently that must pass (tests/fidelity/TASK/cases.toml),
 //! on lavapipe (Vulkan) and llvmpipe (GL). A case folder holds only the files it changes.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use shadergrade::grading::task::Method;
-use shadergrade::grading::{study, Expected, Grader, GraderData, Status};
+use shadergrade::grading::{study, Expected, Grader, GraderData, Status, TaskSpec};
 use shadergrade::render::emulate::Tuning;
 use shadergrade::render::BackendChoice;
 
@@ -23,6 +23,22 @@ struct Case {
     name: String,
     expect: String,
     description: String,
+}
+
+/// A case's files over the reference solution, staged in a folder of its own (`tag` keeps
+/// the tests that run at once apart).
+fn staged(task: &TaskSpec, folder: &Path, case: &Case, tag: &str) -> PathBuf {
+    let staged = std::env::temp_dir()
+        .join(format!("shadergrade-{tag}-{}", std::process::id()))
+        .join(&task.name)
+        .join(&case.name);
+    study::stage_case(
+        task,
+        &folder.join(&case.name),
+        &root().join("reference_shaders"),
+        &staged,
+    )
+    .unwrap()
 }
 
 fn corpus(backend: BackendChoice) {
@@ -46,21 +62,7 @@ fn corpus(backend: BackendChoice) {
         );
         for case in &cases.case {
             counted += 1;
-            let staged = std::env::temp_dir()
-                .join(format!(
-                    "shadergrade-fidelity-{}-{:?}",
-                    std::process::id(),
-                    backend
-                ))
-                .join(&task.name)
-                .join(&case.name);
-            let dir = study::stage_case(
-                &task,
-                &folder.join(&case.name),
-                &root().join("reference_shaders"),
-                &staged,
-            )
-            .unwrap();
+            let dir = staged(&task, &folder, case, &format!("fidelity-{backend:?}"));
             let result = grader.grade(&task, &dir, &reference);
             let expected = if case.expect == "pass" {
                 Status::Passed
@@ -117,17 +119,7 @@ fn unrolling_changes_no_picture_in_the_corpus() {
         }
         let cases: Cases = toml::from_str(&text).unwrap();
         for case in &cases.case {
-            let staged = std::env::temp_dir()
-                .join(format!("shadergrade-unrolled-{}", std::process::id()))
-                .join(&task.name)
-                .join(&case.name);
-            let dir = study::stage_case(
-                &task,
-                &folder.join(&case.name),
-                &root().join("reference_shaders"),
-                &staged,
-            )
-            .unwrap();
+            let dir = staged(&task, &folder, case, "unrolled");
             let one = graded.grade(&task, &dir, &reference);
             let other = unrolled.grade(&task, &dir, &reference);
             let what = format!("{}/{}", task.name, case.name);

@@ -14,6 +14,52 @@ const FONTS: [&str; 4] = [
     "C:\\Windows\\Fonts\\arial.ttf",
 ];
 
+type PlotResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// One line with a dot at each point, and its legend entry where `label` is given (the
+/// benchmark's and the study's plots draw every series so).
+pub fn dotted_line<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    points: Vec<(f64, f64)>,
+    color: RGBColor,
+    width: u32,
+    label: Option<String>,
+) -> PlotResult<DB>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let series = chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(width)))?;
+    if let Some(label) = label {
+        series.label(label).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
+        });
+    }
+    chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+    Ok(())
+}
+
+/// The legend box, at `position`.
+pub fn legend<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    position: SeriesLabelPosition,
+    font_size: u32,
+) -> PlotResult<DB>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(position)
+        .label_font(("sans-serif", font_size))
+        .draw()
+}
+
 pub fn register_font() -> bool {
     FONTS.iter().any(|path| {
         std::fs::read(path).is_ok_and(|bytes| {
@@ -95,23 +141,11 @@ pub fn write(report: &BenchReport, path: &Path) -> Result<bool, Box<dyn std::err
                 continue;
             }
             let color = COLORS[index % COLORS.len()];
-            let series =
-                chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?;
-            if labelled {
-                series.label(*method).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-            }
-            chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+            let label = labelled.then(|| method.to_string());
+            dotted_line(&mut chart, points, color, 2, label)?;
         }
         if labelled {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperLeft)
-                .label_font(("sans-serif", 13))
-                .draw()?;
+            legend(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
         }
     }
     root.present()?;

@@ -327,6 +327,7 @@ pub fn summary(rows: &[StudyRow]) -> String {
 /// the right the mean time per grading against cube size, one line per sample count (the
 /// default preset). Together they show the trade: the cheapest size whose errors are zero.
 pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::Error>> {
+    use crate::bench::plot::{dotted_line, legend};
     use plotters::prelude::*;
     let labelled = crate::bench::plot::register_font();
     let root = BitMapBackend::new(path, (1000, 420)).into_drawing_area();
@@ -420,28 +421,17 @@ pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::
             }
             let color = colors[index % colors.len()];
             let width = if samples > 1 { 4 } else { 2 };
-            let series =
-                chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(width)))?;
-            if labelled {
-                let label = format!(
+            let label = labelled.then(|| {
+                format!(
                     "{preset}, {samples} sample{}",
                     if samples > 1 { "s" } else { "" }
-                );
-                series.label(label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
-                });
-            }
-            chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+                )
+            });
+            dotted_line(&mut chart, points, color, width, label)?;
         }
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 12))
-            .draw()?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight, 12)?;
     }
     let times: Vec<(u32, u32, f64)> = sizes
         .iter()
@@ -481,23 +471,12 @@ pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::
             .map(|t| (f64::from(t.0), t.2))
             .collect();
         let color = if samples > 1 { colors[2] } else { colors[1] };
-        let series = chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?;
-        if labelled {
-            let label = format!("{samples} sample{}", if samples > 1 { "s" } else { "" });
-            series.label(label).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-        }
-        chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+        let label =
+            labelled.then(|| format!("{samples} sample{}", if samples > 1 { "s" } else { "" }));
+        dotted_line(&mut chart, points, color, 2, label)?;
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 12))
-            .draw()?;
+        legend(&mut chart, SeriesLabelPosition::UpperLeft, 12)?;
     }
     root.present()?;
     Ok(labelled)
