@@ -308,3 +308,67 @@ fn tuning_changes_no_pixel_on_vulkan() {
 fn tuning_changes_no_pixel_on_gl() {
     tuning_changes_no_pixel(BackendChoice::Gl);
 }
+
+/// Layers outside 0..5 at either end, and layers that differ within a primitive, one
+/// method each way a layer reaches the compaction. A plain update takes each triangle's
+/// layer from the vertices' code words (no geometry stage) or from the packed per-layer
+/// counts of a group (with one), an inspected update from the records and slots
+/// themselves: both must draw the same pixels, whatever the tuning.
+fn stray_layers_draw_the_same(backend: BackendChoice) {
+    let fixture = Fixture::new(backend);
+    let methods = [
+        Method {
+            vertex: "tests/emulation/stray_layers_vertex.glsl",
+            geometry: None,
+            instances: 6,
+        },
+        Method {
+            vertex: "reference_shaders/texture_to_cube_instancing_vertex.glsl",
+            geometry: Some("tests/emulation/stray_layers_geometry.glsl"),
+            instances: 6,
+        },
+        Method {
+            vertex: "grader/shaders/texture_to_cube_vertex.glsl",
+            geometry: Some("tests/emulation/stray_layers_invocations_geometry.glsl"),
+            instances: 1,
+        },
+    ];
+    let gpu_mesh = GpuMesh::new(&fixture.gpu, "stray", &six_spheres(3_000));
+    let six = fixture.six_passes(&gpu_mesh, 48);
+    for method in &methods {
+        let what = format!(
+            "{} {:?} on {}",
+            method.vertex, method.geometry, fixture.gpu.adapter
+        );
+        let inspected = fixture.layered_with(method, &gpu_mesh, 48, None, true, Tuning::default());
+        // The stray layers must show, or the comparison below proves nothing.
+        assert!(
+            inspected
+                .iter()
+                .zip(&six)
+                .any(|(a, e)| { !compare::compare(a, e, &thresholds()).verdict.passed }),
+            "{what}: the stray layers draw what the reference draws"
+        );
+        for (chunk, tuning) in [
+            (None, Tuning::default()),
+            (None, Tuning::throughput()),
+            (Some(97), Tuning::default()),
+        ] {
+            let plain = fixture.layered_with(method, &gpu_mesh, 48, chunk, false, tuning);
+            assert!(
+                plain == inspected,
+                "{what}, chunk {chunk:?}: the pictures differ"
+            );
+        }
+    }
+}
+
+#[test]
+fn stray_layers_draw_the_same_on_vulkan() {
+    stray_layers_draw_the_same(BackendChoice::Vulkan);
+}
+
+#[test]
+fn stray_layers_draw_the_same_on_gl() {
+    stray_layers_draw_the_same(BackendChoice::Gl);
+}

@@ -31,6 +31,15 @@ pub const OUTCODE: &str = "uint _sg_outcode(vec4 p) { uint c = 0u; \
     if (p.y > p.w) { c = c | 4u; } if (p.y < -p.w) { c = c | 8u; } \
     if (p.z > p.w) { c = c | 16u; } if (p.z < 0.0) { c = c | 32u; } return c; }";
 
+/// GLSL of a vertex's code word for primitive assembly: its out-code in the low six bits,
+/// and above them its layer, or 7 for a layer outside 0..5 (whose triangles no face
+/// draws). Plain primitive assembly reads three of these words per triangle instead of
+/// three positions and a layer (three words instead of thirteen): on a CPU driver every
+/// word a lane loads costs a scalar load and a bounds check.
+pub fn vertex_code(position: &str, layer: &str) -> String {
+    format!("(_sg_outcode({position}) | (min(uint({layer}), 7u) << 6u))")
+}
+
 /// Where each attribute the scenes offer sits in a vertex of the mesh, in floats.
 pub const ATTRIBUTE_WORDS: [(&str, u32, u32); 3] =
     [("position", 0, 3), ("normal", 3, 3), ("tex_coord", 6, 2)];
@@ -49,12 +58,25 @@ fn output_vec4s(declarations: &Declarations, record: &Record) -> Vec<String> {
 
 /// The vertex shader as compute: one invocation per (instance, vertex), attributes pulled
 /// from the mesh, outputs stored as a [`Record`] at `instance * vertex_count + vertex`.
-pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, String) {
+/// With `codes` (no geometry stage follows), each vertex also gets a [code word](vertex_code)
+/// for primitive assembly.
+pub fn vertex_stage(declarations: &Declarations, record: &Record, codes: bool) -> (String, String) {
+    let (codes_buffer, code_store) = if codes {
+        (
+            format!(
+                "layout(std430, set = 1, binding = 3) buffer _sg_VertexCodes {{ uint _sg_vs_codes[]; }}; {OUTCODE} "
+            ),
+            format!("    _sg_vs_codes[_sg_id] = {};\n", vertex_code("_sg_gl_Position", "_sg_gl_Layer")),
+        )
+    } else {
+        (String::new(), String::new())
+    };
     let prelude = format!(
         "layout(local_size_x = {WORKGROUP}) in; \
          layout(std430, set = 1, binding = 0) readonly buffer _sg_MeshVertices {{ vec4 _sg_mesh[]; }}; \
          layout(std430, set = 1, binding = 1) buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
-         layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_instance_base; }}; "
+         layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_u0; uint _sg_first; uint _sg_instance_base; }}; \
+         {codes_buffer}"
     );
     let mut loads = String::new();
     for input in declarations.varyings(Direction::In) {
@@ -87,17 +109,19 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record) -> (String, St
         .collect();
     let epilogue = format!(
         "void main() {{
-    uint _sg_id = gl_GlobalInvocationID.x + _sg_first;
-    if (_sg_id >= _sg_vertex_count * _sg_instance_count) {{ return; }}
-    _sg_vertex_index = _sg_id % _sg_vertex_count;
-    _sg_instance_index = _sg_instance_base + _sg_id / _sg_vertex_count;
+    // x is the vertex and y the instance (of this dispatch's group of instances), so no
+    // lane divides to find them.
+    _sg_vertex_index = gl_GlobalInvocationID.x + _sg_first;
+    if (_sg_vertex_index >= _sg_vertex_count) {{ return; }}
+    uint _sg_id = gl_GlobalInvocationID.y * _sg_vertex_count + _sg_vertex_index;
+    _sg_instance_index = _sg_instance_base + gl_GlobalInvocationID.y;
     // Whole vec4s: a CPU driver loads lane by lane, once per access, whatever its width.
     uint _sg_src = _sg_vertex_index * {vertex_vec4s}u;
     vec4 _sg_vertex_words[{vertex_vec4s}];
     for (uint _sg_j = 0u; _sg_j < {vertex_vec4s}u; _sg_j++) {{ _sg_vertex_words[_sg_j] = _sg_mesh[_sg_src + _sg_j]; }}
 {loads}    _sg_student_main();
     uint _sg_dst = _sg_id * {stride4}u;
-{stores}}}
+{stores}{code_store}}}
 ",
         stride4 = record.stride / 4,
         vertex_vec4s = VERTEX_WORDS / 4,
@@ -164,7 +188,7 @@ pub fn geometry_stage(
          layout(std430, set = 1, binding = 4) buffer _sg_GeometryCounts {{ uvec4 _sg_gs_counts[]; }}; \
          layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_invocations; uint _sg_u3; }}; \
          const uint _sg_write_all = {write_all}u; \
-         uint _sg_slot = 0u; uint _sg_column = 0u; uint _sg_rows = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; \
+         uint _sg_slot = 0u; uint _sg_column = 0u; uint _sg_rows = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; uint _sg_tri_base = 0u; uvec3 _sg_layer_counts = uvec3(0u); \
          uint _sg_outside1 = 0u; uint _sg_outside2 = 0u; \
          bool _sg_written1 = false; bool _sg_written2 = false; \
          {r0}{r1}{r2} \
@@ -188,8 +212,9 @@ pub fn geometry_stage(
                if (!_sg_written2) {{ _sg_store(_sg_vertex - 2u * _sg_rows, {a2}); _sg_written2 = true; }} \
              }} \
              if (!_sg_culled || _sg_write_all != 0u) {{ \
-               _sg_gs_triangles[_sg_slot * {max_triangles}u + _sg_stored] = uvec4(_sg_vertex, _sg_a, _sg_b, uint(_sg_gl_Layer)); \
+               _sg_gs_triangles[_sg_tri_base + _sg_stored] = uvec4(_sg_vertex, _sg_a, _sg_b, uint(_sg_gl_Layer)); \
                _sg_stored += 1u; \
+               if (_sg_write_all == 0u) {{ _sg_layer_counts += {count_layer}; }} \
              }} \
              _sg_triangles += 1u; \
            }} \
@@ -205,6 +230,7 @@ pub fn geometry_stage(
         a1 = args("r1"),
         a2 = args("r2"),
         write_all = u32::from(inspect),
+        count_layer = packed_layer_count("uint(_sg_gl_Layer)"),
     );
     let corners = layout.input.vertex_count();
     let mut loads = String::new();
@@ -224,6 +250,12 @@ pub fn geometry_stage(
     // invocations share nothing but their inputs may run so: the caller fuses none with a
     // global variable of its own, since GL gives each invocation fresh globals and one
     // thread would carry them over.
+    //
+    // A plain update stores a thread's triangles in one group of slots with one count, so
+    // the compaction, whose cost is mostly per group, walks a group per primitive rather
+    // than per invocation. (Threads of several primitives each were tried: the geometry
+    // stage ran slower inside the loop around them by more than the compaction saved.)
+    let group_slots = if fused { invocations } else { 1 } * max_triangles;
     let (first_id, invocation_loop, id) = if fused {
         (
             format!("_sg_first + _sg_thread * {invocations}u"),
@@ -241,6 +273,7 @@ pub fn geometry_stage(
     let epilogue = format!(
         "void main() {{
     uint _sg_thread = gl_GlobalInvocationID.x;
+    uint _sg_group_stored = 0u;
     // The first invocation this thread runs (its only one without fusing).
     uint _sg_first_id = {first_id};
     if (_sg_first_id >= _sg_total) {{ return; }}
@@ -270,14 +303,18 @@ pub fn geometry_stage(
         _sg_gl_InvocationID = int(_sg_invocation);
         _sg_emitted = 0u; _sg_dropped = 0u; _sg_strip = 0u; _sg_triangles = 0u; _sg_stored = 0u;
         _sg_gl_Layer = 0; _sg_gl_Position = vec4(0.0);
+        // An inspected update keeps a group of slots and the counts per invocation, for
+        // the report; a plain one a group per thread.
+        _sg_tri_base = _sg_write_all != 0u ? _sg_slot * {max_triangles}u : _sg_thread * {group_slots}u + _sg_group_stored;
         _sg_student_main();
-        // The compaction reads only how many triangles were stored; the rest is for the
-        // report.
         if (_sg_write_all != 0u) {{
             _sg_gs_counts[_sg_slot] = uvec4(_sg_emitted, _sg_dropped, _sg_triangles, _sg_stored);
-        }} else {{
-            _sg_gs_counts[_sg_slot].w = _sg_stored;
         }}
+        _sg_group_stored += _sg_stored;
+    }}
+    // The compaction reads only how many triangles each group holds.
+    if (_sg_write_all == 0u) {{
+        _sg_gs_counts[_sg_thread] = uvec4(_sg_layer_counts, _sg_group_stored);
     }}
 }}
 ",
@@ -295,13 +332,39 @@ pub const ASSEMBLY_RANGE: u32 = 16;
 
 /// Primitive assembly without a geometry stage (the vertex shader wrote `gl_Layer`): one
 /// triangle per (instance, triangle), the provoking (last) vertex first so that flat values
-/// and the layer come from it, as in GL. A plain update keeps only the triangles not wholly
-/// outside the clip volume; an inspected one keeps every triangle, flagged.
+/// and the layer come from it, as in GL. A plain update reads the vertices' [code
+/// words](vertex_code) and keeps only the triangles not wholly outside the clip volume; an
+/// inspected one reads the records themselves and keeps every triangle, flagged, with its
+/// layer as written.
 pub fn assembly_shader(record: &Record, inspect: bool) -> String {
+    let (vertices, classify) = if inspect {
+        (
+            "layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords { vec4 _sg_vs_out[]; };".to_owned(),
+            format!(
+                "uint layer = floatBitsToUint(_sg_vs_out[c * {stride4}u + {layer4}u].{layer_component});
+        vec4 pa = _sg_vs_out[a * {stride4}u + {position4}u];
+        vec4 pb = _sg_vs_out[b * {stride4}u + {position4}u];
+        vec4 pc = _sg_vs_out[c * {stride4}u + {position4}u];
+        bool culled = (_sg_outcode(pa) & _sg_outcode(pb) & _sg_outcode(pc)) != 0u;",
+                stride4 = record.stride / 4,
+                position4 = POSITION_OFFSET / 4,
+                layer4 = LAYER_OFFSET / 4,
+                layer_component = ["x", "y", "z", "w"][(LAYER_OFFSET % 4) as usize],
+            ),
+        )
+    } else {
+        (
+            "layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexCodes { uint _sg_vs_codes[]; };".to_owned(),
+            "uint code = _sg_vs_codes[c];
+        uint layer = code >> 6u;
+        bool culled = (_sg_vs_codes[a] & _sg_vs_codes[b] & code & 63u) != 0u;"
+                .to_owned(),
+        )
+    };
     format!(
         "#version 450 core
 layout(local_size_x = {WORKGROUP}) in;
-layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }};
+{vertices}
 layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }};
 layout(std430, set = 1, binding = 2) buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
 layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts {{ uvec4 _sg_group_counts[]; }};
@@ -314,6 +377,7 @@ void main() {{
     if (begin >= _sg_total) {{ return; }}
     uint end = min(begin + {ASSEMBLY_RANGE}u, _sg_total);
     uint stored = 0u;
+    uvec3 layer_counts = uvec3(0u);
     for (uint id = begin; id < end; id++) {{
         uint instance = id / _sg_primitive_count;
         uint primitive = id % _sg_primitive_count;
@@ -321,24 +385,18 @@ void main() {{
         uint a = base + _sg_indices[primitive * 3u];
         uint b = base + _sg_indices[primitive * 3u + 1u];
         uint c = base + _sg_indices[primitive * 3u + 2u];
-        uint layer = floatBitsToUint(_sg_vs_out[c * {stride4}u + {layer4}u].{layer_component});
-        vec4 pa = _sg_vs_out[a * {stride4}u + {position4}u];
-        vec4 pb = _sg_vs_out[b * {stride4}u + {position4}u];
-        vec4 pc = _sg_vs_out[c * {stride4}u + {position4}u];
-        bool culled = (_sg_outcode(pa) & _sg_outcode(pb) & _sg_outcode(pc)) != 0u;
+        {classify}
         if (!culled || _sg_write_all != 0u) {{
             _sg_triangles[t * {ASSEMBLY_RANGE}u + stored] = uvec4(c, a, culled ? b | {CULLED}u : b, layer);
             stored += 1u;
+            layer_counts += {count_layer};
         }}
     }}
-    _sg_group_counts[t] = uvec4(0u, 0u, end - begin, stored);
+    _sg_group_counts[t] = _sg_write_all != 0u ? uvec4(0u, 0u, end - begin, stored) : uvec4(layer_counts, stored);
 }}
 ",
-        stride4 = record.stride / 4,
-        position4 = POSITION_OFFSET / 4,
-        layer4 = LAYER_OFFSET / 4,
-        layer_component = ["x", "y", "z", "w"][(LAYER_OFFSET % 4) as usize],
         write_all = u32::from(inspect),
+        count_layer = packed_layer_count("layer"),
     )
 }
 
@@ -384,6 +442,17 @@ void main() {{
     ))
 }
 
+/// GLSL of one triangle of layer `layer` in a plain update's packed per-layer counts of a
+/// group: layers 0 to 5 in the 16-bit halves of a `uvec3`, other layers (which no face
+/// draws) nowhere. A group holds at most 32 invocations of 254 triangles, well under 2^16.
+/// The compaction's `count_packed` pass then reads one word per group instead of walking
+/// the group's triangles.
+fn packed_layer_count(layer: &str) -> String {
+    format!(
+        "(({layer}) < 6u ? uvec3(equal(uvec3(({layer}) >> 1u), uvec3(0u, 1u, 2u))) << ((({layer}) & 1u) * 16u) : uvec3(0u))"
+    )
+}
+
 /// Groups (geometry-shader invocations, or primitives) each compaction thread walks.
 pub const COMPACTION_RANGE: u32 = 64;
 
@@ -391,8 +460,11 @@ pub const COMPACTION_RANGE: u32 = 64;
 /// each face's pass draws only its own triangles (indexed and indirect):
 ///
 /// - `count`: each thread counts, per layer, the triangles of its range of groups (a group
-///   is one geometry-shader invocation's slots or one assembly thread's, of which the
-///   group's count says how many hold a triangle);
+///   is one geometry-stage thread's slots, or one invocation's when inspected, or one
+///   assembly thread's, of which the group's count says how many hold a triangle; the
+///   uniform says how many slots a group has);
+/// - `count_packed`: the same count for a plain update, from each group's packed per-layer
+///   counts (see `packed_layer_count`), without walking the group's triangles;
 /// - `scan`: one thread per layer turns the counts into offsets and writes the layer's
 ///   indexed draw into the indirect arguments;
 /// - `scatter`: each thread walks its range again and writes its triangles' vertex indices,
@@ -400,21 +472,35 @@ pub const COMPACTION_RANGE: u32 = 64;
 ///
 /// Each thread's range is walked serially and ranges are in slot order, so GL's primitive
 /// order survives without atomics.
-pub fn compaction_shader(phase: &str, group_size: u32) -> String {
+pub fn compaction_shader(phase: &str) -> String {
     let used = "_sg_group_counts[g].w";
     let walk = |action: &str| {
         format!(
             "    uint end = min((t + 1u) * {COMPACTION_RANGE}u, _sg_group_count);
     for (uint g = t * {COMPACTION_RANGE}u; g < end; g++) {{
-        uint used = min({used}, {group_size}u);
+        uint used = min({used}, _sg_group_size);
         for (uint k = 0u; k < used; k++) {{
-            uvec4 tri = _sg_slots[g * {group_size}u + k];
+            uvec4 tri = _sg_slots[g * _sg_group_size + k];
             if (tri.x != {UNUSED}u && tri.w < 6u && (tri.z & {CULLED}u) == 0u) {{ {action} }}
         }}
     }}"
         )
     };
     let body = match phase {
+        "count_packed" => format!(
+            "    if (t >= _sg_thread_count) {{ return; }}
+    uint end = min((t + 1u) * {COMPACTION_RANGE}u, _sg_group_count);
+    uvec3 low = uvec3(0u);
+    uvec3 high = uvec3(0u);
+    for (uint g = t * {COMPACTION_RANGE}u; g < end; g++) {{
+        uvec3 packed = _sg_group_counts[g].xyz;
+        low += packed & uvec3(65535u);
+        high += packed >> uvec3(16u);
+    }}
+    _sg_counts[t * 6u] = low.x; _sg_counts[t * 6u + 1u] = high.x;
+    _sg_counts[t * 6u + 2u] = low.y; _sg_counts[t * 6u + 3u] = high.y;
+    _sg_counts[t * 6u + 4u] = low.z; _sg_counts[t * 6u + 5u] = high.z;"
+        ),
         "count" => format!(
             "    if (t >= _sg_thread_count) {{ return; }}
     uint c[6] = uint[6](0u, 0u, 0u, 0u, 0u, 0u);
@@ -441,7 +527,16 @@ pub fn compaction_shader(phase: &str, group_size: u32) -> String {
     for (uint l = 0u; l < 6u; l++) {{ base[l] = sum; sum += _sg_args[l * 5u] / 3u; }}
     if (t == 0u) {{ for (uint l = 0u; l < 6u; l++) {{ _sg_args[l * 5u + 2u] = base[l] * 3u; }} }}
     uint o[6];
-    for (uint l = 0u; l < 6u; l++) {{ o[l] = base[l] + _sg_counts[t * 6u + l]; }}
+    // A range with no triangle returns at once: the faces' triangles come in runs of
+    // primitives, so most ranges of a layered draw are empty, and walking one costs a
+    // load per group.
+    bool empty = true;
+    for (uint l = 0u; l < 6u; l++) {{
+        o[l] = base[l] + _sg_counts[t * 6u + l];
+        uint next = base[l] + (t + 1u < _sg_thread_count ? _sg_counts[(t + 1u) * 6u + l] : _sg_args[l * 5u] / 3u);
+        empty = empty && next == o[l];
+    }}
+    if (empty) {{ return; }}
 {}",
             walk("uint at = o[tri.w] * 3u; _sg_indices[at] = tri.x; _sg_indices[at + 1u] = tri.y; _sg_indices[at + 2u] = tri.z; o[tri.w] += 1u;")
         ),
@@ -454,7 +549,7 @@ layout(std430, set = 1, binding = 1) readonly buffer _sg_GroupCounts {{ uvec4 _s
 layout(std430, set = 1, binding = 2) buffer _sg_Counts {{ uint _sg_counts[]; }};
 layout(std430, set = 1, binding = 3) buffer _sg_Indices {{ uint _sg_indices[]; }};
 layout(std430, set = 1, binding = 4) buffer _sg_Arguments {{ uint _sg_args[]; }};
-layout(std140, set = 1, binding = 5) uniform _sg_Compaction {{ uint _sg_group_count; uint _sg_thread_count; uint _sg_u1; uint _sg_u2; }};
+layout(std140, set = 1, binding = 5) uniform _sg_Compaction {{ uint _sg_group_count; uint _sg_thread_count; uint _sg_group_size; uint _sg_u2; }};
 void main() {{
     uint t = gl_GlobalInvocationID.x;
 {body}

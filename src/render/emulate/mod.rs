@@ -309,7 +309,9 @@ pub struct EmulatedProgram {
     /// One thread runs all GS invocations of its primitive (see `generate::geometry_stage`).
     geometry_fused: bool,
     assembly: Option<Variants>,
-    compaction: [ComputeStage; 3],
+    /// The compaction's passes: count, scan, scatter, and the count of a plain update,
+    /// which reads the groups' packed per-layer counts instead of their triangles.
+    compaction: [ComputeStage; 4],
     raster: wgpu::RenderPipeline,
     raster_layout0: wgpu::BindGroupLayout,
     raster_slots0: BTreeMap<u32, Slot>,
@@ -322,13 +324,6 @@ pub struct EmulatedProgram {
     /// Scratch buffers kept between updates: allocating (and zero-filling) hundreds of
     /// megabytes for every update would cost more than the update.
     scratch: RefCell<HashMap<&'static str, wgpu::Buffer>>,
-}
-
-/// Slots come in groups, of which the groups' counts say how many are used: a
-/// geometry-shader invocation's triangle capacity, or the primitives one assembly thread
-/// walks.
-fn slot_group_size(geometry: Option<&GeometryLayout>) -> u32 {
-    geometry.map_or(generate::ASSEMBLY_RANGE, GeometryLayout::max_triangles)
 }
 
 fn unsupported(file: &crate::frontend::SourceFile, message: String) -> ProgramError {
@@ -376,13 +371,22 @@ impl EmulatedProgram {
             vertex_readers.iter().any(|k| k == key)
         })
         .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
-        let (prelude, epilogue) = generate::vertex_stage(&vertex.declarations, &vertex_record);
+        // Without a geometry stage, primitive assembly reads the vertices' code words.
+        let codes = geometry.is_none();
+        let (prelude, epilogue) =
+            generate::vertex_stage(&vertex.declarations, &vertex_record, codes);
         let vertex_compiled = vertex.compile(&plans[0], &form(prelude, epilogue))?;
+        let vertex_bindings = [
+            Binding::ReadOnly,
+            Binding::ReadWrite,
+            Binding::Uniform,
+            Binding::ReadWrite,
+        ];
         let vertex_stage = ComputeStage::of_shader(
             gpu,
             &format!("{label} vertex"),
             &vertex_compiled,
-            &[Binding::ReadOnly, Binding::ReadWrite, Binding::Uniform],
+            &vertex_bindings[..if codes { 4 } else { 3 }],
         )?;
         let mut shaders = vec![vertex_compiled];
         let mut geometry_fused = false;
@@ -495,11 +499,10 @@ impl EmulatedProgram {
             samples,
         )?;
         shaders.push(fragment_compiled);
-        let group_size = slot_group_size(geometry_stage.as_ref().map(|(_, layout, _)| layout));
         let compaction_stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
             let module = generated_module(
                 naga::ShaderStage::Compute,
-                &generate::compaction_shader(phase, group_size),
+                &generate::compaction_shader(phase),
                 phase,
             )?;
             ComputeStage::new(
@@ -514,6 +517,7 @@ impl EmulatedProgram {
             compaction_stage("count")?,
             compaction_stage("scan")?,
             compaction_stage("scatter")?,
+            compaction_stage("count_packed")?,
         ];
         Ok(EmulatedProgram {
             label: label.to_owned(),
@@ -536,18 +540,41 @@ impl EmulatedProgram {
         })
     }
 
-    /// Triangle slots per group: a geometry-shader invocation's capacity, or the primitives
-    /// one assembly thread walks.
-    fn group_size(&self) -> u64 {
-        u64::from(slot_group_size(
-            self.geometry.as_ref().map(|(_, layout, _)| layout),
-        ))
+    /// GS invocations one geometry-stage thread runs.
+    fn invocations_per_thread(&self) -> u64 {
+        match &self.geometry {
+            Some((_, layout, _)) if self.geometry_fused => u64::from(layout.invocations),
+            _ => 1,
+        }
+    }
+
+    /// GS invocations whose triangle slots form one group: a plain update's thread's, an
+    /// inspected update's one invocation's (the report reads them per invocation).
+    fn invocations_per_group(&self, inspect: bool) -> u64 {
+        if inspect {
+            1
+        } else {
+            self.invocations_per_thread()
+        }
+    }
+
+    /// Triangle slots per group: a geometry-stage group's capacity, or the primitives one
+    /// assembly thread walks.
+    fn group_size(&self, inspect: bool) -> u64 {
+        match &self.geometry {
+            Some((_, layout, _)) => {
+                self.invocations_per_group(inspect) * u64::from(layout.max_triangles())
+            }
+            None => u64::from(generate::ASSEMBLY_RANGE),
+        }
     }
 
     /// Slot groups for `primitives` input primitives (per instance).
-    fn groups(&self, primitives: u64) -> u64 {
+    fn groups(&self, primitives: u64, inspect: bool) -> u64 {
         match &self.geometry {
-            Some((_, layout, _)) => primitives * u64::from(layout.invocations),
+            Some((_, layout, _)) => {
+                primitives * u64::from(layout.invocations) / self.invocations_per_group(inspect)
+            }
             None => primitives.div_ceil(u64::from(generate::ASSEMBLY_RANGE)),
         }
     }
@@ -555,7 +582,9 @@ impl EmulatedProgram {
     /// Triangle slots produced per input primitive (per instance).
     fn slots_per_primitive(&self) -> u64 {
         match &self.geometry {
-            Some((_, layout, _)) => u64::from(layout.invocations) * self.group_size(),
+            Some((_, layout, _)) => {
+                u64::from(layout.invocations) * u64::from(layout.max_triangles())
+            }
             None => 1,
         }
     }
@@ -721,8 +750,10 @@ impl EmulatedProgram {
                     limit: binding_limit >> 20,
                 });
             }
-            let group =
-                (binding_limit / instance_bytes.max(1)).clamp(1, u64::from(self.instances)) as u32;
+            // The vertex stage dispatches a group's instances in y.
+            let group = (binding_limit / instance_bytes.max(1))
+                .min(u64::from(gpu.limits.max_compute_workgroups_per_dimension))
+                .clamp(1, u64::from(self.instances)) as u32;
             for instance_base in (0..self.instances).step_by(group as usize) {
                 let instances = group.min(self.instances - instance_base);
                 let vertices = u64::from(draw.mesh.vertex_count) * u64::from(instances);
@@ -733,6 +764,14 @@ impl EmulatedProgram {
                     vertices * u64::from(self.vertex_record.stride) * 4,
                     wgpu::BufferUsages::empty(),
                 );
+                let vertex_codes = self.assembly.as_ref().map(|_| {
+                    self.scratch(
+                        gpu,
+                        "vertex codes",
+                        vertices * 4,
+                        wgpu::BufferUsages::empty(),
+                    )
+                });
                 // 1. The vertex shader, in dispatches the device can take.
                 let vertex_group0 = bind_group(
                     gpu,
@@ -742,25 +781,28 @@ impl EmulatedProgram {
                     &draw.values,
                     &draw.textures,
                 )?;
+                // Threads are laid out (vertex, instance), in dispatches of as many vertices
+                // as the device takes in x.
+                let mesh_vertices = u64::from(draw.mesh.vertex_count);
                 let mut first = 0u64;
-                while first < vertices {
-                    let count = (vertices - first).min(max_threads);
+                while first < mesh_vertices {
+                    let count = (mesh_vertices - first).min(max_threads);
                     let uniform = Self::uniform(
                         gpu,
-                        &[
-                            draw.mesh.vertex_count,
-                            instances,
-                            first as u32,
-                            instance_base,
-                        ],
+                        &[draw.mesh.vertex_count, 0, first as u32, instance_base],
                     );
-                    let group1 = Self::group(
-                        gpu,
-                        &self.vertex.layout1,
-                        &[&draw.mesh.vertices, &vertex_records, &uniform],
-                    );
+                    let mut buffers = vec![&draw.mesh.vertices, &vertex_records, &uniform];
+                    buffers.extend(&vertex_codes);
+                    let group1 = Self::group(gpu, &self.vertex.layout1, &buffers);
                     let mut pass = encoder.begin_compute_pass(&Default::default());
-                    Self::dispatch(&mut pass, &self.vertex, &vertex_group0, &group1, count);
+                    pass.set_pipeline(&self.vertex.pipeline);
+                    pass.set_bind_group(0, &vertex_group0, &[]);
+                    pass.set_bind_group(1, &group1, &[]);
+                    pass.dispatch_workgroups(
+                        count.div_ceil(u64::from(WORKGROUP)) as u32,
+                        instances,
+                        1,
+                    );
                     drop(pass);
                     first += count;
                 }
@@ -781,9 +823,10 @@ impl EmulatedProgram {
                     .chunk_primitives(gpu)
                     .min(max_threads / self.invocations().max(1))
                     .min(total_primitives.max(1));
-                // Compaction walks groups: geometry-shader invocations, or ranges of primitives.
-                let chunk_groups = self.groups(chunk);
-                let chunk_slots = chunk_groups * self.group_size();
+                // Compaction walks groups: geometry-stage threads or invocations, or ranges of
+                // primitives. The buffers fit either kind of update.
+                let chunk_groups = self.groups(chunk, true);
+                let chunk_slots = chunk_groups * self.group_size(true);
                 let chunk_invocations = chunk * self.invocations();
                 let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
                     (
@@ -839,7 +882,7 @@ impl EmulatedProgram {
                 let mut first_primitive = 0u64;
                 while first_primitive < total_primitives {
                     let count = (total_primitives - first_primitive).min(chunk);
-                    let slots = self.groups(count) * self.group_size();
+                    let slots = self.groups(count, inspect) * self.group_size(inspect);
                     let (vertex_source, group_counts, groups) =
                         match (&self.geometry, &self.assembly, &geometry_buffers) {
                             (Some((stages, layout, _)), _, Some((gs_vertices, gs_counts))) => {
@@ -881,11 +924,7 @@ impl EmulatedProgram {
                                     ],
                                 );
                                 let mut pass = encoder.begin_compute_pass(&Default::default());
-                                let threads = if self.geometry_fused {
-                                    count
-                                } else {
-                                    invocations
-                                };
+                                let threads = invocations / self.invocations_per_thread();
                                 Self::dispatch(&mut pass, stage, &group0, &group1, threads);
                                 drop(pass);
                                 mark(encoder, "geometry");
@@ -898,7 +937,7 @@ impl EmulatedProgram {
                                         invocations * 16,
                                     ));
                                 }
-                                (gs_vertices, gs_counts, invocations)
+                                (gs_vertices, gs_counts, self.groups(count, inspect))
                             }
                             (None, Some(stages), _) => {
                                 let stage = stages.get(inspect);
@@ -915,18 +954,24 @@ impl EmulatedProgram {
                                         0,
                                     ],
                                 );
+                                // A plain update classifies triangles by the vertices'
+                                // code words; an inspected one reads their records.
+                                let vertices = match (&vertex_codes, inspect) {
+                                    (Some(codes), false) => codes,
+                                    _ => &vertex_records,
+                                };
                                 let group1 = Self::group(
                                     gpu,
                                     &stage.layout1,
                                     &[
-                                        &vertex_records,
+                                        vertices,
                                         &draw.mesh.indices,
                                         &triangles,
                                         &assembly_counts,
                                         &uniform,
                                     ],
                                 );
-                                let groups = self.groups(count);
+                                let groups = self.groups(count, inspect);
                                 let mut pass = encoder.begin_compute_pass(&Default::default());
                                 Self::dispatch(&mut pass, stage, &empty, &group1, groups);
                                 drop(pass);
@@ -947,7 +992,7 @@ impl EmulatedProgram {
                             }
                         };
                     if inspect {
-                        let group_size = self.group_size() as u32;
+                        let group_size = self.group_size(true) as u32;
                         readbacks.push(Readback::copy(
                             gpu,
                             encoder,
@@ -966,11 +1011,20 @@ impl EmulatedProgram {
                     // Compaction: each face's triangles as one run of indices, in GL's order, and
                     // the indexed indirect draw of each run.
                     let chunk_threads = groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
-                    let compaction_uniform =
-                        Self::uniform(gpu, &[groups as u32, chunk_threads as u32, 0, 0]);
+                    let compaction_uniform = Self::uniform(
+                        gpu,
+                        &[
+                            groups as u32,
+                            chunk_threads as u32,
+                            self.group_size(inspect) as u32,
+                            0,
+                        ],
+                    );
                     {
                         let mut pass = encoder.begin_compute_pass(&Default::default());
-                        for (phase, stage) in self.compaction.iter().enumerate() {
+                        let count = &self.compaction[if inspect { 0 } else { 3 }];
+                        let phases = [count, &self.compaction[1], &self.compaction[2]];
+                        for (phase, stage) in phases.into_iter().enumerate() {
                             let group1 = Self::group(
                                 gpu,
                                 &stage.layout1,
