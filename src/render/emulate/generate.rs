@@ -56,26 +56,59 @@ fn output_vec4s(declarations: &Declarations, record: &Record) -> Vec<String> {
     })
 }
 
-/// The vertex shader as compute: one invocation per (instance, vertex), attributes pulled
-/// from the mesh, outputs stored as a [`Record`] at `instance * vertex_count + vertex`.
-/// With `codes` (no geometry stage follows), each vertex also gets a [code word](vertex_code)
-/// for primitive assembly.
-pub fn vertex_stage(declarations: &Declarations, record: &Record, codes: bool) -> (String, String) {
-    let (codes_buffer, code_store) = if codes {
-        (
+/// Whether the vertex stage writes [code words](vertex_code) for primitive assembly (only
+/// when no geometry stage follows), and how.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VertexCodes {
+    /// A geometry stage follows.
+    None,
+    /// One invocation per (instance, vertex), and one word each, at `instance *
+    /// vertex_count + vertex`.
+    PerInstance,
+    /// One invocation per vertex runs every instance (at most [`PACKED_INSTANCES`]) in
+    /// turn, and packs their codes into one `uvec2` per vertex, nine bits per instance,
+    /// three instances per word: primitive assembly then classifies a triangle for every
+    /// instance with three loads, where it took three per instance. Only for shaders with
+    /// no global variables of their own, which GL gives each invocation fresh.
+    Packed,
+}
+
+/// Instances whose code words fit one [`VertexCodes::Packed`] `uvec2`.
+pub const PACKED_INSTANCES: u32 = 6;
+
+/// The vertex shader as compute: one invocation per (instance, vertex), or per vertex for
+/// all instances, attributes pulled from the mesh, outputs stored as a [`Record`] at
+/// `instance * vertex_count + vertex`, and code words as `codes` says.
+pub fn vertex_stage(
+    declarations: &Declarations,
+    record: &Record,
+    codes: VertexCodes,
+) -> (String, String) {
+    let code = vertex_code("_sg_gl_Position", "_sg_gl_Layer");
+    let (codes_buffer, code_store) = match codes {
+        VertexCodes::None => (String::new(), String::new()),
+        VertexCodes::PerInstance => (
             format!(
                 "layout(std430, set = 1, binding = 3) buffer _sg_VertexCodes {{ uint _sg_vs_codes[]; }}; {OUTCODE} "
             ),
-            format!("    _sg_vs_codes[_sg_id] = {};\n", vertex_code("_sg_gl_Position", "_sg_gl_Layer")),
-        )
-    } else {
-        (String::new(), String::new())
+            format!("    _sg_vs_codes[_sg_id] = {code};\n"),
+        ),
+        VertexCodes::Packed => (
+            format!(
+                "layout(std430, set = 1, binding = 3) buffer _sg_VertexCodes {{ uvec2 _sg_vs_codes[]; }}; {OUTCODE} "
+            ),
+            format!(
+                "    uint _sg_code = {code} << (9u * (_sg_i % 3u));
+    if (_sg_i < 3u) {{ _sg_packed.x |= _sg_code; }} else {{ _sg_packed.y |= _sg_code; }}
+"
+            ),
+        ),
     };
     let prelude = format!(
         "layout(local_size_x = {WORKGROUP}) in; \
          layout(std430, set = 1, binding = 0) readonly buffer _sg_MeshVertices {{ vec4 _sg_mesh[]; }}; \
          layout(std430, set = 1, binding = 1) buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
-         layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_u0; uint _sg_first; uint _sg_instance_base; }}; \
+         layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_instance_base; }}; \
          {codes_buffer}"
     );
     let mut loads = String::new();
@@ -107,25 +140,49 @@ pub fn vertex_stage(declarations: &Declarations, record: &Record, codes: bool) -
         .enumerate()
         .map(|(k, value)| format!("    _sg_vs_out[_sg_dst + {k}u] = {value};\n"))
         .collect();
-    let epilogue = format!(
-        "void main() {{
+    let load_vertex = format!(
+        "    // Whole vec4s: a CPU driver loads lane by lane, once per access, whatever its width.
+    uint _sg_src = _sg_vertex_index * {vertex_vec4s}u;
+    vec4 _sg_vertex_words[{vertex_vec4s}];
+    for (uint _sg_j = 0u; _sg_j < {vertex_vec4s}u; _sg_j++) {{ _sg_vertex_words[_sg_j] = _sg_mesh[_sg_src + _sg_j]; }}
+{loads}",
+        vertex_vec4s = VERTEX_WORDS / 4,
+    );
+    let stride4 = record.stride / 4;
+    let epilogue = if codes == VertexCodes::Packed {
+        format!(
+            "void main() {{
+    _sg_vertex_index = gl_GlobalInvocationID.x + _sg_first;
+    if (_sg_vertex_index >= _sg_vertex_count) {{ return; }}
+{load_vertex}    uvec2 _sg_packed = uvec2(0u);
+    // The instances in turn, each with the built-ins GL starts an invocation with (the
+    // student's outputs are undefined until written, as in GL).
+    for (uint _sg_i = 0u; _sg_i < _sg_instance_count; _sg_i++) {{
+    _sg_instance_index = _sg_instance_base + _sg_i;
+    _sg_gl_Position = vec4(0.0); _sg_gl_Layer = 0;
+    _sg_student_main();
+    uint _sg_id = _sg_i * _sg_vertex_count + _sg_vertex_index;
+    uint _sg_dst = _sg_id * {stride4}u;
+{stores}{code_store}    }}
+    _sg_vs_codes[_sg_vertex_index] = _sg_packed;
+}}
+"
+        )
+    } else {
+        format!(
+            "void main() {{
     // x is the vertex and y the instance (of this dispatch's group of instances), so no
     // lane divides to find them.
     _sg_vertex_index = gl_GlobalInvocationID.x + _sg_first;
     if (_sg_vertex_index >= _sg_vertex_count) {{ return; }}
     uint _sg_id = gl_GlobalInvocationID.y * _sg_vertex_count + _sg_vertex_index;
     _sg_instance_index = _sg_instance_base + gl_GlobalInvocationID.y;
-    // Whole vec4s: a CPU driver loads lane by lane, once per access, whatever its width.
-    uint _sg_src = _sg_vertex_index * {vertex_vec4s}u;
-    vec4 _sg_vertex_words[{vertex_vec4s}];
-    for (uint _sg_j = 0u; _sg_j < {vertex_vec4s}u; _sg_j++) {{ _sg_vertex_words[_sg_j] = _sg_mesh[_sg_src + _sg_j]; }}
-{loads}    _sg_student_main();
+{load_vertex}    _sg_student_main();
     uint _sg_dst = _sg_id * {stride4}u;
 {stores}{code_store}}}
-",
-        stride4 = record.stride / 4,
-        vertex_vec4s = VERTEX_WORDS / 4,
-    );
+"
+        )
+    };
     (prelude, epilogue)
 }
 
@@ -396,6 +453,118 @@ void main() {{
 }}
 ",
         write_all = u32::from(inspect),
+        count_layer = packed_layer_count("layer"),
+    )
+}
+
+/// Plain primitive assembly from [packed](VertexCodes::Packed) code words: one thread per
+/// range of primitives classifies each of them for every instance (the instances written
+/// out, so that their counters stay in registers), and fills one group of slots per
+/// (instance, range), numbered instance by instance so that GL's order is the groups'.
+/// The mesh's indices and the vertices' codes are loaded once for all instances. It covers
+/// the whole draw in one dispatch; a draw split into chunks is assembled from the records.
+pub fn packed_assembly_shader() -> String {
+    format!(
+        "#version 450 core
+layout(local_size_x = {WORKGROUP}) in;
+layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexCodes {{ uvec2 _sg_vs_codes[]; }};
+layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }};
+layout(std430, set = 1, binding = 2) buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
+layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts {{ uvec4 _sg_group_counts[]; }};
+layout(std140, set = 1, binding = 4) uniform _sg_AssemblyDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }};
+void main() {{
+    uint t = gl_GlobalInvocationID.x;
+    uint begin = t * {ASSEMBLY_RANGE}u;
+    if (begin >= _sg_primitive_count) {{ return; }}
+    uint end = min(begin + {ASSEMBLY_RANGE}u, _sg_primitive_count);
+    uint ranges = (_sg_primitive_count + {ASSEMBLY_RANGE}u - 1u) / {ASSEMBLY_RANGE}u;
+    uint stored[6] = uint[6](0u, 0u, 0u, 0u, 0u, 0u);
+    uvec3 counts[6] = uvec3[6](uvec3(0u), uvec3(0u), uvec3(0u), uvec3(0u), uvec3(0u), uvec3(0u));
+    for (uint primitive = begin; primitive < end; primitive++) {{
+        uint a = _sg_indices[primitive * 3u];
+        uint b = _sg_indices[primitive * 3u + 1u];
+        uint c = _sg_indices[primitive * 3u + 2u];
+        uvec2 wa = _sg_vs_codes[a];
+        uvec2 wb = _sg_vs_codes[b];
+        uvec2 wc = _sg_vs_codes[c];
+        if (0u < _sg_instance_count) {{
+            uint ca = (wa.x >> 0u) & 511u;
+            uint cb = (wb.x >> 0u) & 511u;
+            uint cc = (wc.x >> 0u) & 511u;
+            if ((ca & cb & cc & 63u) == 0u) {{
+                uint layer = cc >> 6u;
+                uint base = 0u * _sg_vertex_count;
+                _sg_triangles[(0u * ranges + t) * {ASSEMBLY_RANGE}u + stored[0]] = uvec4(base + c, base + a, base + b, layer);
+                stored[0] += 1u;
+                counts[0] += {count_layer};
+            }}
+        }}
+        if (1u < _sg_instance_count) {{
+            uint ca = (wa.x >> 9u) & 511u;
+            uint cb = (wb.x >> 9u) & 511u;
+            uint cc = (wc.x >> 9u) & 511u;
+            if ((ca & cb & cc & 63u) == 0u) {{
+                uint layer = cc >> 6u;
+                uint base = 1u * _sg_vertex_count;
+                _sg_triangles[(1u * ranges + t) * {ASSEMBLY_RANGE}u + stored[1]] = uvec4(base + c, base + a, base + b, layer);
+                stored[1] += 1u;
+                counts[1] += {count_layer};
+            }}
+        }}
+        if (2u < _sg_instance_count) {{
+            uint ca = (wa.x >> 18u) & 511u;
+            uint cb = (wb.x >> 18u) & 511u;
+            uint cc = (wc.x >> 18u) & 511u;
+            if ((ca & cb & cc & 63u) == 0u) {{
+                uint layer = cc >> 6u;
+                uint base = 2u * _sg_vertex_count;
+                _sg_triangles[(2u * ranges + t) * {ASSEMBLY_RANGE}u + stored[2]] = uvec4(base + c, base + a, base + b, layer);
+                stored[2] += 1u;
+                counts[2] += {count_layer};
+            }}
+        }}
+        if (3u < _sg_instance_count) {{
+            uint ca = (wa.y >> 0u) & 511u;
+            uint cb = (wb.y >> 0u) & 511u;
+            uint cc = (wc.y >> 0u) & 511u;
+            if ((ca & cb & cc & 63u) == 0u) {{
+                uint layer = cc >> 6u;
+                uint base = 3u * _sg_vertex_count;
+                _sg_triangles[(3u * ranges + t) * {ASSEMBLY_RANGE}u + stored[3]] = uvec4(base + c, base + a, base + b, layer);
+                stored[3] += 1u;
+                counts[3] += {count_layer};
+            }}
+        }}
+        if (4u < _sg_instance_count) {{
+            uint ca = (wa.y >> 9u) & 511u;
+            uint cb = (wb.y >> 9u) & 511u;
+            uint cc = (wc.y >> 9u) & 511u;
+            if ((ca & cb & cc & 63u) == 0u) {{
+                uint layer = cc >> 6u;
+                uint base = 4u * _sg_vertex_count;
+                _sg_triangles[(4u * ranges + t) * {ASSEMBLY_RANGE}u + stored[4]] = uvec4(base + c, base + a, base + b, layer);
+                stored[4] += 1u;
+                counts[4] += {count_layer};
+            }}
+        }}
+        if (5u < _sg_instance_count) {{
+            uint ca = (wa.y >> 18u) & 511u;
+            uint cb = (wb.y >> 18u) & 511u;
+            uint cc = (wc.y >> 18u) & 511u;
+            if ((ca & cb & cc & 63u) == 0u) {{
+                uint layer = cc >> 6u;
+                uint base = 5u * _sg_vertex_count;
+                _sg_triangles[(5u * ranges + t) * {ASSEMBLY_RANGE}u + stored[5]] = uvec4(base + c, base + a, base + b, layer);
+                stored[5] += 1u;
+                counts[5] += {count_layer};
+            }}
+        }}
+    }}
+    for (uint i = 0u; i < 6u; i++) {{
+        if (i < _sg_instance_count) {{ _sg_group_counts[i * ranges + t] = uvec4(counts[i], stored[i]); }}
+    }}
+}}
+",
         count_layer = packed_layer_count("layer"),
     )
 }

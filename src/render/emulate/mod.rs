@@ -37,7 +37,7 @@ use super::program::{
 };
 use super::scene::GpuMesh;
 use super::target::Target;
-use generate::{UNUSED, WORKGROUP};
+use generate::{VertexCodes, UNUSED, WORKGROUP};
 use record::Record;
 
 /// A compute pipeline with the student's resources in group 0.
@@ -308,6 +308,8 @@ pub struct EmulatedProgram {
     geometry: Option<(Variants, GeometryLayout, Record)>,
     /// One thread runs all GS invocations of its primitive (see `generate::geometry_stage`).
     geometry_fused: bool,
+    /// The code words the vertex stage writes for primitive assembly.
+    vertex_codes: VertexCodes,
     assembly: Option<Variants>,
     /// The compaction's passes: count, scan, scatter, and the count of a plain update,
     /// which reads the groups' packed per-layer counts instead of their triangles.
@@ -371,8 +373,17 @@ impl EmulatedProgram {
             vertex_readers.iter().any(|k| k == key)
         })
         .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
-        // Without a geometry stage, primitive assembly reads the vertices' code words.
-        let codes = geometry.is_none();
+        // Without a geometry stage, primitive assembly reads the vertices' code words, packed
+        // for all instances where one thread may run them all.
+        let codes = if geometry.is_some() {
+            VertexCodes::None
+        } else if vertex.declarations.private_globals.is_empty()
+            && instances <= generate::PACKED_INSTANCES
+        {
+            VertexCodes::Packed
+        } else {
+            VertexCodes::PerInstance
+        };
         let (prelude, epilogue) =
             generate::vertex_stage(&vertex.declarations, &vertex_record, codes);
         let vertex_compiled = vertex.compile(&plans[0], &form(prelude, epilogue))?;
@@ -386,7 +397,7 @@ impl EmulatedProgram {
             gpu,
             &format!("{label} vertex"),
             &vertex_compiled,
-            &vertex_bindings[..if codes { 4 } else { 3 }],
+            &vertex_bindings[..if codes == VertexCodes::None { 3 } else { 4 }],
         )?;
         let mut shaders = vec![vertex_compiled];
         let mut geometry_fused = false;
@@ -447,11 +458,13 @@ impl EmulatedProgram {
             }
             None => {
                 let variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
-                    let module = generated_module(
-                        naga::ShaderStage::Compute,
-                        &generate::assembly_shader(&vertex_record, inspect),
-                        "primitive assembly",
-                    )?;
+                    let text = if !inspect && codes == VertexCodes::Packed {
+                        generate::packed_assembly_shader()
+                    } else {
+                        generate::assembly_shader(&vertex_record, inspect)
+                    };
+                    let module =
+                        generated_module(naga::ShaderStage::Compute, &text, "primitive assembly")?;
                     ComputeStage::new(
                         gpu,
                         &format!("{label} assembly"),
@@ -529,6 +542,7 @@ impl EmulatedProgram {
             vertex_record,
             geometry: geometry_stage,
             geometry_fused,
+            vertex_codes: codes,
             assembly,
             compaction,
             raster,
@@ -764,13 +778,13 @@ impl EmulatedProgram {
                     vertices * u64::from(self.vertex_record.stride) * 4,
                     wgpu::BufferUsages::empty(),
                 );
-                let vertex_codes = self.assembly.as_ref().map(|_| {
-                    self.scratch(
-                        gpu,
-                        "vertex codes",
-                        vertices * 4,
-                        wgpu::BufferUsages::empty(),
-                    )
+                let code_bytes = match self.vertex_codes {
+                    VertexCodes::None => None,
+                    VertexCodes::PerInstance => Some(vertices * 4),
+                    VertexCodes::Packed => Some(u64::from(draw.mesh.vertex_count) * 8),
+                };
+                let vertex_codes = code_bytes.map(|bytes| {
+                    self.scratch(gpu, "vertex codes", bytes, wgpu::BufferUsages::empty())
                 });
                 // 1. The vertex shader, in dispatches the device can take.
                 let vertex_group0 = bind_group(
@@ -789,7 +803,12 @@ impl EmulatedProgram {
                     let count = (mesh_vertices - first).min(max_threads);
                     let uniform = Self::uniform(
                         gpu,
-                        &[draw.mesh.vertex_count, 0, first as u32, instance_base],
+                        &[
+                            draw.mesh.vertex_count,
+                            instances,
+                            first as u32,
+                            instance_base,
+                        ],
                     );
                     let mut buffers = vec![&draw.mesh.vertices, &vertex_records, &uniform];
                     buffers.extend(&vertex_codes);
@@ -798,11 +817,12 @@ impl EmulatedProgram {
                     pass.set_pipeline(&self.vertex.pipeline);
                     pass.set_bind_group(0, &vertex_group0, &[]);
                     pass.set_bind_group(1, &group1, &[]);
-                    pass.dispatch_workgroups(
-                        count.div_ceil(u64::from(WORKGROUP)) as u32,
-                        instances,
-                        1,
-                    );
+                    let rows = if self.vertex_codes == VertexCodes::Packed {
+                        1
+                    } else {
+                        instances
+                    };
+                    pass.dispatch_workgroups(count.div_ceil(u64::from(WORKGROUP)) as u32, rows, 1);
                     drop(pass);
                     first += count;
                 }
@@ -825,7 +845,13 @@ impl EmulatedProgram {
                     .min(total_primitives.max(1));
                 // Compaction walks groups: geometry-stage threads or invocations, or ranges of
                 // primitives. The buffers fit either kind of update.
-                let chunk_groups = self.groups(chunk, true);
+                let ranges = primitives.div_ceil(u64::from(generate::ASSEMBLY_RANGE));
+                let packed_groups = if self.vertex_codes == VertexCodes::Packed {
+                    u64::from(instances) * ranges
+                } else {
+                    0
+                };
+                let chunk_groups = self.groups(chunk, true).max(packed_groups);
                 let chunk_slots = chunk_groups * self.group_size(true);
                 let chunk_invocations = chunk * self.invocations();
                 let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
@@ -883,6 +909,9 @@ impl EmulatedProgram {
                 while first_primitive < total_primitives {
                     let count = (total_primitives - first_primitive).min(chunk);
                     let slots = self.groups(count, inspect) * self.group_size(inspect);
+                    // Whether the compaction counts by walking the slots (an inspected update's
+                    // groups carry no packed per-layer counts).
+                    let mut walk_slots = inspect;
                     let (vertex_source, group_counts, groups) =
                         match (&self.geometry, &self.assembly, &geometry_buffers) {
                             (Some((stages, layout, _)), _, Some((gs_vertices, gs_counts))) => {
@@ -940,7 +969,15 @@ impl EmulatedProgram {
                                 (gs_vertices, gs_counts, self.groups(count, inspect))
                             }
                             (None, Some(stages), _) => {
-                                let stage = stages.get(inspect);
+                                // Packed codes cover the whole draw in one dispatch; a draw
+                                // in chunks is assembled from the records, as inspected.
+                                let packed = self.vertex_codes == VertexCodes::Packed
+                                    && !inspect
+                                    && count == total_primitives;
+                                let from_records = inspect
+                                    || (self.vertex_codes == VertexCodes::Packed && !packed);
+                                walk_slots = from_records;
+                                let stage = stages.get(from_records);
                                 let uniform = Self::uniform(
                                     gpu,
                                     &[
@@ -956,7 +993,7 @@ impl EmulatedProgram {
                                 );
                                 // A plain update classifies triangles by the vertices'
                                 // code words; an inspected one reads their records.
-                                let vertices = match (&vertex_codes, inspect) {
+                                let vertices = match (&vertex_codes, from_records) {
                                     (Some(codes), false) => codes,
                                     _ => &vertex_records,
                                 };
@@ -971,9 +1008,14 @@ impl EmulatedProgram {
                                         &uniform,
                                     ],
                                 );
-                                let groups = self.groups(count, inspect);
+                                let (groups, threads) = if packed {
+                                    (packed_groups, ranges)
+                                } else {
+                                    let groups = self.groups(count, inspect);
+                                    (groups, groups)
+                                };
                                 let mut pass = encoder.begin_compute_pass(&Default::default());
-                                Self::dispatch(&mut pass, stage, &empty, &group1, groups);
+                                Self::dispatch(&mut pass, stage, &empty, &group1, threads);
                                 drop(pass);
                                 mark(encoder, "assembly");
                                 if inspect {
@@ -1022,7 +1064,7 @@ impl EmulatedProgram {
                     );
                     {
                         let mut pass = encoder.begin_compute_pass(&Default::default());
-                        let count = &self.compaction[if inspect { 0 } else { 3 }];
+                        let count = &self.compaction[if walk_slots { 0 } else { 3 }];
                         let phases = [count, &self.compaction[1], &self.compaction[2]];
                         for (phase, stage) in phases.into_iter().enumerate() {
                             let group1 = Self::group(
