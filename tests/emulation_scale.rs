@@ -372,3 +372,42 @@ fn stray_layers_draw_the_same_on_vulkan() {
 fn stray_layers_draw_the_same_on_gl() {
     stray_layers_draw_the_same(BackendChoice::Gl);
 }
+
+/// A vertex shader with a global variable of its own, with and without a geometry stage:
+/// GL gives every invocation fresh globals, so the emulation must not run the instances of
+/// a vertex in one thread, which would carry the global from one instance to the next.
+fn vertex_globals_are_fresh(backend: BackendChoice) {
+    let fixture = Fixture::new(backend);
+    let methods = [
+        Method {
+            vertex: "tests/emulation/global_counter_vertex.glsl",
+            geometry: None,
+            instances: 6,
+        },
+        Method {
+            vertex: "tests/emulation/global_counter_instancing_vertex.glsl",
+            geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
+            instances: 6,
+        },
+    ];
+    let gpu_mesh = GpuMesh::new(&fixture.gpu, "globals", &six_spheres(3_000));
+    let six = fixture.six_passes(&gpu_mesh, 48);
+    for method in &methods {
+        let what = format!(
+            "{} {:?} on {}",
+            method.vertex, method.geometry, fixture.gpu.adapter
+        );
+        let plain = fixture.layered_with(method, &gpu_mesh, 48, None, false, Tuning::default());
+        assert_faces_match(&plain, &six, &what);
+    }
+}
+
+#[test]
+fn vertex_globals_are_fresh_on_vulkan() {
+    vertex_globals_are_fresh(BackendChoice::Vulkan);
+}
+
+#[test]
+fn vertex_globals_are_fresh_on_gl() {
+    vertex_globals_are_fresh(BackendChoice::Gl);
+}

@@ -65,25 +65,31 @@ pub enum VertexCodes {
     /// One invocation per (instance, vertex), and one word each, at `instance *
     /// vertex_count + vertex`.
     PerInstance,
-    /// One invocation per vertex runs every instance (at most [`PACKED_INSTANCES`]) in
-    /// turn, and packs their codes into one `uvec2` per vertex, nine bits per instance,
-    /// three instances per word: primitive assembly then classifies a triangle for every
-    /// instance with three loads, where it took three per instance. Only for shaders with
-    /// no global variables of their own, which GL gives each invocation fresh.
+    /// The codes of every instance (at most [`PACKED_INSTANCES`]), which one invocation
+    /// runs in turn, packed into one `uvec2` per vertex, nine bits per instance, three
+    /// instances per word: primitive assembly then classifies a triangle for every
+    /// instance with three loads, where it took three per instance.
     Packed,
 }
 
 /// Instances whose code words fit one [`VertexCodes::Packed`] `uvec2`.
 pub const PACKED_INSTANCES: u32 = 6;
 
-/// The vertex shader as compute: one invocation per (instance, vertex), or per vertex for
-/// all instances, attributes pulled from the mesh, outputs stored as a [`Record`] at
-/// `instance * vertex_count + vertex`, and code words as `codes` says.
+/// The vertex shader as compute: one invocation per (instance, vertex), or with `fused` one
+/// per vertex for all instances in turn (the mesh's vertex loaded once; only for shaders with
+/// no global variables of their own, which GL gives each invocation fresh), attributes
+/// pulled from the mesh, outputs stored as a [`Record`] at `instance * vertex_count +
+/// vertex`, and code words as `codes` says ([`VertexCodes::Packed`] only when fused).
 pub fn vertex_stage(
     declarations: &Declarations,
     record: &Record,
     codes: VertexCodes,
+    fused: bool,
 ) -> (String, String) {
+    assert!(
+        fused || codes != VertexCodes::Packed,
+        "packed codes are written by one thread for all instances"
+    );
     let code = vertex_code("_sg_gl_Position", "_sg_gl_Layer");
     let (codes_buffer, code_store) = match codes {
         VertexCodes::None => (String::new(), String::new()),
@@ -149,13 +155,20 @@ pub fn vertex_stage(
         vertex_vec4s = VERTEX_WORDS / 4,
     );
     let stride4 = record.stride / 4;
-    let epilogue = if codes == VertexCodes::Packed {
+    let (packed_start, packed_end) = if codes == VertexCodes::Packed {
+        (
+            "    uvec2 _sg_packed = uvec2(0u);\n",
+            "    _sg_vs_codes[_sg_vertex_index] = _sg_packed;\n",
+        )
+    } else {
+        ("", "")
+    };
+    let epilogue = if fused {
         format!(
             "void main() {{
     _sg_vertex_index = gl_GlobalInvocationID.x + _sg_first;
     if (_sg_vertex_index >= _sg_vertex_count) {{ return; }}
-{load_vertex}    uvec2 _sg_packed = uvec2(0u);
-    // The instances in turn, each with the built-ins GL starts an invocation with (the
+{load_vertex}{packed_start}    // The instances in turn, each with the built-ins GL starts an invocation with (the
     // student's outputs are undefined until written, as in GL).
     for (uint _sg_i = 0u; _sg_i < _sg_instance_count; _sg_i++) {{
     _sg_instance_index = _sg_instance_base + _sg_i;
@@ -164,8 +177,7 @@ pub fn vertex_stage(
     uint _sg_id = _sg_i * _sg_vertex_count + _sg_vertex_index;
     uint _sg_dst = _sg_id * {stride4}u;
 {stores}{code_store}    }}
-    _sg_vs_codes[_sg_vertex_index] = _sg_packed;
-}}
+{packed_end}}}
 "
         )
     } else {

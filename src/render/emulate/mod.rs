@@ -310,6 +310,8 @@ pub struct EmulatedProgram {
     geometry_fused: bool,
     /// The code words the vertex stage writes for primitive assembly.
     vertex_codes: VertexCodes,
+    /// One vertex-stage thread runs every instance of its vertex.
+    vertex_fused: bool,
     assembly: Option<Variants>,
     /// The compaction's passes: count, scan, scatter, and the count of a plain update,
     /// which reads the groups' packed per-layer counts instead of their triangles.
@@ -373,19 +375,20 @@ impl EmulatedProgram {
             vertex_readers.iter().any(|k| k == key)
         })
         .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
-        // Without a geometry stage, primitive assembly reads the vertices' code words, packed
-        // for all instances where one thread may run them all.
+        // One thread runs every instance of its vertex where they share nothing but their
+        // inputs. Without a geometry stage, primitive assembly reads the vertices' code
+        // words, packed for all instances where one thread runs them all.
+        let fused = instances > 1 && vertex.declarations.private_globals.is_empty();
         let codes = if geometry.is_some() {
             VertexCodes::None
-        } else if vertex.declarations.private_globals.is_empty()
-            && instances <= generate::PACKED_INSTANCES
-        {
+        } else if fused && instances <= generate::PACKED_INSTANCES {
             VertexCodes::Packed
         } else {
             VertexCodes::PerInstance
         };
+        let fused = fused && codes != VertexCodes::PerInstance;
         let (prelude, epilogue) =
-            generate::vertex_stage(&vertex.declarations, &vertex_record, codes);
+            generate::vertex_stage(&vertex.declarations, &vertex_record, codes, fused);
         let vertex_compiled = vertex.compile(&plans[0], &form(prelude, epilogue))?;
         let vertex_bindings = [
             Binding::ReadOnly,
@@ -543,6 +546,7 @@ impl EmulatedProgram {
             geometry: geometry_stage,
             geometry_fused,
             vertex_codes: codes,
+            vertex_fused: fused,
             assembly,
             compaction,
             raster,
@@ -817,11 +821,7 @@ impl EmulatedProgram {
                     pass.set_pipeline(&self.vertex.pipeline);
                     pass.set_bind_group(0, &vertex_group0, &[]);
                     pass.set_bind_group(1, &group1, &[]);
-                    let rows = if self.vertex_codes == VertexCodes::Packed {
-                        1
-                    } else {
-                        instances
-                    };
+                    let rows = if self.vertex_fused { 1 } else { instances };
                     pass.dispatch_workgroups(count.div_ceil(u64::from(WORKGROUP)) as u32, rows, 1);
                     drop(pass);
                     first += count;
