@@ -8,7 +8,7 @@ use glam::{Mat4, Vec3};
 use shadergrade::bench::six_spheres;
 use shadergrade::compare::{self, FloatImage, Thresholds};
 use shadergrade::frontend::{self, InputLimits, Stage};
-use shadergrade::render::emulate::{EmulatedDraw, EmulatedProgram, Tuning};
+use shadergrade::render::emulate::{EmissionReport, EmulatedDraw, EmulatedProgram, Tuning};
 use shadergrade::render::passes::{encode_layer, face_camera, Draw};
 use shadergrade::render::program::BoundTexture;
 use shadergrade::render::scene::{cube_values, GpuMesh};
@@ -128,6 +128,20 @@ impl Fixture {
         inspect: bool,
         tuning: Tuning,
     ) -> Vec<FloatImage> {
+        self.layered_report(method, mesh, size, chunk_limit, inspect, tuning)
+            .0
+    }
+
+    /// The faces and, when inspected, the report on what was emitted.
+    fn layered_report(
+        &self,
+        method: &Method,
+        mesh: &GpuMesh,
+        size: u32,
+        chunk_limit: Option<u64>,
+        inspect: bool,
+        tuning: Tuning,
+    ) -> (Vec<FloatImage>, Option<EmissionReport>) {
         let geometry = method.geometry.map(|path| parsed(&root().join(path)));
         let mut program = EmulatedProgram::new(
             &self.gpu,
@@ -147,10 +161,10 @@ impl Fixture {
             values: cube_values(Vec3::ZERO).merged(&self.object),
             textures: self.textures(),
         };
-        program
+        let report = program
             .encode(&self.gpu, &target, &[draw], inspect)
             .unwrap();
-        target.read(&self.gpu)
+        (target.read(&self.gpu), report)
     }
 }
 
@@ -340,7 +354,15 @@ fn stray_layers_draw_the_same(backend: BackendChoice) {
             "{} {:?} on {}",
             method.vertex, method.geometry, fixture.gpu.adapter
         );
-        let inspected = fixture.layered_with(method, &gpu_mesh, 48, None, true, Tuning::default());
+        let (inspected, report) =
+            fixture.layered_report(method, &gpu_mesh, 48, None, true, Tuning::default());
+        // The report sees the stray layers, each vertex's own where the vertex shader
+        // writes them.
+        let report = report.expect("an inspected update reports");
+        assert!(report.out_of_range_layers > 0, "{what}");
+        if method.geometry.is_none() {
+            assert!(report.mixed_layer_primitives > 0, "{what}");
+        }
         // The stray layers must show, or the comparison below proves nothing.
         assert!(
             inspected

@@ -10,7 +10,7 @@ use crate::frontend::declarations::{Declarations, Direction};
 use crate::frontend::geometry::GeometryLayout;
 use crate::frontend::reflect::StageVarying;
 
-use super::record::{Field, Record, LAYER_OFFSET, POSITION_OFFSET};
+use super::record::{Field, Record, POSITION_OFFSET};
 
 pub const WORKGROUP: u32 = 64;
 
@@ -48,7 +48,7 @@ pub const VERTEX_WORDS: u32 = 8;
 /// GLSL of a stage's outputs (its `gl_Position`, `gl_Layer` and the user outputs the record
 /// keeps) as the record's `vec4`s, for wide stores.
 fn output_vec4s(declarations: &Declarations, record: &Record) -> Vec<String> {
-    record.vec4_values("_sg_gl_Position", "_sg_gl_Layer", |key| {
+    record.vec4_values("_sg_gl_Position", |key| {
         declarations
             .varyings(Direction::Out)
             .find(|output| output.key == key)
@@ -91,22 +91,27 @@ pub fn vertex_stage(
         "packed codes are written by one thread for all instances"
     );
     let code = vertex_code("_sg_gl_Position", "_sg_gl_Layer");
+    // With codes, each vertex's layer as written also goes to a buffer of its own, for an
+    // inspected update's assembly and report.
+    let layers =
+        "layout(std430, set = 1, binding = 4) buffer _sg_VertexLayers { uint _sg_vs_layers[]; }; ";
+    let layer_store = "    _sg_vs_layers[_sg_id] = uint(_sg_gl_Layer);\n";
     let (codes_buffer, code_store) = match codes {
         VertexCodes::None => (String::new(), String::new()),
         VertexCodes::PerInstance => (
             format!(
-                "layout(std430, set = 1, binding = 3) buffer _sg_VertexCodes {{ uint _sg_vs_codes[]; }}; {OUTCODE} "
+                "layout(std430, set = 1, binding = 3) buffer _sg_VertexCodes {{ uint _sg_vs_codes[]; }}; {layers}{OUTCODE} "
             ),
-            format!("    _sg_vs_codes[_sg_id] = {code};\n"),
+            format!("    _sg_vs_codes[_sg_id] = {code};\n{layer_store}"),
         ),
         VertexCodes::Packed => (
             format!(
-                "layout(std430, set = 1, binding = 3) buffer _sg_VertexCodes {{ uvec2 _sg_vs_codes[]; }}; {OUTCODE} "
+                "layout(std430, set = 1, binding = 3) buffer _sg_VertexCodes {{ uvec2 _sg_vs_codes[]; }}; {layers}{OUTCODE} "
             ),
             format!(
                 "    uint _sg_code = {code} << (9u * (_sg_i % 3u));
     if (_sg_i < 3u) {{ _sg_packed.x |= _sg_code; }} else {{ _sg_packed.y |= _sg_code; }}
-"
+{layer_store}"
             ),
         ),
     };
@@ -248,6 +253,15 @@ pub fn geometry_stage(
     let shift: String = (0..wide)
         .map(|k| format!("_sg_r2_{k} = _sg_r1_{k}; _sg_r1_{k} = _sg_r0_{k}; "))
         .collect();
+    // An inspected update keeps every emitted vertex's layer, for the report.
+    let (layers_buffer, layer_store) = if inspect {
+        (
+            "layout(std430, set = 1, binding = 6) buffer _sg_GeometryLayers { uint _sg_gs_layers[]; };",
+            "_sg_gs_layers[_sg_vertex] = uint(_sg_gl_Layer);",
+        )
+    } else {
+        ("", "")
+    };
     let prelude = format!(
         "layout(local_size_x = {WORKGROUP}) in; \
          layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
@@ -256,6 +270,7 @@ pub fn geometry_stage(
          layout(std430, set = 1, binding = 3) buffer _sg_GeometryTriangles {{ uvec4 _sg_gs_triangles[]; }}; \
          layout(std430, set = 1, binding = 4) buffer _sg_GeometryCounts {{ uvec4 _sg_gs_counts[]; }}; \
          layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_invocations; uint _sg_u3; }}; \
+         {layers_buffer} \
          const uint _sg_write_all = {write_all}u; \
          uint _sg_slot = 0u; uint _sg_column = 0u; uint _sg_rows = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; uint _sg_tri_base = 0u; uvec3 _sg_layer_counts = uvec3(0u); \
          uint _sg_outside1 = 0u; uint _sg_outside2 = 0u; \
@@ -269,6 +284,7 @@ pub fn geometry_stage(
            {fill} \
            bool _sg_written0 = _sg_write_all != 0u; \
            if (_sg_written0) {{ _sg_store(_sg_vertex, {a0}); }} \
+           {layer_store} \
            uint _sg_outside = _sg_outcode(_sg_gl_Position); \
            _sg_emitted += 1u; _sg_strip += 1u; \
            if (_sg_strip >= 3u && _sg_triangles < {max_triangles}u) {{ \
@@ -300,6 +316,8 @@ pub fn geometry_stage(
         a2 = args("r2"),
         write_all = u32::from(inspect),
         count_layer = packed_layer_count("uint(_sg_gl_Layer)"),
+        layers_buffer = layers_buffer,
+        layer_store = layer_store,
     );
     let corners = layout.input.vertex_count();
     let mut loads = String::new();
@@ -408,17 +426,16 @@ pub const ASSEMBLY_RANGE: u32 = 16;
 pub fn assembly_shader(record: &Record, inspect: bool) -> String {
     let (vertices, classify) = if inspect {
         (
-            "layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords { vec4 _sg_vs_out[]; };".to_owned(),
+            "layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords { vec4 _sg_vs_out[]; };
+layout(std430, set = 1, binding = 5) readonly buffer _sg_VertexLayers { uint _sg_vs_layers[]; };".to_owned(),
             format!(
-                "uint layer = floatBitsToUint(_sg_vs_out[c * {stride4}u + {layer4}u].{layer_component});
+                "uint layer = _sg_vs_layers[c];
         vec4 pa = _sg_vs_out[a * {stride4}u + {position4}u];
         vec4 pb = _sg_vs_out[b * {stride4}u + {position4}u];
         vec4 pc = _sg_vs_out[c * {stride4}u + {position4}u];
         bool culled = (_sg_outcode(pa) & _sg_outcode(pb) & _sg_outcode(pc)) != 0u;",
                 stride4 = record.stride / 4,
                 position4 = POSITION_OFFSET / 4,
-                layer4 = LAYER_OFFSET / 4,
-                layer_component = ["x", "y", "z", "w"][(LAYER_OFFSET % 4) as usize],
             ),
         )
     } else {

@@ -105,6 +105,29 @@ const TWO_IN_THREE_OUT: [Binding; 6] = [
     Binding::Uniform,
 ];
 
+/// Group 1 of an inspected geometry stage: the plain one's, and the emitted vertices'
+/// layers.
+const GEOMETRY_INSPECTED: [Binding; 7] = [
+    Binding::ReadOnly,
+    Binding::ReadOnly,
+    Binding::ReadWrite,
+    Binding::ReadWrite,
+    Binding::ReadWrite,
+    Binding::Uniform,
+    Binding::ReadWrite,
+];
+
+/// Group 1 of primitive assembly: vertex codes (or records), mesh indices, triangle slots,
+/// group counts, the dispatch's uniform, and for an inspected update the vertices' layers.
+const ASSEMBLY: [Binding; 6] = [
+    Binding::ReadOnly,
+    Binding::ReadOnly,
+    Binding::ReadWrite,
+    Binding::ReadWrite,
+    Binding::Uniform,
+    Binding::ReadOnly,
+];
+
 /// The kinds of generated bindings of group 1.
 #[derive(Clone, Copy)]
 enum Binding {
@@ -395,12 +418,13 @@ impl EmulatedProgram {
             Binding::ReadWrite,
             Binding::Uniform,
             Binding::ReadWrite,
+            Binding::ReadWrite,
         ];
         let vertex_stage = ComputeStage::of_shader(
             gpu,
             &format!("{label} vertex"),
             &vertex_compiled,
-            &vertex_bindings[..if codes == VertexCodes::None { 3 } else { 4 }],
+            &vertex_bindings[..if codes == VertexCodes::None { 3 } else { 5 }],
         )?;
         let mut shaders = vec![vertex_compiled];
         let mut geometry_fused = false;
@@ -449,7 +473,11 @@ impl EmulatedProgram {
                         gpu,
                         &format!("{label} geometry"),
                         &compiled,
-                        &TWO_IN_THREE_OUT,
+                        if inspect {
+                            &GEOMETRY_INSPECTED
+                        } else {
+                            &TWO_IN_THREE_OUT
+                        },
                     )?;
                     if inspect {
                         shaders.push(compiled);
@@ -473,13 +501,7 @@ impl EmulatedProgram {
                         &format!("{label} assembly"),
                         None,
                         &module,
-                        &[
-                            Binding::ReadOnly,
-                            Binding::ReadOnly,
-                            Binding::ReadWrite,
-                            Binding::ReadWrite,
-                            Binding::Uniform,
-                        ],
+                        &ASSEMBLY[..if inspect { 6 } else { 5 }],
                     )
                 };
                 (None, Some(Variants::build(variant)?), vertex_record.clone())
@@ -790,6 +812,15 @@ impl EmulatedProgram {
                 let vertex_codes = code_bytes.map(|bytes| {
                     self.scratch(gpu, "vertex codes", bytes, wgpu::BufferUsages::empty())
                 });
+                // With codes, the vertices' layers as written, for an inspected update.
+                let vertex_layers = code_bytes.map(|_| {
+                    self.scratch(
+                        gpu,
+                        "vertex layers",
+                        vertices * 4,
+                        wgpu::BufferUsages::empty(),
+                    )
+                });
                 // 1. The vertex shader, in dispatches the device can take.
                 let vertex_group0 = bind_group(
                     gpu,
@@ -816,6 +847,7 @@ impl EmulatedProgram {
                     );
                     let mut buffers = vec![&draw.mesh.vertices, &vertex_records, &uniform];
                     buffers.extend(&vertex_codes);
+                    buffers.extend(&vertex_layers);
                     let group1 = Self::group(gpu, &self.vertex.layout1, &buffers);
                     let mut pass = encoder.begin_compute_pass(&Default::default());
                     pass.set_pipeline(&self.vertex.pipeline);
@@ -873,6 +905,16 @@ impl EmulatedProgram {
                         ),
                     )
                 });
+                // An inspected geometry stage also writes every emitted vertex's layer.
+                let gs_layers = match (&self.geometry, inspect) {
+                    (Some((_, layout, _)), true) => Some(self.scratch(
+                        gpu,
+                        "gs layers",
+                        chunk_invocations * u64::from(layout.max_vertices) * 4,
+                        wgpu::BufferUsages::empty(),
+                    )),
+                    _ => None,
+                };
                 let triangles = self.scratch(
                     gpu,
                     "triangle slots",
@@ -940,18 +982,16 @@ impl EmulatedProgram {
                                     &draw.values,
                                     &draw.textures,
                                 )?;
-                                let group1 = Self::group(
-                                    gpu,
-                                    &stage.layout1,
-                                    &[
-                                        &vertex_records,
-                                        &draw.mesh.indices,
-                                        gs_vertices,
-                                        &triangles,
-                                        gs_counts,
-                                        &uniform,
-                                    ],
-                                );
+                                let mut buffers = vec![
+                                    &vertex_records,
+                                    &draw.mesh.indices,
+                                    gs_vertices,
+                                    &triangles,
+                                    gs_counts,
+                                    &uniform,
+                                ];
+                                buffers.extend(&gs_layers);
+                                let group1 = Self::group(gpu, &stage.layout1, &buffers);
                                 let mut pass = encoder.begin_compute_pass(&Default::default());
                                 let threads = invocations / self.invocations_per_thread();
                                 Self::dispatch(&mut pass, stage, &group0, &group1, threads);
@@ -997,17 +1037,17 @@ impl EmulatedProgram {
                                     (Some(codes), false) => codes,
                                     _ => &vertex_records,
                                 };
-                                let group1 = Self::group(
-                                    gpu,
-                                    &stage.layout1,
-                                    &[
-                                        vertices,
-                                        &draw.mesh.indices,
-                                        &triangles,
-                                        &assembly_counts,
-                                        &uniform,
-                                    ],
-                                );
+                                let mut buffers = vec![
+                                    vertices,
+                                    &draw.mesh.indices,
+                                    &triangles,
+                                    &assembly_counts,
+                                    &uniform,
+                                ];
+                                if from_records {
+                                    buffers.extend(&vertex_layers);
+                                }
+                                let group1 = Self::group(gpu, &stage.layout1, &buffers);
                                 let (groups, threads) = if packed {
                                     (packed_groups, ranges)
                                 } else {
@@ -1041,6 +1081,17 @@ impl EmulatedProgram {
                             ReadbackKind::Triangles { group_size },
                             &triangles,
                             slots * 16,
+                        ));
+                        let layers = gs_layers
+                            .as_ref()
+                            .or(vertex_layers.as_ref())
+                            .expect("an inspected update keeps its vertices' layers");
+                        readbacks.push(Readback::copy(
+                            gpu,
+                            encoder,
+                            ReadbackKind::Layers,
+                            layers,
+                            layers.size(),
                         ));
                         readbacks.push(Readback::copy(
                             gpu,
@@ -1125,6 +1176,8 @@ enum ReadbackKind {
     GroupCounts,
     /// Triangle slots in groups of this size, of which the last counts say how many are used.
     Triangles { group_size: u32 },
+    /// Each vertex's layer, as the stage before the rasteriser wrote it.
+    Layers,
     /// Vertex records of this many words.
     Vertices(u32),
 }
@@ -1172,6 +1225,7 @@ impl Readback {
         let mut report = EmissionReport::default();
         let mut pending_triangles: Option<Vec<u32>> = None;
         let mut last_counts: Option<Vec<u32>> = None;
+        let mut pending_layers: Vec<u32> = Vec::new();
         for readback in readbacks {
             let words = readback.words(gpu);
             match readback.kind {
@@ -1188,6 +1242,7 @@ impl Readback {
                     last_counts = Some(words);
                 }
                 ReadbackKind::GroupCounts => last_counts = Some(words),
+                ReadbackKind::Layers => pending_layers = words,
                 ReadbackKind::Triangles { group_size } => {
                     // Keep only the used slots of each group, in order.
                     let used: Vec<u32> = match last_counts.take() {
@@ -1222,9 +1277,13 @@ impl Readback {
                             .iter()
                             .filter_map(|&i| vertex(i & !generate::CULLED))
                             .collect();
-                        let layers: Vec<u32> = corners
+                        let layers: Vec<u32> = triangle[..3]
                             .iter()
-                            .map(|v| v[record::LAYER_OFFSET as usize])
+                            .filter_map(|&i| {
+                                pending_layers
+                                    .get((i & !generate::CULLED) as usize)
+                                    .copied()
+                            })
                             .collect();
                         if layers.windows(2).any(|w| w[0] != w[1]) {
                             report.mixed_layer_primitives += 1;

@@ -1,6 +1,8 @@
 //! The vertex record the emulated stages pass between them: one run of 32-bit words per
-//! vertex, `gl_Position` (4), `gl_Layer` (1, as int bits), then each user output in
-//! declaration order. Integers travel as their bits, so nothing is converted.
+//! vertex, `gl_Position` (4), then each user output in declaration order. Integers travel
+//! as their bits, so nothing is converted. `gl_Layer` is not in it: the stage after it never
+//! reads a vertex's layer (a triangle's travels in its slot), and only an inspected update
+//! keeps it, in a buffer of its own, for the report.
 
 use crate::frontend::declarations::{Declarations, Direction, Varying};
 use crate::frontend::types::{GlslType, Scalar};
@@ -61,8 +63,7 @@ pub struct Record {
 }
 
 pub const POSITION_OFFSET: u32 = 0;
-pub const LAYER_OFFSET: u32 = 4;
-const FIRST_FIELD: u32 = 5;
+const FIRST_FIELD: u32 = 4;
 
 /// Why a varying cannot travel through the emulated stages.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -136,12 +137,11 @@ impl Record {
         self.fields.iter().find(|f| f.key == key)
     }
 
-    /// GLSL of the record as `vec4`s, for wide stores: `position` and `layer` name the
-    /// built-ins, `value(key)` the GLSL of a user output (None leaves its words zero).
+    /// GLSL of the record as `vec4`s, for wide stores: `position` names the built-in,
+    /// `value(key)` the GLSL of a user output (None leaves its words zero).
     pub fn vec4_values(
         &self,
         position: &str,
-        layer: &str,
         value: impl Fn(&str) -> Option<String>,
     ) -> Vec<String> {
         let swizzle = ["x", "y", "z", "w"];
@@ -149,7 +149,6 @@ impl Record {
         for (i, c) in swizzle.iter().enumerate() {
             words[POSITION_OFFSET as usize + i] = format!("{position}.{c}");
         }
-        words[LAYER_OFFSET as usize] = format!("intBitsToFloat({layer})");
         for field in &self.fields {
             let Some(value) = value(&field.key) else {
                 continue;
@@ -195,10 +194,10 @@ mod tests {
             stride: 8,
         };
         assert_eq!(
-            record.vec4_values("p", "l", |key| (key == "k").then(|| "v".to_owned())),
+            record.vec4_values("p", |key| (key == "k").then(|| "v".to_owned())),
             [
                 "vec4(p.x, p.y, p.z, p.w)",
-                "vec4(intBitsToFloat(l), intBitsToFloat(v.x), intBitsToFloat(v.y), 0.0)"
+                "vec4(0.0, intBitsToFloat(v.x), intBitsToFloat(v.y), 0.0)"
             ]
         );
     }
