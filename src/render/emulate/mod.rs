@@ -871,9 +871,15 @@ impl EmulatedProgram {
                     &draw.textures,
                 )?;
                 let total_primitives = primitives * u64::from(instances);
+                // A chunk's threads fit one dispatch: one per GS invocation (or per primitive,
+                // fused), or one per range of primitives in primitive assembly.
+                let primitives_per_dispatch = match &self.geometry {
+                    Some(_) => max_threads * self.invocations_per_thread() / self.invocations(),
+                    None => max_threads * u64::from(generate::ASSEMBLY_RANGE),
+                };
                 let chunk = self
                     .chunk_primitives(gpu)
-                    .min(max_threads / self.invocations().max(1))
+                    .min(primitives_per_dispatch)
                     .min(total_primitives.max(1));
                 // Compaction walks groups: geometry-stage threads or invocations, or ranges of
                 // primitives. The buffers fit either kind of update.
