@@ -417,6 +417,13 @@ pub fn geometry_stage(
 /// only those (most of an instanced draw lands outside each instance's face).
 pub const ASSEMBLY_RANGE: u32 = 16;
 
+/// GLSL of primitive assembly's bindings 1 to 4 (both kinds): the mesh's indices, the
+/// triangle slots, the groups' counts and the dispatch's uniform.
+const ASSEMBLY_BINDINGS: &str = "layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices { uint _sg_indices[]; };
+layout(std430, set = 1, binding = 2) buffer _sg_Triangles { uvec4 _sg_triangles[]; };
+layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts { uvec4 _sg_group_counts[]; };
+layout(std140, set = 1, binding = 4) uniform _sg_AssemblyDispatch { uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; };";
+
 /// Primitive assembly without a geometry stage (the vertex shader wrote `gl_Layer`): one
 /// triangle per (instance, triangle), the provoking (last) vertex first so that flat values
 /// and the layer come from it, as in GL. A plain update reads the vertices' [code
@@ -451,10 +458,7 @@ layout(std430, set = 1, binding = 5) readonly buffer _sg_VertexLayers { uint _sg
         "#version 450 core
 layout(local_size_x = {WORKGROUP}) in;
 {vertices}
-layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }};
-layout(std430, set = 1, binding = 2) buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
-layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts {{ uvec4 _sg_group_counts[]; }};
-layout(std140, set = 1, binding = 4) uniform _sg_AssemblyDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }};
+{ASSEMBLY_BINDINGS}
 const uint _sg_write_all = {write_all}u;
 {OUTCODE}
 void main() {{
@@ -493,14 +497,37 @@ void main() {{
 /// The mesh's indices and the vertices' codes are loaded once for all instances. It covers
 /// the whole draw in one dispatch; a draw split into chunks is assembled from the records.
 pub fn packed_assembly_shader() -> String {
+    // Each instance written out with its constant component and shift, so that its
+    // counters are registers rather than an array indexed per lane.
+    let instances: String = (0..PACKED_INSTANCES)
+        .map(|i| {
+            let word = ["x", "y"][(i / 3) as usize];
+            let shift = 9 * (i % 3);
+            let code = |w: &str| format!("(w{w}.{word} >> {shift}u) & 511u");
+            format!(
+                "        if ({i}u < _sg_instance_count) {{
+            uint ca = {ca}; uint cb = {cb}; uint cc = {cc};
+            if ((ca & cb & cc & 63u) == 0u) {{
+                uint layer = cc >> 6u;
+                uint base = {i}u * _sg_vertex_count;
+                _sg_triangles[({i}u * ranges + t) * {ASSEMBLY_RANGE}u + stored[{i}]] = uvec4(base + c, base + a, base + b, layer);
+                stored[{i}] += 1u;
+                counts[{i}] += {count_layer};
+            }}
+        }}
+",
+                ca = code("a"),
+                cb = code("b"),
+                cc = code("c"),
+                count_layer = packed_layer_count("layer"),
+            )
+        })
+        .collect();
     format!(
         "#version 450 core
 layout(local_size_x = {WORKGROUP}) in;
 layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexCodes {{ uvec2 _sg_vs_codes[]; }};
-layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }};
-layout(std430, set = 1, binding = 2) buffer _sg_Triangles {{ uvec4 _sg_triangles[]; }};
-layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts {{ uvec4 _sg_group_counts[]; }};
-layout(std140, set = 1, binding = 4) uniform _sg_AssemblyDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }};
+{ASSEMBLY_BINDINGS}
 void main() {{
     uint t = gl_GlobalInvocationID.x;
     uint begin = t * {ASSEMBLY_RANGE}u;
@@ -516,85 +543,12 @@ void main() {{
         uvec2 wa = _sg_vs_codes[a];
         uvec2 wb = _sg_vs_codes[b];
         uvec2 wc = _sg_vs_codes[c];
-        if (0u < _sg_instance_count) {{
-            uint ca = (wa.x >> 0u) & 511u;
-            uint cb = (wb.x >> 0u) & 511u;
-            uint cc = (wc.x >> 0u) & 511u;
-            if ((ca & cb & cc & 63u) == 0u) {{
-                uint layer = cc >> 6u;
-                uint base = 0u * _sg_vertex_count;
-                _sg_triangles[(0u * ranges + t) * {ASSEMBLY_RANGE}u + stored[0]] = uvec4(base + c, base + a, base + b, layer);
-                stored[0] += 1u;
-                counts[0] += {count_layer};
-            }}
-        }}
-        if (1u < _sg_instance_count) {{
-            uint ca = (wa.x >> 9u) & 511u;
-            uint cb = (wb.x >> 9u) & 511u;
-            uint cc = (wc.x >> 9u) & 511u;
-            if ((ca & cb & cc & 63u) == 0u) {{
-                uint layer = cc >> 6u;
-                uint base = 1u * _sg_vertex_count;
-                _sg_triangles[(1u * ranges + t) * {ASSEMBLY_RANGE}u + stored[1]] = uvec4(base + c, base + a, base + b, layer);
-                stored[1] += 1u;
-                counts[1] += {count_layer};
-            }}
-        }}
-        if (2u < _sg_instance_count) {{
-            uint ca = (wa.x >> 18u) & 511u;
-            uint cb = (wb.x >> 18u) & 511u;
-            uint cc = (wc.x >> 18u) & 511u;
-            if ((ca & cb & cc & 63u) == 0u) {{
-                uint layer = cc >> 6u;
-                uint base = 2u * _sg_vertex_count;
-                _sg_triangles[(2u * ranges + t) * {ASSEMBLY_RANGE}u + stored[2]] = uvec4(base + c, base + a, base + b, layer);
-                stored[2] += 1u;
-                counts[2] += {count_layer};
-            }}
-        }}
-        if (3u < _sg_instance_count) {{
-            uint ca = (wa.y >> 0u) & 511u;
-            uint cb = (wb.y >> 0u) & 511u;
-            uint cc = (wc.y >> 0u) & 511u;
-            if ((ca & cb & cc & 63u) == 0u) {{
-                uint layer = cc >> 6u;
-                uint base = 3u * _sg_vertex_count;
-                _sg_triangles[(3u * ranges + t) * {ASSEMBLY_RANGE}u + stored[3]] = uvec4(base + c, base + a, base + b, layer);
-                stored[3] += 1u;
-                counts[3] += {count_layer};
-            }}
-        }}
-        if (4u < _sg_instance_count) {{
-            uint ca = (wa.y >> 9u) & 511u;
-            uint cb = (wb.y >> 9u) & 511u;
-            uint cc = (wc.y >> 9u) & 511u;
-            if ((ca & cb & cc & 63u) == 0u) {{
-                uint layer = cc >> 6u;
-                uint base = 4u * _sg_vertex_count;
-                _sg_triangles[(4u * ranges + t) * {ASSEMBLY_RANGE}u + stored[4]] = uvec4(base + c, base + a, base + b, layer);
-                stored[4] += 1u;
-                counts[4] += {count_layer};
-            }}
-        }}
-        if (5u < _sg_instance_count) {{
-            uint ca = (wa.y >> 18u) & 511u;
-            uint cb = (wb.y >> 18u) & 511u;
-            uint cc = (wc.y >> 18u) & 511u;
-            if ((ca & cb & cc & 63u) == 0u) {{
-                uint layer = cc >> 6u;
-                uint base = 5u * _sg_vertex_count;
-                _sg_triangles[(5u * ranges + t) * {ASSEMBLY_RANGE}u + stored[5]] = uvec4(base + c, base + a, base + b, layer);
-                stored[5] += 1u;
-                counts[5] += {count_layer};
-            }}
-        }}
-    }}
+{instances}    }}
     for (uint i = 0u; i < 6u; i++) {{
         if (i < _sg_instance_count) {{ _sg_group_counts[i * ranges + t] = uvec4(counts[i], stored[i]); }}
     }}
 }}
-",
-        count_layer = packed_layer_count("layer"),
+"
     )
 }
 

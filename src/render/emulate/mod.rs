@@ -105,18 +105,6 @@ const TWO_IN_THREE_OUT: [Binding; 6] = [
     Binding::Uniform,
 ];
 
-/// Group 1 of an inspected geometry stage: the plain one's, and the emitted vertices'
-/// layers.
-const GEOMETRY_INSPECTED: [Binding; 7] = [
-    Binding::ReadOnly,
-    Binding::ReadOnly,
-    Binding::ReadWrite,
-    Binding::ReadWrite,
-    Binding::ReadWrite,
-    Binding::Uniform,
-    Binding::ReadWrite,
-];
-
 /// Group 1 of primitive assembly: vertex codes (or records), mesh indices, triangle slots,
 /// group counts, the dispatch's uniform, and for an inspected update the vertices' layers.
 const ASSEMBLY: [Binding; 6] = [
@@ -469,15 +457,16 @@ impl EmulatedProgram {
                         fused,
                     );
                     let compiled = geometry.compile(&plans[1], &form(prelude, epilogue))?;
+                    // An inspected stage also writes the emitted vertices' layers.
+                    let mut bindings = TWO_IN_THREE_OUT.to_vec();
+                    if inspect {
+                        bindings.push(Binding::ReadWrite);
+                    }
                     let stage = ComputeStage::of_shader(
                         gpu,
                         &format!("{label} geometry"),
                         &compiled,
-                        if inspect {
-                            &GEOMETRY_INSPECTED
-                        } else {
-                            &TWO_IN_THREE_OUT
-                        },
+                        &bindings,
                     )?;
                     if inspect {
                         shaders.push(compiled);
