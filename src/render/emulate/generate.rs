@@ -32,8 +32,8 @@ pub const OUTCODE: &str = "uint _sg_outcode(vec4 p) { uint c = 0u; \
     if (p.z > p.w) { c = c | 16u; } if (p.z < 0.0) { c = c | 32u; } return c; }";
 
 /// GLSL of a vertex's code word for primitive assembly: its out-code in the low six bits,
-/// and above them its layer, or 7 for a layer outside 0..5 (whose triangles no face
-/// draws). Plain primitive assembly reads three of these words per triangle instead of
+/// and above them its layer, clamped to 7 (so 6 and 7 both stand for a layer outside 0..5,
+/// negative ones included, whose triangles no face draws). Plain primitive assembly reads three of these words per triangle instead of
 /// three positions and a layer (three words instead of thirteen): on a CPU driver every
 /// word a lane loads costs a scalar load and a bounds check.
 pub fn vertex_code(position: &str, layer: &str) -> String {
@@ -45,8 +45,8 @@ pub const ATTRIBUTE_WORDS: [(&str, u32, u32); 3] =
     [("position", 0, 3), ("normal", 3, 3), ("tex_coord", 6, 2)];
 pub const VERTEX_WORDS: u32 = 8;
 
-/// GLSL of a stage's outputs (its `gl_Position`, `gl_Layer` and the user outputs the record
-/// keeps) as the record's `vec4`s, for wide stores.
+/// GLSL of a stage's outputs (its `gl_Position` and the user outputs the record keeps) as
+/// the record's `vec4`s, for wide stores.
 fn output_vec4s(declarations: &Declarations, record: &Record) -> Vec<String> {
     record.vec4_values("_sg_gl_Position", |key| {
         declarations
@@ -205,12 +205,14 @@ pub fn vertex_stage(
 
 /// The geometry shader as compute: one invocation per (instance, input primitive, GS
 /// invocation). `EmitVertex()` keeps the outputs of the strip's last three vertices in
-/// registers and, once the strip has three, stores the triangle into this invocation's
-/// triangle slots, so GL's order (by primitive, then invocation, then emission) is the slot
-/// order and no atomics are needed. A plain update stores only the triangles that can cover
-/// a pixel, and with them the vertices they use; the `inspect` variant (an inspected update)
-/// stores every vertex and every triangle, the others flagged [`CULLED`]. The counts say
-/// how many slots each invocation filled.
+/// registers and, once the strip has three, stores the triangle into its group of triangle
+/// slots (an invocation's when inspected; a plain update's thread's, which with `fused`
+/// holds every invocation of its primitive), so GL's order (by primitive, then invocation,
+/// then emission) is the slot order and no atomics are needed. A plain update stores only
+/// the triangles that can cover a pixel, and with them the vertices they use, and gives
+/// each group its count and [packed per-layer counts](packed_layer_count); the `inspect`
+/// variant (an inspected update) stores every vertex, its layer and every triangle, the
+/// others flagged [`CULLED`], and each invocation's counts for the report.
 pub fn geometry_stage(
     declarations: &Declarations,
     layout: &GeometryLayout,
@@ -399,7 +401,7 @@ pub fn geometry_stage(
         }}
         _sg_group_stored += _sg_stored;
     }}
-    // The compaction reads only how many triangles each group holds.
+    // The compaction reads how many triangles each group holds, in all and per layer.
     if (_sg_write_all == 0u) {{
         _sg_gs_counts[_sg_thread] = uvec4(_sg_layer_counts, _sg_group_stored);
     }}
@@ -605,10 +607,11 @@ fn packed_layer_count(layer: &str) -> String {
     )
 }
 
-/// Groups (geometry-shader invocations, or primitives) each compaction thread walks.
+/// Groups of slots (a geometry-stage thread's or invocation's, or an assembly thread's range
+/// of primitives) each compaction thread walks.
 pub const COMPACTION_RANGE: u32 = 64;
 
-/// The three passes of the order-preserving compaction of triangle slots per layer, so that
+/// The passes of the order-preserving compaction of triangle slots per layer, so that
 /// each face's pass draws only its own triangles (indexed and indirect):
 ///
 /// - `count`: each thread counts, per layer, the triangles of its range of groups (a group

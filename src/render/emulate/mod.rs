@@ -872,13 +872,19 @@ impl EmulatedProgram {
                     .min(total_primitives.max(1));
                 // Compaction walks groups: geometry-stage threads or invocations, or ranges of
                 // primitives. The buffers fit either kind of update.
+                // Packed assembly takes the whole draw in one chunk, in groups rounded up to
+                // whole ranges per instance; where those would not fit one binding, the
+                // draw goes in chunks assembled from the records.
                 let ranges = primitives.div_ceil(u64::from(generate::ASSEMBLY_RANGE));
-                let packed_groups = if self.vertex_codes == VertexCodes::Packed {
-                    u64::from(instances) * ranges
+                let packed_groups = u64::from(instances) * ranges;
+                let packs = self.vertex_codes == VertexCodes::Packed
+                    && chunk >= total_primitives
+                    && packed_groups * u64::from(generate::ASSEMBLY_RANGE) * 16 <= binding_limit;
+                let chunk_groups = if packs {
+                    self.groups(chunk, true).max(packed_groups)
                 } else {
-                    0
+                    self.groups(chunk, true)
                 };
-                let chunk_groups = self.groups(chunk, true).max(packed_groups);
                 let chunk_slots = chunk_groups * self.group_size(true);
                 let chunk_invocations = chunk * self.invocations();
                 let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
@@ -1006,9 +1012,7 @@ impl EmulatedProgram {
                             (None, Some(stages), _) => {
                                 // Packed codes cover the whole draw in one dispatch; a draw
                                 // in chunks is assembled from the records, as inspected.
-                                let packed = self.vertex_codes == VertexCodes::Packed
-                                    && !inspect
-                                    && count == total_primitives;
+                                let packed = packs && !inspect;
                                 let from_records = inspect
                                     || (self.vertex_codes == VertexCodes::Packed && !packed);
                                 walk_slots = from_records;

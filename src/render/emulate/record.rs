@@ -1,8 +1,10 @@
 //! The vertex record the emulated stages pass between them: one run of 32-bit words per
 //! vertex, `gl_Position` (4), then each user output in declaration order. Integers travel
 //! as their bits, so nothing is converted. `gl_Layer` is not in it: the stage after it never
-//! reads a vertex's layer (a triangle's travels in its slot), and only an inspected update
-//! keeps it, in a buffer of its own, for the report.
+//! reads a vertex's layer (a triangle's travels in its slot). Only the report and an
+//! inspected primitive assembly read vertices' layers, from a buffer of their own, which the
+//! vertex stage (one variant for both kinds of update) always writes and the geometry stage
+//! only when inspected.
 
 use crate::frontend::declarations::{Declarations, Direction, Varying};
 use crate::frontend::types::{GlslType, Scalar};
