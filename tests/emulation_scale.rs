@@ -168,11 +168,18 @@ impl Fixture {
     }
 }
 
-/// One of the lab's emulated methods, by its reference shaders.
+/// One of the lab's emulated methods, by its shaders.
 struct Method {
     vertex: &'static str,
     geometry: Option<&'static str>,
     instances: u32,
+}
+
+impl Method {
+    /// The method's shaders and the device, for assertion messages.
+    fn describe(&self, gpu: &Gpu) -> String {
+        format!("{} {:?} on {}", self.vertex, self.geometry, gpu.adapter)
+    }
 }
 
 const METHODS: [Method; 4] = [
@@ -300,10 +307,7 @@ fn tuning_changes_no_pixel(backend: BackendChoice) {
     assert!(!unrolled(Tuning::default()));
     let gpu_mesh = GpuMesh::new(&fixture.gpu, "tuned", &six_spheres(3_000));
     for method in &METHODS {
-        let what = format!(
-            "{} {:?} on {}",
-            method.vertex, method.geometry, fixture.gpu.adapter
-        );
+        let what = method.describe(&fixture.gpu);
         let graded = fixture.layered_with(method, &gpu_mesh, 48, None, false, Tuning::default());
         for (chunk, inspect) in [(None, false), (None, true), (Some(97), false)] {
             let fast =
@@ -350,10 +354,7 @@ fn stray_layers_draw_the_same(backend: BackendChoice) {
     let gpu_mesh = GpuMesh::new(&fixture.gpu, "stray", &six_spheres(3_000));
     let six = fixture.six_passes(&gpu_mesh, 48);
     for method in &methods {
-        let what = format!(
-            "{} {:?} on {}",
-            method.vertex, method.geometry, fixture.gpu.adapter
-        );
+        let what = method.describe(&fixture.gpu);
         let (inspected, report) =
             fixture.layered_report(method, &gpu_mesh, 48, None, true, Tuning::default());
         // The report sees the stray layers, each vertex's own where the vertex shader
@@ -415,10 +416,7 @@ fn vertex_globals_are_fresh(backend: BackendChoice) {
     let gpu_mesh = GpuMesh::new(&fixture.gpu, "globals", &six_spheres(3_000));
     let six = fixture.six_passes(&gpu_mesh, 48);
     for method in &methods {
-        let what = format!(
-            "{} {:?} on {}",
-            method.vertex, method.geometry, fixture.gpu.adapter
-        );
+        let what = method.describe(&fixture.gpu);
         let plain = fixture.layered_with(method, &gpu_mesh, 48, None, false, Tuning::default());
         assert_faces_match(&plain, &six, &what);
     }
