@@ -10,11 +10,16 @@ median over the rounds of each run's median, with the range.
     python3 docs/bench_rounds.py ROUNDS OUT.json NAME=path/to/grade [NAME=path/to/grade ...]
 
 Each build runs `grade bench --triangles 120000 --size 256 --runs 5 --format json`; the
-peer runs `../shared/tools/native-gl native_gl_methods.py --size 256 --tris 20000
---reps 5` (120,000 triangles: six spheres of 20,000). OUT.json gets every round's figures.
+notes' anchor peer runs `../shared/tools/native-gl native_gl_methods.py --size 256 --tris
+20000 --reps 5` (120,000 triangles: six spheres of 20,000, the anchor's own light
+shaders) and the like-for-like peer `docs/native_lab_peer.py SCENE --size 256 --reps 5`
+(native GL drawing `grade bench`'s own scene with the lab's shaders; the first build
+exports the scene). OUT.json gets every round's figures, "native" for the anchor and
+"native_lab" for the like-for-like peer.
 """
 
 import json
+import os
 import re
 import statistics
 import subprocess
@@ -24,6 +29,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 NATIVE = ROOT.parent / "shared" / "tools" / "native-gl"
+NATIVE_PYTHON = Path(os.environ.get("NATIVE_GL_VENV", "/tmp/native-gl-venv")) / "bin" / "python"
 
 
 def grade_bench(binary, plot):
@@ -33,9 +39,7 @@ def grade_bench(binary, plot):
     return {run["method"]: run["median_ms"] for run in json.loads(out.stdout)["runs"]}
 
 
-def native_peer():
-    command = [str(NATIVE), "native_gl_methods.py", "--size", "256", "--tris", "20000",
-               "--reps", "5"]
+def native_peer(command):
     out = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, check=True)
     medians = {}
     for line in out.stdout.splitlines():
@@ -49,15 +53,24 @@ def main():
     rounds, out = int(sys.argv[1]), sys.argv[2]
     builds = [(name, str(Path(binary).resolve()))
               for name, binary in (arg.split("=", 1) for arg in sys.argv[3:])]
-    plot = str(Path(tempfile.mkdtemp()) / "bench.png")
+    scratch = Path(tempfile.mkdtemp())
+    plot, scene = str(scratch / "bench.png"), str(scratch / "scene")
+    subprocess.run([builds[0][1], "bench", "--triangles", "120000", "--export-scene", scene],
+                   capture_output=True, cwd=ROOT, check=True)
+    # The peers need native-gl's environment; running the anchor first makes it.
+    anchor = [str(NATIVE), "native_gl_methods.py", "--size", "256", "--tris", "20000",
+              "--reps", "5"]
+    lab = [str(NATIVE_PYTHON), str(ROOT / "docs" / "native_lab_peer.py"), scene,
+           "--size", "256", "--reps", "5"]
     figures = {name: {} for name, _ in builds}
-    figures["native"] = {}
+    figures["native"], figures["native_lab"] = {}, {}
     for _ in range(rounds):
         for name, binary in builds:
             for method, ms in grade_bench(binary, plot).items():
                 figures[name].setdefault(method, []).append(ms)
-        for method, ms in native_peer().items():
-            figures["native"].setdefault(method, []).append(ms)
+        for peer, command in [("native", anchor), ("native_lab", lab)]:
+            for method, ms in native_peer(command).items():
+                figures[peer].setdefault(method, []).append(ms)
     Path(out).write_text(json.dumps(figures, indent=1) + "\n")
     for name, methods in figures.items():
         for method, values in methods.items():

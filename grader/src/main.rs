@@ -110,6 +110,11 @@ struct BenchArgs {
     /// Where the plot goes.
     #[arg(long, default_value = "grade-out/bench.png")]
     plot: PathBuf,
+    /// Write the scene of the one `--triangles` count to this folder (mesh, texture,
+    /// matrices) instead of timing, for the like-for-like native-GL peer
+    /// (`docs/native_lab_peer.py`).
+    #[arg(long, value_name = "DIR")]
+    export_scene: Option<PathBuf>,
 }
 
 #[derive(Args, Clone)]
@@ -453,6 +458,17 @@ fn bench(args: &BenchArgs) -> Result<Outcome> {
     use shadergrade::render::target::SAMPLE_COUNTS;
     if let Some(n) = args.samples.iter().find(|n| !SAMPLE_COUNTS.contains(n)) {
         anyhow::bail!("--samples {n}: WebGPU draws with 1 or 4 samples per pixel");
+    }
+    if let Some(dir) = &args.export_scene {
+        let [triangles] = args.triangles[..] else {
+            anyhow::bail!("--export-scene writes one scene: give exactly one --triangles");
+        };
+        shadergrade::bench::export_scene(triangles, dir)?;
+        println!(
+            "the scene of --triangles {triangles} written to {}",
+            dir.display()
+        );
+        return Ok(Outcome::Passed);
     }
     let data = GraderData::locate(args.common.data.data.as_deref())?;
     let gpu =

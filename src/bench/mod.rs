@@ -99,6 +99,52 @@ pub enum BenchError {
     UnknownMethod { name: String, known: String },
     #[error("{0}")]
     Bind(#[from] crate::render::program::BindError),
+    #[error("cannot write the scene to {path}: {source}")]
+    Export {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// The texture every object of the benchmark's scene samples.
+fn bench_texture() -> crate::compare::FloatImage {
+    checker(64, 8, [0.9, 0.6, 0.2], [0.2, 0.3, 0.8])
+}
+
+/// Writes the benchmark's scene of about `triangles` triangles to `dir`, so that another
+/// renderer (the like-for-like native-GL peer, `docs/native_lab_peer.py`) can draw exactly
+/// what `grade bench` draws: `vertices.bin` (position, normal and texture coordinates,
+/// eight little-endian f32 per vertex), `indices.bin` (u32), `texture.bin` (RGBA f32, row
+/// by row from the top) and `scene.json` (counts, and each face's matrices, column-major).
+pub fn export_scene(triangles: u32, dir: &Path) -> Result<(), BenchError> {
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        std::fs::create_dir_all(dir)
+            .and_then(|_| std::fs::write(&path, bytes))
+            .map_err(|source| BenchError::Export {
+                path: path.display().to_string(),
+                source,
+            })
+    };
+    let mesh = six_spheres(triangles);
+    let texture = bench_texture();
+    write("vertices.bin", bytemuck::cast_slice(&mesh.vertices))?;
+    write("indices.bin", bytemuck::cast_slice(&mesh.indices))?;
+    write("texture.bin", bytemuck::cast_slice(&texture.pixels))?;
+    let matrix = |m: Mat4| m.to_cols_array().to_vec();
+    let scene = serde_json::json!({
+        "triangles": mesh.triangle_count(),
+        "vertices": mesh.vertices.len(),
+        "texture_size": [texture.width, texture.height],
+        "cube_projection": matrix(crate::render::cube::face_projection()),
+        "cube_views": (0..6)
+            .map(|face| matrix(crate::render::cube::face_view(face, Vec3::ZERO)))
+            .collect::<Vec<_>>(),
+        "model": matrix(Mat4::IDENTITY),
+        "normal_matrix": matrix(Mat4::IDENTITY),
+    });
+    write("scene.json", scene.to_string().as_bytes())
 }
 
 /// Six spheres with about `triangles` triangles in all, merged into one mesh.
@@ -272,12 +318,7 @@ pub fn run(
         .flat_map(|&samples| config.methods.iter().map(move |m| (samples, m)))
         .map(|(samples, m)| Ok((m.clone(), samples, build(gpu, data, shaders, m, samples)?)))
         .collect::<Result<Vec<_>, BenchError>>()?;
-    let texture = upload(
-        gpu,
-        "bench texture",
-        &[checker(64, 8, [0.9, 0.6, 0.2], [0.2, 0.3, 0.8])],
-    )
-    .create_view(&Default::default());
+    let texture = upload(gpu, "bench texture", &[bench_texture()]).create_view(&Default::default());
     let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
         mag_filter: wgpu::FilterMode::Linear,
         min_filter: wgpu::FilterMode::Linear,
