@@ -133,17 +133,9 @@ impl Fixture {
     }
 
     /// The faces and, when inspected, the report on what was emitted.
-    fn layered_report(
-        &self,
-        method: &Method,
-        mesh: &GpuMesh,
-        size: u32,
-        chunk_limit: Option<u64>,
-        inspect: bool,
-        tuning: Tuning,
-    ) -> (Vec<FloatImage>, Option<EmissionReport>) {
+    fn program(&self, method: &Method, tuning: Tuning) -> EmulatedProgram {
         let geometry = method.geometry.map(|path| parsed(&root().join(path)));
-        let mut program = EmulatedProgram::new(
+        EmulatedProgram::new(
             &self.gpu,
             "layered",
             &parsed(&root().join(method.vertex)),
@@ -153,8 +145,20 @@ impl Fixture {
             1,
             tuning,
         )
-        .unwrap();
-        program.chunk_limit = chunk_limit;
+        .unwrap()
+    }
+
+    fn layered_report(
+        &self,
+        method: &Method,
+        mesh: &GpuMesh,
+        size: u32,
+        chunk_limit: Option<u64>,
+        inspect: bool,
+        tuning: Tuning,
+    ) -> (Vec<FloatImage>, Option<EmissionReport>) {
+        let mut program = self.program(method, tuning);
+        program.limit_chunks(chunk_limit);
         let target = Target::new(&self.gpu, "layered", size, size, 6);
         let draw = EmulatedDraw {
             mesh,
@@ -169,6 +173,7 @@ impl Fixture {
 }
 
 /// One of the lab's emulated methods, by its shaders.
+#[derive(Clone)]
 struct Method {
     vertex: &'static str,
     geometry: Option<&'static str>,
@@ -329,9 +334,9 @@ fn tuning_changes_no_pixel_on_gl() {
 
 /// Layers outside 0..5 at either end, and layers that differ within a primitive, one
 /// method each way a layer reaches the compaction. A plain update takes each triangle's
-/// layer from the vertices' code words (no geometry stage) or from the packed per-layer
-/// counts of a group (with one), an inspected update from the records and slots
-/// themselves: both must draw the same pixels, whatever the tuning.
+/// layer from the vertices' code words (no geometry stage, or a pass-through one left out)
+/// or from the packed per-layer counts of a group (with one), an inspected update from the
+/// records and slots themselves: both must draw the same pixels, whatever the tuning.
 fn stray_layers_draw_the_same(backend: BackendChoice) {
     let fixture = Fixture::new(backend);
     let methods = [
@@ -343,6 +348,12 @@ fn stray_layers_draw_the_same(backend: BackendChoice) {
         Method {
             vertex: "reference_shaders/texture_to_cube_instancing_vertex.glsl",
             geometry: Some("tests/emulation/stray_layers_geometry.glsl"),
+            instances: 6,
+        },
+        // The reference pass-through geometry shader copies the stray layers.
+        Method {
+            vertex: "tests/emulation/stray_layers_instancing_vertex.glsl",
+            geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
             instances: 6,
         },
         Method {
@@ -430,4 +441,59 @@ fn vertex_globals_are_fresh_on_vulkan() {
 #[test]
 fn vertex_globals_are_fresh_on_gl() {
     vertex_globals_are_fresh(BackendChoice::Gl);
+}
+
+/// The lab's pass-through geometry shader (task 4) is left out of a plain update, whatever
+/// its vertex shader writes; one that computes its layer is not. (The pictures are the
+/// same either way: every test above compares the plain update with the inspected one,
+/// which runs the shader as written.)
+#[test]
+fn the_reference_pass_through_is_left_out() {
+    let fixture = Fixture::new(BackendChoice::Vulkan);
+    let instancing = |vertex, geometry| Method {
+        vertex,
+        geometry: Some(geometry),
+        instances: 6,
+    };
+    let reference = "reference_shaders/texture_to_cube_instancing_geometry.glsl";
+    for (method, passes) in [
+        (
+            instancing(
+                "reference_shaders/texture_to_cube_instancing_vertex.glsl",
+                reference,
+            ),
+            true,
+        ),
+        (
+            instancing(
+                "tests/emulation/stray_layers_instancing_vertex.glsl",
+                reference,
+            ),
+            true,
+        ),
+        (
+            instancing(
+                "tests/emulation/global_counter_instancing_vertex.glsl",
+                reference,
+            ),
+            true,
+        ),
+        (
+            instancing(
+                "reference_shaders/texture_to_cube_instancing_vertex.glsl",
+                "tests/emulation/stray_layers_geometry.glsl",
+            ),
+            false,
+        ),
+        (METHODS[0].clone(), false),
+    ] {
+        for tuning in [Tuning::default(), Tuning::throughput()] {
+            assert_eq!(
+                fixture.program(&method, tuning).passes_through(),
+                passes,
+                "{}",
+                method.describe(&fixture.gpu)
+            );
+        }
+    }
 }

@@ -158,10 +158,19 @@ fn bench_stages_name_each_methods_stages() {
             .collect();
         let expected: &[&str] = match run["method"].as_str().unwrap() {
             "six_passes" => &["raster"],
-            "instancing_vs_layer" => &["assembly", "compaction", "raster", "vertex"],
+            // The reference geometry shader of instancing is a pass-through, which a
+            // plain update leaves out (primitive assembly draws the vertex records).
+            "instancing_vs_layer" | "instancing_gs" => {
+                &["assembly", "compaction", "raster", "vertex"]
+            }
             _ => &["compaction", "geometry", "raster", "vertex"],
         };
         assert_eq!(stages, expected, "{run}");
+        assert_eq!(
+            run["geometry_left_out"].as_bool(),
+            (run["method"] == "instancing_gs").then_some(true),
+            "{run}"
+        );
         assert!(run["stages_ms"]["raster"].as_f64().unwrap() > 0.0, "{run}");
     }
 }

@@ -76,6 +76,10 @@ pub struct BenchRun {
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub stages_ms: BTreeMap<String, f64>,
     pub emulated: bool,
+    /// The method's geometry shader is a pass-through, which a plain update leaves out:
+    /// primitive assembly draws the vertex shader's records (`frontend::passthrough`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub geometry_left_out: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -445,6 +449,7 @@ pub fn run(
                         .map(|(stage, times)| (stage.to_owned(), statistics(times).0))
                         .collect(),
                     emulated: matches!(built, Built::Layered(_)),
+                    geometry_left_out: matches!(built, Built::Layered(p) if p.passes_through()),
                 };
                 progress(&run);
                 runs.push(run);
@@ -497,6 +502,12 @@ impl BenchReport {
                 run.max_ms,
                 run.gpu_median_ms.map_or("-".into(), |t| format!("{t:.2}")),
                 six.map_or("-".into(), |s| format!("{:.2}x", run.median_ms / s)),
+            ));
+        }
+        if let Some(run) = self.runs.iter().find(|r| r.geometry_left_out) {
+            out.push_str(&format!(
+                "({}: the geometry shader is a pass-through; timed updates leave it out)\n",
+                run.method
             ));
         }
         let staged: Vec<&BenchRun> = self

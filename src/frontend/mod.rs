@@ -5,6 +5,8 @@
 //! [`declarations`] (what the shader declares), [`geometry`] (a geometry shader's layout),
 //! [`rewrite`] (edits spliced into the original by [`splice`]), naga's parser and
 //! validator, [`diagnostic`] (errors mapped back) and [`reflect`] (names for the renderer).
+//! [`unroll`] and [`passthrough`] serve the emulation: loops unrolled for speed, and a
+//! geometry shader recognised as a pass-through.
 
 pub mod bindings;
 pub mod declarations;
@@ -12,6 +14,7 @@ pub mod diagnostic;
 pub mod geometry;
 pub mod limits;
 pub mod parse;
+pub mod passthrough;
 pub mod reflect;
 pub mod rewrite;
 pub mod source;

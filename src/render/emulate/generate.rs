@@ -80,22 +80,27 @@ pub const PACKED_INSTANCES: u32 = 6;
 /// no global variables of their own, which GL gives each invocation fresh), attributes
 /// pulled from the mesh, outputs stored as a [`Record`] at `instance * vertex_count +
 /// vertex`, and code words as `codes` says ([`VertexCodes::Packed`] only when fused).
+///
+/// A vertex's layer is its `gl_Layer`, or with `layer_from` the output of that name (the
+/// flat input a [pass-through](crate::frontend::passthrough) geometry shader copies).
 pub fn vertex_stage(
     declarations: &Declarations,
     record: &Record,
     codes: VertexCodes,
     fused: bool,
+    layer_from: Option<&str>,
 ) -> (String, String) {
     assert!(
         fused || codes != VertexCodes::Packed,
         "packed codes are written by one thread for all instances"
     );
-    let code = vertex_code("_sg_gl_Position", "_sg_gl_Layer");
+    let layer = layer_from.unwrap_or("_sg_gl_Layer");
+    let code = vertex_code("_sg_gl_Position", layer);
     // With codes, each vertex's layer as written also goes to a buffer of its own, for an
     // inspected update's assembly and report.
     let layers =
         "layout(std430, set = 1, binding = 4) buffer _sg_VertexLayers { uint _sg_vs_layers[]; }; ";
-    let layer_store = "    _sg_vs_layers[_sg_id] = uint(_sg_gl_Layer);\n";
+    let layer_store = format!("    _sg_vs_layers[_sg_id] = uint({layer});\n");
     let (codes_buffer, code_store) = match codes {
         VertexCodes::None => (String::new(), String::new()),
         VertexCodes::PerInstance => (

@@ -335,7 +335,12 @@ pub struct EmulatedProgram {
     raster_stride: u32,
     /// An upper bound on the primitives per chunk below the device's own (for tests of
     /// the chunked path on small scenes).
-    pub chunk_limit: Option<u64>,
+    chunk_limit: Option<u64>,
+    /// For a [pass-through](crate::frontend::passthrough) geometry shader: the program
+    /// without it, the layer taken from the input the shader copies, which a plain update
+    /// runs instead (it draws the same triangles, and the stage it leaves out was most of
+    /// the method's cost). An inspected update runs the shader as written, for the report.
+    assembled: Option<Box<EmulatedProgram>>,
     /// Scratch buffers kept between updates: allocating (and zero-filling) hundreds of
     /// megabytes for every update would cost more than the update.
     scratch: RefCell<HashMap<&'static str, wgpu::Buffer>>,
@@ -361,6 +366,65 @@ impl EmulatedProgram {
         instances: u32,
         samples: u32,
         tuning: Tuning,
+    ) -> Result<EmulatedProgram, ProgramError> {
+        let mut program = Self::build(
+            gpu, label, vertex, geometry, fragment, instances, samples, tuning, None,
+        )?;
+        let layer_from = geometry
+            .and_then(crate::frontend::passthrough::pass_through)
+            .and_then(|pass| {
+                vertex
+                    .declarations
+                    .varyings(Direction::Out)
+                    .find(|output| output.key == pass.layer_key && output.type_text == "int")
+            });
+        if let Some(layer) = layer_from {
+            // The program as written already compiled, so this one, the same shaders less
+            // a stage that only copied, fails only on a bug of ours; the update would
+            // then run the shader as written, which draws the same.
+            program.assembled = Self::build(
+                gpu,
+                &format!("{label} (assembled)"),
+                vertex,
+                None,
+                fragment,
+                instances,
+                samples,
+                tuning,
+                Some(&layer.variable),
+            )
+            .ok()
+            .map(Box::new);
+        }
+        Ok(program)
+    }
+
+    /// Whether a plain update leaves the geometry shader out, as a pass-through.
+    pub fn passes_through(&self) -> bool {
+        self.assembled.is_some()
+    }
+
+    /// Bounds the primitives per chunk below the device's own (for tests of the chunked
+    /// path on small scenes).
+    pub fn limit_chunks(&mut self, limit: Option<u64>) {
+        self.chunk_limit = limit;
+        if let Some(assembled) = &mut self.assembled {
+            assembled.chunk_limit = limit;
+        }
+    }
+
+    /// [`EmulatedProgram::new`], the vertex stage's layer taken from `layer_from` where given.
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        gpu: &Gpu,
+        label: &str,
+        vertex: &ParsedShader,
+        geometry: Option<&ParsedShader>,
+        fragment: &ParsedShader,
+        instances: u32,
+        samples: u32,
+        tuning: Tuning,
+        layer_from: Option<&str>,
     ) -> Result<EmulatedProgram, ProgramError> {
         let form = |prelude: String, epilogue: String| StageForm::Emulated {
             prelude,
@@ -398,8 +462,13 @@ impl EmulatedProgram {
             VertexCodes::PerInstance
         };
         let fused = fused && codes != VertexCodes::PerInstance;
-        let (prelude, epilogue) =
-            generate::vertex_stage(&vertex.declarations, &vertex_record, codes, fused);
+        let (prelude, epilogue) = generate::vertex_stage(
+            &vertex.declarations,
+            &vertex_record,
+            codes,
+            fused,
+            layer_from,
+        );
         let vertex_compiled = vertex.compile(&plans[0], &form(prelude, epilogue))?;
         let vertex_bindings = [
             Binding::ReadOnly,
@@ -565,6 +634,7 @@ impl EmulatedProgram {
             raster_slots0,
             raster_layout1,
             chunk_limit: None,
+            assembled: None,
             scratch: RefCell::new(HashMap::new()),
         })
     }
@@ -747,6 +817,9 @@ impl EmulatedProgram {
                 clock.mark(gpu, encoder, stage);
             }
         };
+        if let (false, Some(assembled)) = (inspect, &self.assembled) {
+            return assembled.encode_into(gpu, encoder, target, draws, false, clock);
+        }
         if target.samples != self.samples {
             return Err(BindError::SampleCount {
                 program: self.label.clone(),
