@@ -387,6 +387,7 @@ fn stray_layers_draw_the_same(backend: BackendChoice) {
             (None, Tuning::default()),
             (None, Tuning::throughput()),
             (Some(97), Tuning::default()),
+            (Some(97), Tuning::throughput()),
         ] {
             let plain = fixture.layered_with(method, &gpu_mesh, 48, chunk, false, tuning);
             assert!(
@@ -443,8 +444,8 @@ fn vertex_globals_are_fresh_on_gl() {
     vertex_globals_are_fresh(BackendChoice::Gl);
 }
 
-/// The lab's pass-through geometry shader (task 4) is left out of a plain update, whatever
-/// its vertex shader writes; one that computes its layer is not. (The pictures are the
+/// The lab's pass-through geometry shader (task 4) is left out of a plain update tuned for
+/// throughput, whatever its vertex shader writes; one that computes its layer is not. (The pictures are the
 /// same either way: every test above compares the plain update with the inspected one,
 /// which runs the shader as written.)
 #[test]
@@ -487,13 +488,18 @@ fn the_reference_pass_through_is_left_out() {
         ),
         (METHODS[0].clone(), false),
     ] {
-        for tuning in [Tuning::default(), Tuning::throughput()] {
-            assert_eq!(
-                fixture.program(&method, tuning).passes_through(),
-                passes,
-                "{}",
-                method.describe(&fixture.gpu)
-            );
-        }
+        let what = method.describe(&fixture.gpu);
+        assert_eq!(
+            fixture
+                .program(&method, Tuning::throughput())
+                .passes_through(),
+            passes,
+            "{what}"
+        );
+        // Grading times a student's shader as written.
+        assert!(
+            !fixture.program(&method, Tuning::default()).passes_through(),
+            "{what}"
+        );
     }
 }

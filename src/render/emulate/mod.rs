@@ -56,12 +56,20 @@ pub struct Tuning {
     /// 18-vertex geometry stage then runs in ~14 ms instead of ~24 at 120k triangles on
     /// lavapipe, but each of its pipelines takes ~86 ms to compile instead of ~22.
     pub unroll_loops: bool,
+    /// Leave a [pass-through](crate::frontend::passthrough) geometry shader out of plain
+    /// updates: the lab's instancing method then runs in ~31 ms instead of ~55 at 120k
+    /// triangles on lavapipe, but the program without it is compiled too (~60-90 ms more
+    /// for `grade task4`, which times a student's shader as written).
+    pub leave_out_pass_through: bool,
 }
 
 impl Tuning {
     /// For many updates of large scenes.
     pub fn throughput() -> Tuning {
-        Tuning { unroll_loops: true }
+        Tuning {
+            unroll_loops: true,
+            leave_out_pass_through: true,
+        }
     }
 }
 
@@ -371,6 +379,7 @@ impl EmulatedProgram {
             gpu, label, vertex, geometry, fragment, instances, samples, tuning, None,
         )?;
         let layer_from = geometry
+            .filter(|_| tuning.leave_out_pass_through)
             .and_then(crate::frontend::passthrough::pass_through)
             .and_then(|pass| {
                 vertex
