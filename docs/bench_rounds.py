@@ -14,13 +14,15 @@ notes' anchor peer runs `../shared/tools/native-gl native_gl_methods.py --size 2
 20000 --reps 5` (120,000 triangles: six spheres of 20,000, the anchor's own light
 shaders) and the like-for-like peer `docs/native_lab_peer.py SCENE --size 256 --reps 5`
 (native GL drawing `grade bench`'s own scene with the lab's shaders; the first build
-exports the scene). OUT.json gets every round's figures, "native" for the anchor and
-"native_lab" for the like-for-like peer.
+exports the scene). Both the builds and the like-for-like peer also draw the anchor's
+own shaders translated to the lab's interface (`docs/anchor-workload/`), as NAME_anchor
+and "native_lab_anchor". OUT.json gets every round's figures, "native" for the anchor.
 """
 
 import json
 import os
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -32,9 +34,10 @@ NATIVE = ROOT.parent / "shared" / "tools" / "native-gl"
 NATIVE_PYTHON = Path(os.environ.get("NATIVE_GL_VENV", "/tmp/native-gl-venv")) / "bin" / "python"
 
 
-def grade_bench(binary, plot):
-    command = [binary, "bench", "--data", str(ROOT / "grader"), "--triangles", "120000",
-               "--size", "256", "--runs", "5", "--format", "json", "--plot", plot]
+def grade_bench(binary, plot, data, shaders):
+    command = [binary, "bench", "--data", str(data), "--shaders", str(shaders),
+               "--triangles", "120000", "--size", "256", "--runs", "5", "--format", "json",
+               "--plot", plot]
     out = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, check=True)
     return {run["method"]: run["median_ms"] for run in json.loads(out.stdout)["runs"]}
 
@@ -62,19 +65,32 @@ def main():
               "--reps", "5"]
     lab = [str(NATIVE_PYTHON), str(ROOT / "docs" / "native_lab_peer.py"), scene,
            "--size", "256", "--reps", "5"]
-    figures = {name: {} for name, _ in builds}
-    figures["native"], figures["native_lab"] = {}, {}
+    # The anchor's shaders in the lab's interface: a grader data folder whose framework
+    # shaders are the anchor's (grade bench reads only those from it).
+    workload = ROOT / "docs" / "anchor-workload"
+    anchor_data = scratch / "anchor-data"
+    for folder in ["tasks", "scenes"]:
+        (anchor_data / folder).mkdir(parents=True)
+    shutil.copytree(workload / "framework", anchor_data / "shaders")
+    lab_anchor = lab + ["--shaders", str(workload / "shaders"),
+                        "--framework", str(workload / "framework")]
+    figures = {}
     for _ in range(rounds):
         for name, binary in builds:
-            for method, ms in grade_bench(binary, plot).items():
-                figures[name].setdefault(method, []).append(ms)
-        for peer, command in [("native", anchor), ("native_lab", lab)]:
+            for suffix, data, shaders in [
+                ("", ROOT / "grader", ROOT / "reference_shaders"),
+                ("_anchor", anchor_data, workload / "shaders"),
+            ]:
+                for method, ms in grade_bench(binary, plot, data, shaders).items():
+                    figures.setdefault(name + suffix, {}).setdefault(method, []).append(ms)
+        for peer, command in [("native", anchor), ("native_lab", lab),
+                              ("native_lab_anchor", lab_anchor)]:
             for method, ms in native_peer(command).items():
-                figures[peer].setdefault(method, []).append(ms)
+                figures.setdefault(peer, {}).setdefault(method, []).append(ms)
     Path(out).write_text(json.dumps(figures, indent=1) + "\n")
     for name, methods in figures.items():
         for method, values in methods.items():
-            print(f"{name:10} {method:20} median {statistics.median(values):6.1f} ms"
+            print(f"{name:17} {method:20} median {statistics.median(values):6.1f} ms"
                   f"  ({min(values):.1f} to {max(values):.1f})")
 
 

@@ -12,6 +12,10 @@ linearly filtered RGBA16F texture) -- with real geometry shaders on Mesa llvmpip
 
     grade bench --triangles 120000 --export-scene /tmp/scene
     /tmp/native-gl-venv/bin/python docs/native_lab_peer.py /tmp/scene [--size 256] [--reps 5]
+        [--shaders reference_shaders] [--framework grader/shaders]
+
+With `--shaders docs/anchor-workload/shaders --framework docs/anchor-workload/framework`
+it draws the anchor's own shaders, translated to the lab's interface, instead.
 
 (`/tmp/native-gl-venv` is the environment `../shared/tools/native-gl` makes on first
 use: moderngl and numpy.) It prints one line per method in the anchor's format, then
@@ -151,7 +155,7 @@ for name, run in methods.items():
     results[name] = (min(times), sorted(times)[len(times) // 2])
     pictures[name] = np.frombuffer(colour.read(), "f2").reshape(6, S, S, 4).astype("f4")
 
-print(f"native GL {ctx.info['GL_RENDERER']} | the lab's shaders | cube {S}x{S} | "
+print(f"native GL {ctx.info['GL_RENDERER']} | shaders {a.shaders} | cube {S}x{S} | "
       f"{scene['triangles']} triangles | reps {a.reps}")
 base = results["six_passes"][1]
 for name, (least, median) in results.items():
