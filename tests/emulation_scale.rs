@@ -132,7 +132,7 @@ impl Fixture {
             .0
     }
 
-    /// The faces and, when inspected, the report on what was emitted.
+    /// The program of `method`'s shaders.
     fn program(&self, method: &Method, tuning: Tuning) -> EmulatedProgram {
         let geometry = method.geometry.map(|path| parsed(&root().join(path)));
         EmulatedProgram::new(
@@ -148,6 +148,7 @@ impl Fixture {
         .unwrap()
     }
 
+    /// The faces and, when inspected, the report on what was emitted.
     fn layered_report(
         &self,
         method: &Method,
