@@ -18,7 +18,11 @@
 //! then at most an `EndPrimitive()`: `gl_Position = gl_in[i].gl_Position`, `gl_Layer =
 //! L[i]` for one flat `int` input `L`, and every output assigned once from the input of
 //! the same name and type for vertex `i` (outputs and inputs are then members of blocks
-//! of one name, as the lab's `VertexData`). Anything else runs as written.
+//! of one name, as the lab's `VertexData`). No output may be named like the loop's counter
+//! (inside the loop the name is the counter), and the file may hold no preprocessor
+//! directive but `#version`, `#extension` and `#pragma` (naga preprocesses the text on its
+//! own, with other predefined macros, and must compile the shader this AST describes).
+//! Anything else runs as written.
 
 use glsl_lang::ast::{self, ExprData, StatementData};
 
@@ -40,6 +44,25 @@ pub fn pass_through(shader: &ParsedShader) -> Option<PassThrough> {
         || layout.output != OutputPrimitive::TriangleStrip
         || layout.max_vertices < 3
         || layout.invocations != 1
+    {
+        return None;
+    }
+    // The AST is glsl-lang's preprocessed text, and naga preprocesses on its own (with
+    // other predefined macros): a directive could make the two see different shaders.
+    let directive = |line: &str| {
+        let line = line.trim_start();
+        line.strip_prefix('#').map(|rest| {
+            let word = rest.trim_start();
+            !["version", "extension", "pragma"]
+                .iter()
+                .any(|allowed| word.starts_with(allowed))
+        })
+    };
+    if shader
+        .file
+        .text
+        .lines()
+        .any(|line| directive(line) == Some(true))
     {
         return None;
     }
@@ -232,6 +255,12 @@ fn vertex_copy(
         };
         if !matches!(op.content, ast::AssignmentOpData::Equal) {
             return None;
+        }
+        // An output named like the loop's counter is the counter inside the loop.
+        if let (Index::Counter(counter), ExprData::Variable(name)) = (index, &target.content) {
+            if name.as_str() == counter {
+                return None;
+            }
         }
         if is_variable(target, "gl_Position") {
             // gl_in[i].gl_Position
@@ -450,9 +479,55 @@ mod tests {
             // A function or global of its own.
             changed("void main()", "int calls = 0;\nvoid main()"),
             changed("void main()", "void helper() {}\nvoid main()"),
+            // Preprocessing that naga might see otherwise than the recogniser does.
+            changed(
+                "    for (int i",
+                "#ifndef GL_core_profile\n#define i (2 - i)\n#endif\n    for (int i",
+            ),
+            changed("void main()", "#define EMIT EmitVertex()\nvoid main()"),
         ];
         for (k, case) in cases.iter().enumerate() {
             assert_eq!(recognised(case), None, "case {k}:\n{case}");
         }
+    }
+
+    /// In the loop, a bare `i` is the counter, even where an output of a block without an
+    /// instance name is called `i`: assigning to it changes the loop, not the output.
+    #[test]
+    fn an_output_shadowed_by_the_counter_is_not_copied() {
+        let shader = "#version 450 core
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+in VertexData { vec2 tex_coord; flat int i; } in_data[];
+flat in int vs_layer[];
+out VertexData { vec2 tex_coord; flat int i; };
+void main() {
+    for (int i = 0; i < 3; i++) {
+        gl_Layer = vs_layer[i];
+        gl_Position = gl_in[i].gl_Position;
+        tex_coord = in_data[i].tex_coord;
+        i = in_data[i].i;
+        EmitVertex();
+    }
+    EndPrimitive();
+}
+";
+        assert_eq!(recognised(shader), None);
+        // Written out, the same copies are a pass-through: no counter to shadow.
+        let body = |k: i32| {
+            format!(
+                "gl_Layer = vs_layer[{k}]; gl_Position = gl_in[{k}].gl_Position; \
+                 tex_coord = in_data[{k}].tex_coord; i = in_data[{k}].i; EmitVertex();\n"
+            )
+        };
+        let start = shader.find("void main()").unwrap();
+        let written_out = format!(
+            "{}void main() {{\n{}{}{}}}\n",
+            &shader[..start],
+            body(0),
+            body(1),
+            body(2)
+        );
+        assert!(recognised(&written_out).is_some(), "{written_out}");
     }
 }
