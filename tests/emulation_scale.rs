@@ -184,7 +184,10 @@ struct Method {
 impl Method {
     /// The method's shaders and the device, for assertion messages.
     fn describe(&self, gpu: &Gpu) -> String {
-        format!("{} {:?} on {}", self.vertex, self.geometry, gpu.adapter)
+        format!(
+            "{} {:?}, {} instances, on {}",
+            self.vertex, self.geometry, self.instances, gpu.adapter
+        )
     }
 }
 
@@ -351,11 +354,22 @@ fn stray_layers_draw_the_same(backend: BackendChoice) {
             geometry: Some("tests/emulation/stray_layers_geometry.glsl"),
             instances: 6,
         },
-        // The reference pass-through geometry shader copies the stray layers.
+        // The reference pass-through geometry shader copies the stray layers: with six
+        // instances (the vertex stage packs their codes), one and eight (one code each).
         Method {
             vertex: "tests/emulation/stray_layers_instancing_vertex.glsl",
             geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
             instances: 6,
+        },
+        Method {
+            vertex: "tests/emulation/stray_layers_instancing_vertex.glsl",
+            geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
+            instances: 1,
+        },
+        Method {
+            vertex: "tests/emulation/stray_layers_instancing_vertex.glsl",
+            geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
+            instances: 8,
         },
         Method {
             vertex: "grader/shaders/texture_to_cube_vertex.glsl",
