@@ -343,6 +343,13 @@ fn tuning_changes_no_pixel_on_gl() {
 /// records and slots themselves: both must draw the same pixels, whatever the tuning.
 fn stray_layers_draw_the_same(backend: BackendChoice) {
     let fixture = Fixture::new(backend);
+    // The reference pass-through geometry shader copies the stray layers: with six
+    // instances (the vertex stage packs their codes), one and eight (one code each).
+    let pass_through = [6, 1, 8].map(|instances| Method {
+        vertex: "tests/emulation/stray_layers_instancing_vertex.glsl",
+        geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
+        instances,
+    });
     let methods = [
         Method {
             vertex: "tests/emulation/stray_layers_vertex.glsl",
@@ -354,23 +361,6 @@ fn stray_layers_draw_the_same(backend: BackendChoice) {
             geometry: Some("tests/emulation/stray_layers_geometry.glsl"),
             instances: 6,
         },
-        // The reference pass-through geometry shader copies the stray layers: with six
-        // instances (the vertex stage packs their codes), one and eight (one code each).
-        Method {
-            vertex: "tests/emulation/stray_layers_instancing_vertex.glsl",
-            geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
-            instances: 6,
-        },
-        Method {
-            vertex: "tests/emulation/stray_layers_instancing_vertex.glsl",
-            geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
-            instances: 1,
-        },
-        Method {
-            vertex: "tests/emulation/stray_layers_instancing_vertex.glsl",
-            geometry: Some("reference_shaders/texture_to_cube_instancing_geometry.glsl"),
-            instances: 8,
-        },
         Method {
             vertex: "grader/shaders/texture_to_cube_vertex.glsl",
             geometry: Some("tests/emulation/stray_layers_invocations_geometry.glsl"),
@@ -379,7 +369,7 @@ fn stray_layers_draw_the_same(backend: BackendChoice) {
     ];
     let gpu_mesh = GpuMesh::new(&fixture.gpu, "stray", &six_spheres(3_000));
     let six = fixture.six_passes(&gpu_mesh, 48);
-    for method in &methods {
+    for method in methods.iter().chain(&pass_through) {
         let what = method.describe(&fixture.gpu);
         let (inspected, report) =
             fixture.layered_report(method, &gpu_mesh, 48, None, true, Tuning::default());

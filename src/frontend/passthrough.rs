@@ -49,21 +49,15 @@ pub fn pass_through(shader: &ParsedShader) -> Option<PassThrough> {
     }
     // The AST is glsl-lang's preprocessed text, and naga preprocesses on its own (with
     // other predefined macros): a directive could make the two see different shaders.
-    let directive = |line: &str| {
-        let line = line.trim_start();
-        line.strip_prefix('#').map(|rest| {
+    let refused_directive = |line: &str| {
+        line.trim_start().strip_prefix('#').is_some_and(|rest| {
             let word = rest.trim_start();
             !["version", "extension", "pragma"]
                 .iter()
                 .any(|allowed| word.starts_with(allowed))
         })
     };
-    if shader
-        .file
-        .text
-        .lines()
-        .any(|line| directive(line) == Some(true))
-    {
+    if shader.file.text.lines().any(refused_directive) {
         return None;
     }
     let declarations = &shader.declarations;
