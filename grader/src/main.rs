@@ -788,7 +788,7 @@ fn validate(files: &[PathBuf], show_generated: bool) -> Outcome {
                     println!("{}", compiled.generated.text);
                 }
             }
-            Err(FrontendError::Invalid(diagnostics)) => {
+            Err(FrontendError::Invalid(diagnostics) | FrontendError::Unlinked(diagnostics)) => {
                 println!("{}: invalid", path.display());
                 print!("{}", diagnostics.render(color));
                 outcome = outcome.max(Outcome::Failed);

@@ -95,7 +95,7 @@ pub enum BenchError {
     Program {
         method: String,
         #[source]
-        source: ProgramError,
+        source: Box<ProgramError>,
     },
     #[error("cannot read {path}: {message}")]
     Shader { path: String, message: String },
@@ -203,7 +203,7 @@ fn build(
     let student = |f: &str| parse(&shaders.join(f));
     let program_error = |source| BenchError::Program {
         method: method.to_owned(),
-        source,
+        source: Box::new(source),
     };
     let layered = |vertex: ParsedShader,
                    geometry: Option<ParsedShader>,

@@ -4,7 +4,7 @@
 //! the version line, loose uniforms, combined samplers, uniform blocks, `in`/`out`
 //! variables and interface blocks, geometry-shader layouts and the user's functions.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 use std::ops::Range;
 
 use glsl_lang::ast::{self, DeclarationData, ExternalDeclarationData, NodeSpan};
@@ -125,18 +125,69 @@ pub struct Qualifiers {
     pub layout: Layout,
 }
 
-fn const_int(expr: &ast::Expr) -> Option<i64> {
+/// The integral constants a layout qualifier may name (GLSL 4.40+ allows constant
+/// expressions there): the shader's global `const int`s so far, and `gl_in.length()` once
+/// the input primitive is known.
+#[derive(Clone, Debug, Default)]
+pub struct Constants {
+    pub values: HashMap<String, i64>,
+    pub gl_in_length: Option<i64>,
+}
+
+/// The value of an integral constant expression, where it is one.
+pub fn const_int(expr: &ast::Expr, constants: &Constants) -> Option<i64> {
+    use ast::BinaryOpData as B;
     match &expr.content {
         ast::ExprData::IntConst(v) => Some(i64::from(*v)),
         ast::ExprData::UIntConst(v) => Some(i64::from(*v)),
-        ast::ExprData::Unary(op, inner) if matches!(op.content, ast::UnaryOpData::Minus) => {
-            const_int(inner).map(|v| -v)
+        ast::ExprData::Unary(op, inner) => {
+            let v = const_int(inner, constants)?;
+            match op.content {
+                ast::UnaryOpData::Minus => Some(-v),
+                ast::UnaryOpData::Add => Some(v),
+                _ => None,
+            }
         }
+        ast::ExprData::Binary(op, a, b) => {
+            let (a, b) = (const_int(a, constants)?, const_int(b, constants)?);
+            match op.content {
+                B::Add => a.checked_add(b),
+                B::Sub => a.checked_sub(b),
+                B::Mult => a.checked_mul(b),
+                B::Div => a.checked_div(b),
+                B::Mod => a.checked_rem(b),
+                _ => None,
+            }
+        }
+        ast::ExprData::Variable(name) => constants.values.get(name.as_str()).copied(),
+        ast::ExprData::FunCall(
+            ast::FunIdentifier {
+                content: ast::FunIdentifierData::Expr(callee),
+                ..
+            },
+            args,
+        ) if args.is_empty() => match &callee.content {
+            ast::ExprData::Dot(object, method)
+                if method.as_str() == "length"
+                    && matches!(&object.content, ast::ExprData::Variable(v) if v.as_str() == "gl_in") =>
+            {
+                constants.gl_in_length
+            }
+            _ => None,
+        },
         _ => None,
     }
 }
 
 pub fn qualifiers(qualifier: &Option<ast::TypeQualifier>) -> Qualifiers {
+    qualifiers_with(qualifier, &Constants::default())
+}
+
+/// [`qualifiers`], with layout values that name the shader's constants.
+pub fn qualifiers_with(
+    qualifier: &Option<ast::TypeQualifier>,
+    constants: &Constants,
+) -> Qualifiers {
     use ast::StorageQualifierData as S;
     use ast::TypeQualifierSpecData as Q;
     let mut result = Qualifiers::default();
@@ -164,7 +215,7 @@ pub fn qualifiers(qualifier: &Option<ast::TypeQualifier>) -> Qualifiers {
                         ast::LayoutQualifierSpecData::Identifier(name, value) => {
                             result.layout.entries.push((
                                 name.as_str().to_owned(),
-                                value.as_deref().and_then(const_int),
+                                value.as_deref().and_then(|v| const_int(v, constants)),
                                 span_of(&id.span),
                             ));
                         }
@@ -300,6 +351,8 @@ pub struct Declarations {
     /// `const`): each invocation has fresh ones.
     pub private_globals: Vec<String>,
     pub has_main: bool,
+    /// The global integral constants, for layout qualifiers that name them.
+    pub constants: Constants,
     /// Where the first global declaration starts: generated declarations go just before it.
     pub first_declaration: Option<usize>,
     pub refusals: Vec<Refusal>,
@@ -349,7 +402,20 @@ impl Declarations {
             DeclarationData::InitDeclaratorList(list) => self.collect_variables(list, range, text),
             DeclarationData::Block(block) => self.collect_block(block, range, text),
             DeclarationData::TypeOnly(qualifier) => {
-                let q = qualifiers(&Some(qualifier.clone()));
+                let q = qualifiers_with(&Some(qualifier.clone()), &self.constants);
+                if q.direction == Some(Direction::In) {
+                    for (name, _, _) in &q.layout.entries {
+                        let vertices = match name.as_str() {
+                            "points" => Some(1),
+                            "lines" => Some(2),
+                            "triangles" => Some(3),
+                            _ => None,
+                        };
+                        if vertices.is_some() {
+                            self.constants.gl_in_length = vertices;
+                        }
+                    }
+                }
                 self.check_layout(&q.layout, &range);
                 self.layouts.push(LayoutDeclaration {
                     direction: q.direction,
@@ -395,6 +461,39 @@ impl Declarations {
         }
     }
 
+    /// Remembers a global `const int N = ...;` for the layouts that name it.
+    fn collect_constants(&mut self, list: &ast::InitDeclaratorList) {
+        let integral = matches!(
+            list.head.ty.ty.ty.content,
+            ast::TypeSpecifierNonArrayData::Int | ast::TypeSpecifierNonArrayData::UInt
+        ) && list.head.ty.ty.array_specifier.is_none();
+        if !integral {
+            return;
+        }
+        let head = list
+            .head
+            .name
+            .as_ref()
+            .map(|n| (n, &list.head.array_specifier, &list.head.initializer));
+        let tail = list
+            .tail
+            .iter()
+            .map(|t| (&t.ident.ident, &t.ident.array_spec, &t.initializer));
+        for (name, array, initializer) in head.into_iter().chain(tail) {
+            let Some(init) = initializer else { continue };
+            if array.is_some() {
+                continue;
+            }
+            if let ast::InitializerData::Simple(expr) = &init.content {
+                if let Some(value) = const_int(expr, &self.constants) {
+                    self.constants
+                        .values
+                        .insert(name.as_str().to_owned(), value);
+                }
+            }
+        }
+    }
+
     fn collect_variables(
         &mut self,
         list: &ast::InitDeclaratorList,
@@ -404,6 +503,9 @@ impl Declarations {
         let head = &list.head;
         let q = qualifiers(&head.ty.qualifier);
         self.check_layout(&q.layout, &range);
+        if q.constant {
+            self.collect_constants(list);
+        }
         let type_specifier = &head.ty.ty;
         let ty = GlslType::from_ast(&type_specifier.ty.content);
         let type_text = text[span_of(&type_specifier.ty.span)].to_owned();

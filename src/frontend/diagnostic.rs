@@ -52,6 +52,15 @@ impl Diagnostic {
         self
     }
 
+    pub fn with_secondary(mut self, range: Range<usize>, message: impl Into<String>) -> Self {
+        self.labels.push(Label {
+            range,
+            message: message.into(),
+            primary: false,
+        });
+        self
+    }
+
     pub fn with_note(mut self, note: impl Into<String>) -> Self {
         self.notes.push(note.into());
         self

@@ -2,11 +2,12 @@
 
 use super::declarations::{Declarations, Direction, Refusal};
 
-/// GL 4.5's minimum maximums, which every conforming driver offers; a shader within them
-/// runs on every machine a student may have.
-pub const MAX_OUTPUT_VERTICES: u32 = 256;
+/// The lab driver's limits (Mesa's, as `GL_MAX_GEOMETRY_OUTPUT_VERTICES` and
+/// `GL_MAX_GEOMETRY_SHADER_INVOCATIONS` report them): what OpenGL accepts is graded.
+/// Mesa does not hold a shader to `GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS`, so neither
+/// does the grader.
+pub const MAX_OUTPUT_VERTICES: u32 = 1024;
 pub const MAX_INVOCATIONS: u32 = 32;
-pub const MAX_TOTAL_OUTPUT_COMPONENTS: u32 = 1024;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -95,9 +96,9 @@ impl GeometryLayout {
                         Some(v) if (1..=i64::from(MAX_INVOCATIONS)).contains(v) => invocations = *v as u32,
                         Some(v) => problems.push(Refusal {
                             range,
-                            message: format!("`invocations = {v}` is outside 1..={MAX_INVOCATIONS}"),
+                            message: format!("`invocations = {v}` is outside 1..={MAX_INVOCATIONS} (GL_MAX_GEOMETRY_SHADER_INVOCATIONS)"),
                             note: Some(format!(
-                                "GL 4.5 guarantees at least {MAX_INVOCATIONS} invocations; a shader that needs more does not run everywhere"
+                                "GL_MAX_GEOMETRY_SHADER_INVOCATIONS is {MAX_INVOCATIONS} on the lab's driver"
                             )),
                         }),
                         None => problems.push(Refusal {
@@ -118,7 +119,7 @@ impl GeometryLayout {
                             range,
                             message: format!("`max_vertices = {v}` is outside 1..={MAX_OUTPUT_VERTICES}"),
                             note: Some(format!(
-                                "GL 4.5 guarantees at least {MAX_OUTPUT_VERTICES} output vertices; some drivers allow more, but such a shader does not run everywhere"
+                                "GL_MAX_GEOMETRY_OUTPUT_VERTICES is {MAX_OUTPUT_VERTICES} on the lab's driver"
                             )),
                         }),
                         None => problems.push(Refusal {
@@ -173,18 +174,6 @@ impl GeometryLayout {
         let inputs = variables(Direction::In);
         let outputs = variables(Direction::Out);
         let components_per_vertex = 4 + outputs.iter().map(|o| o.components).sum::<u32>();
-        if let Some(max) = max_vertices {
-            let total = components_per_vertex * max;
-            if total > MAX_TOTAL_OUTPUT_COMPONENTS {
-                problems.push(Refusal {
-                    range: output_range,
-                    message: format!(
-                        "{max} vertices of {components_per_vertex} components each are {total} output components, over GL's {MAX_TOTAL_OUTPUT_COMPONENTS}"
-                    ),
-                    note: Some("lower `max_vertices` or pass fewer outputs".into()),
-                });
-            }
-        }
         let _ = input_range;
         if !problems.is_empty() {
             return Err(problems);

@@ -82,6 +82,16 @@ pub fn check_bytes(bytes: &[u8], limits: &InputLimits) -> Result<String, InputPr
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(InputProblem::whole_file("the file is empty"));
     }
+    // OpenGL's compiler (Mesa's and glslang alike) reads the mark as a stray character.
+    if bytes.starts_with(b"\xEF\xBB\xBF") {
+        return Err(InputProblem::at(
+            0,
+            "the file was saved with a byte-order mark (BOM); save it as UTF-8 without BOM",
+        )
+        .with_note(
+            "OpenGL's compiler refuses the three invisible bytes a BOM puts before `#version`",
+        ));
+    }
     if let Some(nul) = bytes.iter().position(|&b| b == 0) {
         return Err(
             InputProblem::at(nul, "the file contains a NUL byte").with_note(

@@ -12,6 +12,8 @@ pub mod bindings;
 pub mod declarations;
 pub mod diagnostic;
 pub mod geometry;
+pub mod gl_rules;
+pub mod inert;
 pub mod limits;
 pub mod parse;
 pub mod passthrough;
@@ -22,6 +24,7 @@ pub mod splice;
 pub mod stage;
 pub mod types;
 pub mod unroll;
+pub mod words;
 
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
@@ -54,6 +57,13 @@ pub enum FrontendError {
     /// The student's shader is wrong; the diagnostics say where and why.
     #[error("{}", .0.render(false))]
     Invalid(Diagnostics),
+    /// Every stage compiles, but OpenGL does not link them into one program.
+    #[error("{}", .0.render(false))]
+    Unlinked(Diagnostics),
+    /// OpenGL accepts the shader, but the grader cannot translate it: the grader's
+    /// limitation, never the student's mistake.
+    #[error("OpenGL accepts `{}`, but shadergrade cannot translate it (a limitation of the grader, not a mistake in the shader; please report it):\n{}", .0.file.name, .0.render(false))]
+    Unsupported(Diagnostics),
     /// The grader's own rewrite produced something naga rejects: a bug in shadergrade.
     #[error("internal error in shadergrade while compiling `{path}`: {message}{}", .generated.as_ref().map(|p| format!(" (generated text saved to {})", p.display())).unwrap_or_default())]
     Internal {
@@ -71,6 +81,7 @@ impl FrontendError {
         matches!(
             self,
             FrontendError::Invalid(_)
+                | FrontendError::Unlinked(_)
                 | FrontendError::UnknownStage { .. }
                 | FrontendError::TimedOut { .. }
         )
@@ -86,6 +97,9 @@ pub struct ParsedShader {
     pub declarations: Declarations,
     version: VersionLine,
     pub geometry: Option<GeometryLayout>,
+    /// Whether glslang accepted the program this shader belongs to: a refusal after that
+    /// is the grader's limitation ([`FrontendError::Unsupported`]), not the student's.
+    accepted_by_gl: bool,
 }
 
 /// A shader validated by naga, with its generated text and its reflection.
@@ -214,17 +228,7 @@ pub fn parse_shader(
     stage: Stage,
     limits: &InputLimits,
 ) -> Result<ParsedShader, FrontendError> {
-    if let Err(problem) = limits::check_structure(&file.text, limits) {
-        let mut diagnostic = Diagnostic::error(problem.message);
-        if let Some(offset) = problem.offset {
-            let end = (offset + 1).min(file.text.len());
-            diagnostic = diagnostic.with_primary(offset..end, "");
-        }
-        if let Some(note) = problem.note {
-            diagnostic = diagnostic.with_note(note);
-        }
-        return Err(invalid(&file, vec![diagnostic]));
-    }
+    check_structure_of(&file, limits)?;
     let Some(version) = declarations::find_version(&file.text) else {
         return Err(invalid(
             &file,
@@ -322,6 +326,211 @@ pub fn parse_shader(
         declarations,
         version,
         geometry,
+        accepted_by_gl: false,
+    })
+}
+
+/// One file of a program, read but not yet parsed.
+#[derive(Clone, Debug)]
+pub struct StageFile {
+    pub file: SourceFile,
+    pub stage: Stage,
+    /// Whether a student wrote it; the framework's files are the grader's own.
+    pub student: bool,
+}
+
+/// Checks a whole program by OpenGL's rules (glslang compiles every stage and links
+/// them), then parses each stage for the rewrite. A refusal by glslang is the student's
+/// error on the student's file; a refusal by the grader's own parser after glslang
+/// accepted is [`FrontendError::Unsupported`]. Runs in a guarded thread.
+pub fn parse_program(
+    files: Vec<StageFile>,
+    limits: &InputLimits,
+) -> Result<Vec<ParsedShader>, FrontendError> {
+    let name = files
+        .iter()
+        .find(|f| f.student)
+        .or(files.first())
+        .map(|f| f.file.name.clone())
+        .unwrap_or_default();
+    let limits_for_thread = limits.clone();
+    guarded(&name, limits, move || {
+        parse_program_unguarded(files, &limits_for_thread)
+    })
+}
+
+fn parse_program_unguarded(
+    files: Vec<StageFile>,
+    limits: &InputLimits,
+) -> Result<Vec<ParsedShader>, FrontendError> {
+    // No parser, glslang's included, sees a file before the limits have bounded it.
+    for stage in &files {
+        check_structure_of(&stage.file, limits)?;
+    }
+    let texts: Vec<gl_rules::StageText<'_>> = files
+        .iter()
+        .map(|f| gl_rules::StageText {
+            file: &f.file,
+            stage: f.stage,
+            student: f.student,
+        })
+        .collect();
+    let judged =
+        gl_rules::check_program(&texts).map_err(|refused| refused_error(&files, refused))?;
+    files
+        .into_iter()
+        .zip(judged.preprocessed)
+        .map(|(f, preprocessed)| parse_accepted(f.file, f.stage, preprocessed, limits))
+        .collect()
+}
+
+/// What glslang's refusal means: the student's error, or the grader's own bug when a
+/// framework file is what does not compile.
+fn refused_error(files: &[StageFile], refused: gl_rules::Refused) -> FrontendError {
+    match refused {
+        gl_rules::Refused::Compile { stage, diagnostics } => {
+            let student = files
+                .iter()
+                .find(|f| f.stage == stage && f.file.name == diagnostics.file.name)
+                .is_none_or(|f| f.student);
+            if student {
+                FrontendError::Invalid(diagnostics)
+            } else {
+                FrontendError::Internal {
+                    path: diagnostics.file.name.clone(),
+                    message: format!(
+                        "a framework shader does not compile:\n{}",
+                        diagnostics.render(false)
+                    ),
+                    generated: None,
+                }
+            }
+        }
+        gl_rules::Refused::Link(diagnostics) => FrontendError::Unlinked(diagnostics),
+    }
+}
+
+/// Parses a shader that glslang has accepted. Where the file uses the preprocessor beyond
+/// `#version`, `#extension` and `#pragma`, the grader reads glslang's preprocessed text
+/// (same lines, macros expanded); its own diagnostics then still name the student's lines.
+fn parse_accepted(
+    file: SourceFile,
+    stage: Stage,
+    preprocessed: Option<String>,
+    limits: &InputLimits,
+) -> Result<ParsedShader, FrontendError> {
+    let text = preprocessed.unwrap_or_else(|| file.text.clone());
+    let text = match inert::blank_inert(&text) {
+        Some(blanked) => SourceFile::new(file.name.clone(), blanked),
+        None => SourceFile::new(file.name.clone(), text),
+    };
+    match parse_shader(text, stage, limits) {
+        Ok(parsed) if duplicate_block(&parsed).is_some() => {
+            let diagnostic = duplicate_block(&parsed).expect("checked");
+            Err(invalid(&parsed.file, vec![diagnostic]))
+        }
+        Ok(parsed) if fall_through(&parsed).is_some() => {
+            let diagnostic = fall_through(&parsed).expect("checked");
+            Err(FrontendError::Unsupported(Diagnostics {
+                file: parsed.file.clone(),
+                items: vec![diagnostic],
+            }))
+        }
+        Ok(mut parsed) => {
+            parsed.accepted_by_gl = true;
+            Ok(parsed)
+        }
+        // The driver's limits, which glslang does not check, are still the student's.
+        Err(FrontendError::Invalid(diagnostics))
+            if diagnostics
+                .items
+                .iter()
+                .all(|d| d.message.contains("(GL_MAX_")) =>
+        {
+            Err(FrontendError::Invalid(diagnostics))
+        }
+        Err(FrontendError::Invalid(diagnostics)) => Err(FrontendError::Unsupported(diagnostics)),
+        Err(other) => Err(other),
+    }
+}
+
+/// A `case` whose statements run on into `default` (`case 1: t = x; default: ...`):
+/// valid GLSL, but the SPIR-V the grader hands lavapipe for it loses the device, so it is
+/// refused as the grader's limitation on every backend alike.
+fn fall_through(parsed: &ParsedShader) -> Option<Diagnostic> {
+    use glsl_lang::ast::{JumpStatementData as J, StatementData as S};
+    use glsl_lang::visitor::{Host, Visit, Visitor};
+    struct Finder(Option<std::ops::Range<usize>>);
+    impl Visitor for Finder {
+        fn visit_switch_statement(&mut self, switch: &glsl_lang::ast::SwitchStatement) -> Visit {
+            let mut open: Option<std::ops::Range<usize>> = None;
+            for statement in &switch.body {
+                match &statement.content {
+                    S::CaseLabel(label) => {
+                        let default = matches!(label.content, glsl_lang::ast::CaseLabelData::Def);
+                        if let (Some(_), None, true) = (&open, &self.0, default) {
+                            self.0 = Some(declarations::span_of(&label.span));
+                        }
+                        open = None;
+                    }
+                    S::Jump(jump)
+                        if matches!(
+                            jump.content,
+                            J::Break | J::Continue | J::Return(_) | J::Discard
+                        ) =>
+                    {
+                        open = None
+                    }
+                    _ => open = Some(declarations::span_of(&statement.span)),
+                }
+            }
+            Visit::Children
+        }
+    }
+    let mut finder = Finder(None);
+    parsed.unit.visit(&mut finder);
+    finder.0.map(|range| {
+        Diagnostic::error("a `case` that runs on into `default:` is not supported by the grader yet")
+            .with_primary(range, "the statements above run on into this label")
+            .with_note("end the case with `break;` (OpenGL accepts this shader; this is the grader's limitation)")
+    })
+}
+
+/// Mesa refuses an interface block name used twice for the same storage in one stage
+/// (GLSL 4.50 section 4.3.9); glslang lets it through.
+fn duplicate_block(parsed: &ParsedShader) -> Option<Diagnostic> {
+    let blocks = &parsed.declarations.interface_blocks;
+    blocks.iter().enumerate().find_map(|(i, block)| {
+        let first = blocks[..i]
+            .iter()
+            .find(|b| b.name == block.name && b.direction == block.direction)?;
+        let word = match block.direction {
+            Direction::In => "in",
+            Direction::Out => "out",
+        };
+        Some(
+            Diagnostic::error(format!(
+                "the `{word}` block `{}` is declared twice",
+                block.name
+            ))
+            .with_primary(block.declaration.clone(), "declared again here")
+            .with_secondary(first.declaration.clone(), "first declared here")
+            .with_note("GLSL 4.50, section 4.3.9: a block name may be used once per storage qualifier in a shader"),
+        )
+    })
+}
+
+fn check_structure_of(file: &SourceFile, limits: &InputLimits) -> Result<(), FrontendError> {
+    limits::check_structure(&file.text, limits).map_err(|problem| {
+        let mut diagnostic = Diagnostic::error(problem.message);
+        if let Some(offset) = problem.offset {
+            let end = (offset + 1).min(file.text.len());
+            diagnostic = diagnostic.with_primary(offset..end, "");
+        }
+        if let Some(note) = problem.note {
+            diagnostic = diagnostic.with_note(note);
+        }
+        invalid(file, vec![diagnostic])
     })
 }
 
@@ -336,6 +545,19 @@ impl ParsedShader {
 
     /// Rewrites the shader for naga with the given link plan, then parses and validates it.
     pub fn compile(
+        &self,
+        plan: &LinkPlan,
+        form: &StageForm,
+    ) -> Result<CompiledShader, FrontendError> {
+        match self.compile_unjudged(plan, form) {
+            Err(FrontendError::Invalid(diagnostics)) if self.accepted_by_gl => {
+                Err(FrontendError::Unsupported(diagnostics))
+            }
+            other => other,
+        }
+    }
+
+    fn compile_unjudged(
         &self,
         plan: &LinkPlan,
         form: &StageForm,
@@ -545,7 +767,18 @@ pub fn validate_source(
     let name = file.name.clone();
     let limits_for_thread = limits.clone();
     guarded(&name, limits, move || {
-        parse_shader(file, stage, &limits_for_thread)?
+        let files = vec![StageFile {
+            file,
+            stage,
+            student: true,
+        }];
+        // One stage on its own: what its link says is that stage's error.
+        parse_program_unguarded(files, &limits_for_thread)
+            .map_err(|error| match error {
+                FrontendError::Unlinked(diagnostics) => FrontendError::Invalid(diagnostics),
+                other => other,
+            })?
+            .remove(0)
             .compile(&LinkPlan::default(), &StageForm::Native)
     })
 }

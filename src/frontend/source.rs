@@ -33,6 +33,21 @@ impl SourceFile {
         (line + 1, col)
     }
 
+    /// The byte range of a 1-based line, without its line break.
+    pub fn line_range(&self, line: usize) -> Option<Range<usize>> {
+        let start = *self.line_starts.get(line.checked_sub(1)?)?;
+        let end = self
+            .line_starts
+            .get(line)
+            .map_or(self.text.len(), |&next| next - 1);
+        let end = if self.text[start..end].ends_with('\r') {
+            end - 1
+        } else {
+            end
+        };
+        Some(start..end)
+    }
+
     /// The text of a byte range, clamped to the file.
     pub fn slice(&self, range: Range<usize>) -> &str {
         let end = range.end.min(self.text.len());

@@ -106,6 +106,31 @@ fn program_problem(error: ProgramError, file: Option<&str>) -> Problem {
                 diagnostics: Some(Box::new(diagnostics)),
             }
         }
+        ProgramError::Shader(FrontendError::Unlinked(diagnostics)) => Problem {
+            kind: ProblemKind::Link,
+            file: Some(diagnostics.file.name.clone()),
+            message: diagnostics
+                .items
+                .first()
+                .map(|d| d.message.clone())
+                .unwrap_or_default(),
+            rendered: Some(diagnostics.render(false)),
+            diagnostics: Some(Box::new(diagnostics)),
+        },
+        ProgramError::Shader(ref unsupported @ FrontendError::Unsupported(ref diagnostics)) => {
+            Problem {
+                kind: ProblemKind::Internal,
+                file: Some(diagnostics.file.name.clone()),
+                message: unsupported
+                    .to_string()
+                    .lines()
+                    .next()
+                    .unwrap_or_default()
+                    .to_owned(),
+                rendered: Some(diagnostics.render(false)),
+                diagnostics: Some(Box::new(diagnostics.clone())),
+            }
+        }
         ProgramError::Shader(
             error @ (FrontendError::TimedOut { .. } | FrontendError::UnknownStage { .. }),
         ) => Problem::new(ProblemKind::Compile, file, error.to_string()),
@@ -131,6 +156,8 @@ fn internal(message: impl Into<String>) -> Problem {
 impl Grader {
     pub fn new(backend: BackendChoice, data: GraderData) -> Result<Grader, DeviceError> {
         let started = Instant::now();
+        // glslang's first compile builds its built-in tables: overlap it with the device.
+        frontend::gl_rules::warm_up();
         let gpu = Gpu::open(backend)?;
         Ok(Grader {
             gpu,
@@ -150,26 +177,14 @@ impl Grader {
         }
     }
 
-    fn parse(&self, path: &Path) -> Result<ParsedShader, ProgramError> {
-        let stage = Stage::from_path(path).ok_or_else(|| FrontendError::UnknownStage {
-            path: path.display().to_string(),
-        })?;
-        let file = frontend::read_source(path, &self.limits)?;
-        let limits = self.limits.clone();
-        Ok(frontend::guarded(
-            &file.name.clone(),
-            &self.limits,
-            move || frontend::parse_shader(file, stage, &limits),
-        )?)
-    }
-
-    /// Parses every stage of a program spec, with student files from `student_dir`.
+    /// Reads every stage of a program spec, with student files from `student_dir`, and
+    /// parses them once OpenGL's rules (glslang) have accepted the program.
     fn parse_program(
         &self,
         spec: &ProgramSpec,
         student_dir: &Path,
     ) -> Result<Vec<ParsedShader>, Problem> {
-        let mut parsed = Vec::new();
+        let mut files = Vec::new();
         for reference in spec.files() {
             let path = self.shader_path(reference, student_dir);
             if !path.is_file() {
@@ -183,12 +198,24 @@ impl Grader {
                     ),
                 ));
             }
-            parsed.push(
-                self.parse(&path)
-                    .map_err(|e| program_problem(e, Some(reference.file_name())))?,
-            );
+            let stage = Stage::from_path(&path).ok_or_else(|| {
+                program_problem(
+                    FrontendError::UnknownStage {
+                        path: path.display().to_string(),
+                    }
+                    .into(),
+                    Some(reference.file_name()),
+                )
+            })?;
+            let file = frontend::read_source(&path, &self.limits)
+                .map_err(|e| program_problem(e.into(), Some(reference.file_name())))?;
+            files.push(frontend::StageFile {
+                file,
+                stage,
+                student: matches!(reference, ShaderRef::Student(_)),
+            });
         }
-        Ok(parsed)
+        frontend::parse_program(files, &self.limits).map_err(|e| program_problem(e.into(), None))
     }
 
     /// Builds a vertex + fragment program from its spec.

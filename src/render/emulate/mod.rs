@@ -361,6 +361,15 @@ fn unsupported(file: &crate::frontend::SourceFile, message: String) -> ProgramEr
     }))
 }
 
+/// A varying OpenGL passes between stages but the emulated stages cannot carry (a struct
+/// or matrix member): the grader's limitation, not the student's mistake.
+fn cannot_carry(file: &crate::frontend::SourceFile, message: String) -> ProgramError {
+    ProgramError::Shader(FrontendError::Unsupported(Diagnostics {
+        file: file.clone(),
+        items: vec![Diagnostic::error(message)],
+    }))
+}
+
 impl EmulatedProgram {
     /// The emulated program of a vertex shader, an optional geometry shader and a fragment
     /// shader, drawing `instances` instances into targets with `samples` samples per pixel.
@@ -458,7 +467,7 @@ impl EmulatedProgram {
         let vertex_record = Record::of_read(&vertex.declarations, Direction::Out, |key| {
             vertex_readers.iter().any(|k| k == key)
         })
-        .map_err(|u| unsupported(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
+        .map_err(|u| cannot_carry(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
         // One thread runs every instance of its vertex where they share nothing but their
         // inputs. Without a geometry stage, primitive assembly reads the vertices' code
         // words, packed for all instances where one thread runs them all.
@@ -519,7 +528,7 @@ impl EmulatedProgram {
                 let record = Record::of_read(&geometry.declarations, Direction::Out, |key| {
                     fragment_reads.iter().any(|k| k == key)
                 })
-                .map_err(|u| unsupported(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
+                .map_err(|u| cannot_carry(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
                 // Invocations of one primitive run in one thread where nothing but their
                 // inputs is shared between them (see `generate::geometry_stage`).
                 let fused =

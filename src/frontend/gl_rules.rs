@@ -1,0 +1,667 @@
+//! OpenGL's rules, judged by glslang, the Khronos reference front end.
+//!
+//! naga's GLSL front end is far more lenient than an OpenGL driver, and the rewrite that
+//! feeds it refuses some valid GLSL. So before anything else reads a program, every stage
+//! of it (the student's files and the framework's) is compiled and the stages linked by
+//! glslang with OpenGL semantics (`Target::None`: the GL GLSL rules, without the
+//! GL-SPIR-V rules that demand locations on loose uniforms). Its verdict decides what
+//! compiles and links; its messages are put on the student's own file and line. What it
+//! accepts and the grader cannot translate is the grader's limitation, not the student's
+//! mistake (see [`super::FrontendError::Unsupported`]).
+//!
+//! glslang does not depend on the GPU driver, so Vulkan, GL, a GPU or none give the same
+//! verdict.
+
+use std::ops::Range;
+use std::sync::OnceLock;
+
+use glslang::{
+    CompilerOptions, ShaderInput, ShaderMessage, ShaderSource, ShaderStage, SourceLanguage, Target,
+};
+
+use super::diagnostic::{Diagnostic, Diagnostics};
+use super::source::SourceFile;
+use super::stage::Stage;
+use super::words;
+
+/// One stage of a program, as glslang is to judge it.
+#[derive(Clone, Copy, Debug)]
+pub struct StageText<'a> {
+    pub file: &'a SourceFile,
+    pub stage: Stage,
+    /// Whether a student wrote it (the framework's own files are the grader's).
+    pub student: bool,
+}
+
+/// What glslang said against a program.
+#[derive(Clone, Debug)]
+pub enum Refused {
+    /// A stage does not compile; its diagnostics are on that stage's file.
+    Compile {
+        stage: Stage,
+        diagnostics: Diagnostics,
+    },
+    /// The stages compile but do not link; the diagnostics are on the student's file.
+    Link(Diagnostics),
+}
+
+impl Refused {
+    pub fn into_diagnostics(self) -> Diagnostics {
+        match self {
+            Refused::Compile { diagnostics, .. } | Refused::Link(diagnostics) => diagnostics,
+        }
+    }
+}
+
+fn compiler() -> Option<&'static glslang::Compiler> {
+    glslang::Compiler::acquire()
+}
+
+fn glslang_stage(stage: Stage) -> ShaderStage {
+    match stage {
+        Stage::Vertex => ShaderStage::Vertex,
+        Stage::Geometry => ShaderStage::Geometry,
+        Stage::Fragment => ShaderStage::Fragment,
+        Stage::Compute => ShaderStage::Compute,
+    }
+}
+
+/// Macros the lab's driver predefines for extensions it has and glslang does not define.
+const DRIVER_MACROS: [(&str, Option<&str>); 1] =
+    [("GL_ARB_shader_viewport_layer_array", Some("1"))];
+
+/// The limits of the lab's driver where they differ from glslang's defaults (Mesa's
+/// llvmpipe: 1024 output vertices; it does not hold a geometry shader to its total output
+/// components at compile or link time).
+fn driver_limits() -> &'static glslang::limits::ResourceLimits {
+    static LIMITS: OnceLock<glslang::limits::ResourceLimits> = OnceLock::new();
+    LIMITS.get_or_init(|| {
+        let mut limits = glslang::limits::ResourceLimits::default();
+        limits.set_max_geometry_output_vertices(1024);
+        limits.set_max_geometry_total_output_components(1 << 20);
+        limits
+    })
+}
+
+fn input<'a>(
+    source: &'a ShaderSource,
+    stage: Stage,
+    options: &CompilerOptions,
+) -> Result<ShaderInput<'a>, glslang::error::GlslangError> {
+    ShaderInput::new_with_limits(
+        source,
+        driver_limits(),
+        glslang_stage(stage),
+        options,
+        Some(&DRIVER_MACROS[..]),
+        None,
+    )
+}
+
+fn options() -> CompilerOptions {
+    CompilerOptions {
+        source_language: SourceLanguage::GLSL,
+        target: Target::None(None),
+        version_profile: None,
+        messages: ShaderMessage::DEFAULT
+            | ShaderMessage::DISPLAY_ERROR_COLUMN
+            | ShaderMessage::SUPPRESS_WARNINGS,
+    }
+}
+
+static WARM: OnceLock<()> = OnceLock::new();
+
+/// Builds glslang's built-in symbol tables (the first compile in a process pays for
+/// them) on a thread of its own, so that it overlaps with opening the GPU device.
+pub fn warm_up() {
+    WARM.get_or_init(|| {
+        std::thread::Builder::new()
+            .name("shadergrade-glslang-warm-up".into())
+            .spawn(|| {
+                for stage in [Stage::Vertex, Stage::Geometry, Stage::Fragment] {
+                    let text = if stage == Stage::Geometry {
+                        "#version 450 core\nlayout(triangles) in;\nlayout(triangle_strip, max_vertices = 3) out;\nvoid main() {}\n"
+                    } else {
+                        "#version 450 core\nvoid main() {}\n"
+                    };
+                    let file = SourceFile::new("warm-up", text);
+                    let _ = check_stage(&file, stage);
+                }
+            })
+            .ok();
+    });
+}
+
+/// One message of glslang's info log.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LogMessage {
+    pub error: bool,
+    /// 1-based line and column, where glslang gave them.
+    pub line: Option<usize>,
+    pub column: Option<usize>,
+    /// The token glslang quotes (`'tex_coord' : redefinition`), if any.
+    pub token: String,
+    pub text: String,
+    /// The lines that follow a link message and detail it.
+    pub details: Vec<String>,
+}
+
+/// Reads glslang's info log: `ERROR: 0:12:5: 'token' : message`, link messages
+/// (`ERROR: Linking vertex and fragment stages: ...`) and their indented details.
+pub fn parse_log(log: &str) -> Vec<LogMessage> {
+    let mut messages: Vec<LogMessage> = Vec::new();
+    for raw in log.lines() {
+        let line = raw.trim_end();
+        let (error, rest) = if let Some(rest) = line.strip_prefix("ERROR: ") {
+            (true, rest)
+        } else if let Some(rest) = line.strip_prefix("WARNING: ") {
+            (false, rest)
+        } else {
+            if !line.trim().is_empty() {
+                if let Some(last) = messages.last_mut() {
+                    last.details.push(line.trim().to_owned());
+                }
+            }
+            continue;
+        };
+        // The closing count ("1 compilation errors.  No code generated.") says nothing new.
+        let (line_no, column, body) = location(rest);
+        let (token, text) = match body.strip_prefix('\'') {
+            Some(quoted) => match quoted.split_once("' : ") {
+                Some((token, text)) => (token.to_owned(), text.trim().to_owned()),
+                None => (String::new(), body.trim().to_owned()),
+            },
+            None => (String::new(), body.trim().to_owned()),
+        };
+        messages.push(LogMessage {
+            error,
+            line: line_no,
+            column,
+            token,
+            text,
+            details: Vec::new(),
+        });
+    }
+    messages
+}
+
+/// Splits `0:12:5: rest` (string, line, column) off a message.
+fn location(rest: &str) -> (Option<usize>, Option<usize>, &str) {
+    let mut parts = rest.splitn(4, ':');
+    let (Some(string), Some(line)) = (parts.next(), parts.next()) else {
+        return (None, None, rest);
+    };
+    if string.trim().parse::<u32>().is_err() {
+        return (None, None, rest);
+    }
+    let Ok(line) = line.trim().parse::<usize>() else {
+        return (None, None, rest);
+    };
+    let third = parts.next().unwrap_or("");
+    match third.trim().parse::<usize>() {
+        Ok(column) => (
+            Some(line),
+            Some(column),
+            parts.next().unwrap_or("").trim_start(),
+        ),
+        Err(_) => {
+            let start = rest.len() - third.len() - parts.next().map_or(0, |p| p.len() + 1);
+            (Some(line), None, rest[start..].trim_start())
+        }
+    }
+}
+
+/// The byte range a message points at: its token on its line when the token is there,
+/// else the column's character, else the whole line.
+fn range_of(file: &SourceFile, message: &LogMessage) -> Range<usize> {
+    let Some(line) = message.line else {
+        return 0..0;
+    };
+    let Some(line_range) = file.line_range(line) else {
+        return file.text.len()..file.text.len();
+    };
+    let text = &file.text[line_range.clone()];
+    let from = message
+        .column
+        .map(|c| {
+            text.char_indices()
+                .nth(c.saturating_sub(1))
+                .map_or(text.len(), |(i, _)| i)
+        })
+        .unwrap_or(0);
+    let token = message.token.trim();
+    if !token.is_empty() {
+        let found = text[from..]
+            .find(token)
+            .map(|i| from + i)
+            .or_else(|| text.find(token));
+        if let Some(i) = found {
+            return line_range.start + i..line_range.start + i + token.len();
+        }
+    }
+    if message.column.is_some() && from < text.len() {
+        let end = text[from..]
+            .chars()
+            .next()
+            .map_or(from, |c| from + c.len_utf8());
+        return line_range.start + from..line_range.start + end;
+    }
+    let trimmed_start = text.len() - text.trim_start().len();
+    line_range.start + trimmed_start..line_range.start + text.trim_end().len()
+}
+
+fn diagnostics_of(file: &SourceFile, stage: Stage, log: &str) -> Diagnostics {
+    let mut items: Vec<Diagnostic> = parse_log(log)
+        .into_iter()
+        .filter(|m| m.error)
+        .filter(|m| !m.text.contains("compilation errors.") && m.text != "compilation terminated")
+        .map(|m| {
+            let said = words::compile_message(&m, stage);
+            let mut diagnostic = Diagnostic::error(said.message);
+            if let Some(range) = words::better_range(file, &m) {
+                diagnostic = diagnostic.with_primary(range, said.label);
+            } else if m.line.is_some() {
+                diagnostic = diagnostic.with_primary(range_of(file, &m), said.label);
+            }
+            for note in said.notes {
+                diagnostic = diagnostic.with_note(note);
+            }
+            diagnostic
+        })
+        .collect();
+    // glslang goes on after an error with a guessed type; what it then says on the same
+    // line follows from the first error (`x` undeclared, then "cannot convert from float").
+    let mut lines_seen = Vec::new();
+    items.retain(
+        |d| match d.primary_range().map(|r| file.line_col(r.start).0) {
+            Some(line) if lines_seen.contains(&line) => false,
+            Some(line) => {
+                lines_seen.push(line);
+                true
+            }
+            None => true,
+        },
+    );
+    if items.is_empty() {
+        items.push(Diagnostic::error(format!(
+            "OpenGL does not compile this {stage} shader"
+        )));
+    }
+    Diagnostics {
+        file: file.clone(),
+        items,
+    }
+}
+
+/// Compiles one stage on its own. Returns the diagnostics when OpenGL's rules refuse it.
+pub fn check_stage(file: &SourceFile, stage: Stage) -> Result<(), Refused> {
+    let compiler = compiler().ok_or_else(|| unavailable(file, stage))?;
+    let source = ShaderSource::from(file.text.as_str());
+    let options = options();
+    let input =
+        input(&source, stage, &options).map_err(|error| setup_refusal(file, stage, error))?;
+    match compiler.create_shader(input) {
+        Ok(_) => Ok(()),
+        Err(error) => Err(Refused::Compile {
+            stage,
+            diagnostics: diagnostics_of(file, stage, &error_log(&error)),
+        }),
+    }
+}
+
+fn error_log(error: &glslang::error::GlslangError) -> String {
+    use glslang::error::GlslangError as E;
+    match error {
+        E::PreprocessError(log) | E::ParseError(log) | E::MapIoError(log) | E::LinkError(log) => {
+            log.log.clone()
+        }
+        other => other.to_string(),
+    }
+}
+
+fn unavailable(file: &SourceFile, stage: Stage) -> Refused {
+    Refused::Compile {
+        stage,
+        diagnostics: Diagnostics {
+            file: file.clone(),
+            items: vec![Diagnostic::error("glslang could not be started")],
+        },
+    }
+}
+
+/// glslang's own checks of the `#version` line before it compiles anything.
+fn setup_refusal(file: &SourceFile, stage: Stage, error: glslang::error::GlslangError) -> Refused {
+    let first_line = file.line_range(1).unwrap_or(0..0);
+    let diagnostic = Diagnostic::error(format!(
+        "OpenGL does not accept this `#version` line ({error})"
+    ))
+    .with_primary(first_line, "")
+    .with_note(words::VERSION_HINT);
+    Refused::Compile {
+        stage,
+        diagnostics: Diagnostics {
+            file: file.clone(),
+            items: vec![diagnostic],
+        },
+    }
+}
+
+/// What glslang made of a program it accepts.
+#[derive(Clone, Debug)]
+pub struct Judged {
+    /// Each stage's preprocessed text (macros expanded, lines kept), for the stages that
+    /// use the preprocessor beyond `#version`, `#extension` and `#pragma`.
+    pub preprocessed: Vec<Option<String>>,
+}
+
+/// Whether a shader uses the preprocessor for more than its version, extensions and
+/// pragmas (a macro, a conditional, `#line`): the grader then reads glslang's
+/// preprocessed text.
+pub fn uses_preprocessor(text: &str) -> bool {
+    text.lines().any(|line| {
+        let line = line.trim_start();
+        let Some(directive) = line.strip_prefix('#') else {
+            return false;
+        };
+        let word: String = directive
+            .trim_start()
+            .chars()
+            .take_while(|c| c.is_ascii_alphabetic())
+            .collect();
+        !matches!(word.as_str(), "version" | "extension" | "pragma" | "")
+    }) || text.contains("__LINE__")
+        || text.contains("__FILE__")
+        || text.contains("__VERSION__")
+}
+
+/// glslang's preprocessed text with the original's line structure: the same number of
+/// lines, each macro's expansion on the line of its use.
+fn preprocessed_text(shader: &glslang::Shader<'_>, original: &str) -> String {
+    let code = shader.get_preprocessed_code();
+    let wanted = original.lines().count().max(1);
+    let mut lines: Vec<&str> = code.lines().collect();
+    // glslang may end without the original's trailing empty lines, or add one.
+    while lines.len() > wanted && lines.last().is_some_and(|l| l.trim().is_empty()) {
+        lines.pop();
+    }
+    let mut text = lines.join("\n");
+    for _ in lines.len()..wanted {
+        text.push('\n');
+    }
+    text.push('\n');
+    text
+}
+
+/// Compiles every stage and links them, as the lab's OpenGL driver would.
+pub fn check_program(stages: &[StageText<'_>]) -> Result<Judged, Refused> {
+    let compiler = match compiler() {
+        Some(c) => c,
+        None => return Err(unavailable(stages[0].file, stages[0].stage)),
+    };
+    let options = options();
+    let sources: Vec<ShaderSource> = stages
+        .iter()
+        .map(|s| ShaderSource::from(as_mesa_reads(s.file, s.stage)))
+        .collect();
+    let mut shaders = Vec::new();
+    for (stage, source) in stages.iter().zip(&sources) {
+        if let Some(diagnostic) = driver_rules(stage.file) {
+            return Err(Refused::Compile {
+                stage: stage.stage,
+                diagnostics: Diagnostics {
+                    file: stage.file.clone(),
+                    items: vec![diagnostic],
+                },
+            });
+        }
+        let input = input(source, stage.stage, &options)
+            .map_err(|error| setup_refusal(stage.file, stage.stage, error))?;
+        match compiler.create_shader(input) {
+            Ok(shader) => shaders.push(shader),
+            Err(error) => {
+                return Err(Refused::Compile {
+                    stage: stage.stage,
+                    diagnostics: diagnostics_of(stage.file, stage.stage, &error_log(&error)),
+                })
+            }
+        }
+    }
+    let preprocessed = stages
+        .iter()
+        .zip(&shaders)
+        .map(|(stage, shader)| {
+            uses_preprocessor(&stage.file.text).then(|| preprocessed_text(shader, &stage.file.text))
+        })
+        .collect();
+    let mut program = compiler.create_program();
+    for shader in &shaders {
+        program.add_shader(shader);
+    }
+    match program.link() {
+        Ok(()) => Ok(Judged { preprocessed }),
+        Err(error) => Err(Refused::Link(link_diagnostics(stages, &error_log(&error)))),
+    }
+}
+
+fn link_diagnostics(stages: &[StageText<'_>], log: &str) -> Diagnostics {
+    let student = stages.iter().find(|s| s.student).unwrap_or(&stages[0]);
+    if log.contains("must specify a layout(max_vertices") {
+        let geometry = stages
+            .iter()
+            .find(|s| s.stage == Stage::Geometry)
+            .unwrap_or(student);
+        let text = &geometry.file.text;
+        let range = text
+            .match_indices("layout")
+            .map(|(i, _)| i)
+            .find(|&i| {
+                text[i..]
+                    .split(';')
+                    .next()
+                    .is_some_and(|d| d.trim_end().ends_with("out"))
+            })
+            .map(|i| i..i + text[i..].find(';').unwrap_or(0) + 1)
+            .unwrap_or(text.len()..text.len());
+        return Diagnostics {
+            file: geometry.file.clone(),
+            items: vec![Diagnostic::error("the geometry shader does not declare `max_vertices`")
+                .with_primary(range, "")
+                .with_note("declare the most vertices one invocation emits: `layout(triangle_strip, max_vertices = 3) out;`")],
+        };
+    }
+    let items = parse_log(log)
+        .into_iter()
+        .filter(|m| m.error)
+        .map(|m| {
+            let said = words::link_message(&m, stages, student);
+            let mut diagnostic = Diagnostic::error(said.message);
+            if let Some(range) = said.range {
+                diagnostic = diagnostic.with_primary(range, said.label);
+            }
+            for note in said.notes {
+                diagnostic = diagnostic.with_note(note);
+            }
+            diagnostic
+        })
+        .collect();
+    Diagnostics {
+        file: student.file.clone(),
+        items,
+    }
+}
+
+/// The text glslang is to judge, where Mesa reads a construct differently: Mesa (like the
+/// revised ARB_shader_viewport_layer_array) makes `gl_Layer` a member of the vertex
+/// shader's `gl_PerVertex`, so a redeclaration may name it; glslang keeps it outside the
+/// block. The member is blanked in place (same lines and columns) for glslang.
+fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
+    let mut text = file.text.clone();
+    if stage != Stage::Vertex {
+        return text;
+    }
+    let mut from = 0;
+    while let Some(found) = text[from..].find("gl_PerVertex") {
+        let at = from + found;
+        from = at + "gl_PerVertex".len();
+        let before = text[..at].trim_end();
+        if !before.ends_with("out") {
+            continue;
+        }
+        let Some(open) = text[from..].find('{').map(|i| from + i) else {
+            break;
+        };
+        let Some(close) = text[open..].find('}').map(|i| open + i) else {
+            break;
+        };
+        let body = text[open + 1..close].to_owned();
+        let mut offset = open + 1;
+        for member in body.split_inclusive(';') {
+            let words: Vec<&str> = member.trim_end_matches(';').split_whitespace().collect();
+            if words.last() == Some(&"gl_Layer") {
+                let blank: String = member
+                    .chars()
+                    .map(|c| if c == '\n' || c == '\r' { c } else { ' ' })
+                    .collect();
+                text.replace_range(offset..offset + member.len(), &blank);
+            }
+            offset += member.len();
+        }
+        from = close;
+    }
+    text
+}
+
+/// Rules of the lab's driver (Mesa) that glslang does not hold a desktop shader to: the
+/// core profile (the lab's context has no compatibility profile), and `#extension`
+/// before any code (GLSL 4.50 section 3.3).
+fn driver_rules(file: &SourceFile) -> Option<Diagnostic> {
+    let mut code_seen = false;
+    let mut in_comment = false;
+    for line_number in 1..=file.text.lines().count() {
+        let range = file.line_range(line_number)?;
+        let line = &file.text[range.clone()];
+        let trimmed = line.trim_start();
+        if !in_comment {
+            if let Some(directive) = trimmed.strip_prefix('#') {
+                let words: Vec<&str> = directive.split_whitespace().collect();
+                match words.first().copied() {
+                    Some("version") if words.get(2) == Some(&"compatibility") => {
+                        return Some(
+                            Diagnostic::error(
+                                "the lab's OpenGL context has no compatibility profile",
+                            )
+                            .with_primary(range, "")
+                            .with_note(VERSION_NOTE),
+                        );
+                    }
+                    Some("extension") if code_seen => {
+                        return Some(
+                            Diagnostic::error("`#extension` must come before any code")
+                                .with_primary(range.start + line.len() - trimmed.len()..range.end, "")
+                                .with_note("GLSL 4.50, section 3.3: extension directives go right after `#version`, before the first declaration"),
+                        );
+                    }
+                    _ => {}
+                }
+                continue;
+            }
+        }
+        // Does this line hold code outside comments?
+        let mut rest = line;
+        while !rest.is_empty() {
+            if in_comment {
+                match rest.find("*/") {
+                    Some(end) => {
+                        in_comment = false;
+                        rest = &rest[end + 2..];
+                    }
+                    None => rest = "",
+                }
+                continue;
+            }
+            let rest_trimmed = rest.trim_start();
+            if rest_trimmed.is_empty() || rest_trimmed.starts_with("//") {
+                break;
+            }
+            if let Some(after) = rest_trimmed.strip_prefix("/*") {
+                in_comment = true;
+                rest = after;
+                continue;
+            }
+            code_seen = true;
+            break;
+        }
+    }
+    None
+}
+
+const VERSION_NOTE: &str = words::VERSION_HINT;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn refused(text: &str, stage: Stage) -> Option<String> {
+        let file = SourceFile::new("shader.glsl", text);
+        check_program(&[StageText {
+            file: &file,
+            stage,
+            student: true,
+        }])
+        .err()
+        .map(|r| r.into_diagnostics().render(false))
+    }
+
+    #[test]
+    fn glslang_judges_by_gl_rules() {
+        assert!(refused("#version 450 core\nvoid main() {}\n", Stage::Fragment).is_none());
+        let clash = refused(
+            "#version 450 core\nin vec2 tex_coord;\nout Data { vec2 tex_coord; };\nvoid main() {}\n",
+            Stage::Vertex,
+        )
+        .unwrap();
+        assert!(clash.contains("shader.glsl:3"), "{clash}");
+        let layer = refused(
+            "#version 450 core\nlayout(triangles) in;\nlayout(triangle_strip, max_vertices = 3) out;\nvoid main() { gl_Layer = uint(2); }\n",
+            Stage::Geometry,
+        )
+        .unwrap();
+        assert!(
+            layer.contains("`uint`") && layer.contains("`gl_Layer`") && !layer.contains("Layer'"),
+            "{layer}"
+        );
+    }
+
+    #[test]
+    fn the_drivers_own_rules_hold() {
+        let late = refused(
+            "#version 450 core\n/* a comment */\nvoid f() {}\n#extension GL_ARB_shader_viewport_layer_array : require\nvoid main() {}\n",
+            Stage::Vertex,
+        )
+        .unwrap();
+        assert!(
+            late.contains("before any code") && late.contains("shader.glsl:4"),
+            "{late}"
+        );
+        assert!(refused(
+            "#version 450 core\n// comment\n/* block\n comment */\n#extension GL_ARB_shader_viewport_layer_array : require\nvoid main() { gl_Layer = 1; }\n",
+            Stage::Vertex
+        )
+        .is_none());
+        assert!(refused(
+            "#version 450 compatibility\nvoid main() {}\n",
+            Stage::Fragment
+        )
+        .unwrap()
+        .contains("compatibility"));
+    }
+
+    #[test]
+    fn the_drivers_extension_macro_is_defined() {
+        assert!(refused(
+            "#version 450 core\n#ifndef GL_ARB_shader_viewport_layer_array\n#error no layer\n#endif\nvoid main() {}\n",
+            Stage::Vertex
+        )
+        .is_none());
+    }
+}

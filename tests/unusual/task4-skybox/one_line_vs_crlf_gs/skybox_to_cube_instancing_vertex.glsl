@@ -1,0 +1,2 @@
+#version 450 core
+/* Unusual case task4-skybox/one_line_vs_crlf_gs (vertex part): everything after #version on one line, no trailing newline. */ layout(std140, binding = 2) uniform CubeMapData { mat4 cube_projection; mat4 cube_views[6]; vec3 cube_center; }; in vec3 position; out VertexData { vec3 direction; } out_data; flat out int vs_layer; void main() { mat3 r = mat3(cube_views[gl_InstanceID]); vec4 c = cube_projection * vec4(r * position, 0.0) + cube_projection[3]; out_data.direction = position, vs_layer = gl_InstanceID, gl_Position = c.xyww; }
