@@ -1,10 +1,13 @@
 //! Words that change nothing the grader measures, blanked out of a shader that OpenGL has
 //! accepted before the grader's own parser and naga read it: `invariant` and `precise`
 //! (they only forbid optimisations that could change a value in its last bits),
-//! precision qualifiers and `precision` statements (no effect in desktop GLSL), and
+//! precision qualifiers and `precision` statements (no effect in desktop GLSL), `smooth`
+//! (the default interpolation), and
 //! stream 0 written out (`layout(stream = 0)`, `EmitStreamVertex(0)`,
 //! `EndStreamPrimitive(0)`: without transform feedback stream 0 is the only stream, and
-//! the same as `EmitVertex()` and `EndPrimitive()`).
+//! the same as `EmitVertex()` and `EndPrimitive()`), `column_major` in a layout (the
+//! default), and `const` on a function parameter (it only forbids writes, which OpenGL's
+//! compiler has already checked).
 //!
 //! Every edit keeps the text's length and line breaks, so every byte offset, and so every
 //! line and column of a later diagnostic, stays where the student wrote it.
@@ -102,9 +105,21 @@ pub fn blank_inert(text: &str) -> Option<String> {
     // (range, replacement); a replacement shorter than its range is padded with spaces.
     let mut edits: Vec<(Range<usize>, String)> = Vec::new();
     let mut i = 0;
+    let (mut braces, mut parens) = (0i32, 0i32);
     while i < tokens.len() {
         let t = &tokens[i];
+        match &text[t.range.clone()] {
+            "{" => braces += 1,
+            "}" => braces -= 1,
+            "(" => parens += 1,
+            ")" => parens -= 1,
+            _ => {}
+        }
         match word(t) {
+            // A parameter of a function prototype: `void f(const in vec3 p)`.
+            Some("const") if braces == 0 && parens > 0 => {
+                edits.push((t.range.clone(), String::new()))
+            }
             Some("precision") => {
                 // `precision highp float;` as a whole.
                 let end = (i..tokens.len()).find(|&j| punct(tokens.get(j), ";"));
@@ -133,7 +148,9 @@ pub fn blank_inert(text: &str) -> Option<String> {
                     _ => edits.push((t.range.clone(), String::new())),
                 }
             }
-            Some("precise" | "highp" | "mediump" | "lowp") => {
+            // `smooth` is the default interpolation; written out, naga reads it as another
+            // sampling than the unqualified output of the previous stage.
+            Some("precise" | "highp" | "mediump" | "lowp" | "smooth") => {
                 edits.push((t.range.clone(), String::new()))
             }
             Some(name @ ("EmitStreamVertex" | "EndStreamPrimitive")) => {
@@ -154,7 +171,7 @@ pub fn blank_inert(text: &str) -> Option<String> {
                 }
             }
             Some("layout") if punct(tokens.get(i + 1), "(") => {
-                if let Some((edit, next)) = layout_without_stream_zero(text, &tokens, i) {
+                if let Some((edit, next)) = layout_without_inert_entries(text, &tokens, i) {
                     edits.push(edit);
                     i = next;
                     continue;
@@ -215,10 +232,11 @@ fn is_type_word(word: Option<&str>) -> bool {
     )
 }
 
-/// `layout(stream = 0, ...)` without its `stream = 0`: the whole qualifier blanked when
-/// nothing else is in it, and a declaration of nothing but it (`layout(stream = 0) out;`)
-/// blanked too. Returns the edit and the index of the token after it.
-fn layout_without_stream_zero(
+/// `layout(stream = 0, column_major, ...)` without its inert entries: the whole qualifier
+/// blanked when nothing else is in it, and a declaration of nothing but it
+/// (`layout(stream = 0) out;`) blanked too. Returns the edit and the index of the token
+/// after it.
+fn layout_without_inert_entries(
     text: &str,
     tokens: &[Token],
     at: usize,
@@ -229,7 +247,7 @@ fn layout_without_stream_zero(
     let before = entries.len();
     entries.retain(|entry| {
         let words: Vec<&str> = entry.iter().map(|t| &text[t.range.clone()]).collect();
-        words != ["stream", "=", "0"]
+        words != ["stream", "=", "0"] && words != ["column_major"]
     });
     if entries.len() == before {
         return None;
@@ -242,7 +260,7 @@ fn layout_without_stream_zero(
             .take(2)
             .map(|t| &text[t.range.clone()])
             .collect();
-        if words == ["out", ";"] {
+        if words == ["out", ";"] || words == ["uniform", ";"] {
             return Some((
                 (start..tokens[close + 2].range.end, String::new()),
                 close + 3,
@@ -287,6 +305,7 @@ mod tests {
             "out vec4 x;"
         );
         assert_eq!(blanked("precise vec4 p = a * b;"), "vec4 p = a * b;");
+        assert_eq!(blanked("smooth in vec3 n;"), "in vec3 n;");
         assert_eq!(
             blanked("// highp in a comment\nfloat x;"),
             "// highp in a comment float x;"
@@ -306,6 +325,21 @@ mod tests {
         assert_eq!(
             blanked("layout(triangle_strip, stream = 0, max_vertices = 3) out;"),
             "layout(triangle_strip, max_vertices = 3) out;"
+        );
+    }
+
+    #[test]
+    fn const_parameters_and_column_major_are_blanked() {
+        assert_eq!(
+            blanked("void f(const in vec3 p, in const int n) { const float k = 1.0; }"),
+            "void f( in vec3 p, in int n) { const float k = 1.0; }"
+        );
+        assert_eq!(
+            blanked("layout(std140, binding = 2, column_major) uniform B { mat4 m; };"),
+            "layout(std140, binding = 2) uniform B { mat4 m; };"
+        );
+        assert!(
+            blank_inert("const int N = 3;\nlayout(row_major) uniform B { mat4 m; };").is_none()
         );
     }
 

@@ -232,14 +232,19 @@ pub fn parse_shader(
     let Some(version) = declarations::find_version(&file.text) else {
         return Err(invalid(
             &file,
-            vec![Diagnostic::error("the shader does not start with a `#version` line")
-                .with_primary(0..file.text.find('\n').unwrap_or(file.text.len()).min(1), "")
-                .with_note("the lab's shaders start with `#version 450 core` (any version from 330 to 460, core profile)")],
+            vec![
+                Diagnostic::error("the shader does not start with a `#version` line")
+                    .with_primary(
+                        0..file.text.find('\n').unwrap_or(file.text.len()).min(1),
+                        "",
+                    )
+                    .with_note(words::VERSION_HINT),
+            ],
         ));
     };
     match (version.number, version.profile.as_deref()) {
-        (Some(n), None | Some("core")) if (330..=460).contains(&n) => {}
-        (Some(n), Some(profile)) if (330..=460).contains(&n) => {
+        (Some(n), None | Some("core")) if (130..=460).contains(&n) => {}
+        (Some(n), Some(profile)) if (130..=460).contains(&n) => {
             return Err(invalid(
                 &file,
                 vec![
@@ -254,9 +259,7 @@ pub fn parse_shader(
                 &file,
                 vec![Diagnostic::error("unsupported GLSL version")
                     .with_primary(version.range.clone(), "")
-                    .with_note(
-                        "the lab uses OpenGL 4.5: write a version from 330 to 460, core profile",
-                    )],
+                    .with_note(words::VERSION_HINT)],
             ))
         }
     }

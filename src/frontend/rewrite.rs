@@ -23,8 +23,37 @@ use super::types::{GlslType, SamplerType};
 pub struct LinkPlan {
     pub input_locations: HashMap<String, u32>,
     pub output_locations: HashMap<String, u32>,
+    /// Outputs whose interpolation the next stage decides: GLSL 4.40+ lets the two stages
+    /// differ (the fragment shader's qualifier applies), wgpu wants them equal.
+    pub output_interpolation: HashMap<String, Vec<&'static str>>,
     pub block_bindings: HashMap<String, u32>,
     pub texture_units: HashMap<String, u32>,
+}
+
+/// What a non-void function returns where it runs off its end. GLSL allows a path without
+/// a `return` (the value is undefined there); naga does not, so the end of such a body
+/// gets `return T(0);` (dead code where every path already returns). `None` for `void`,
+/// for a body that ends in a `return`, and for types that `T(0)` does not construct.
+fn fallback_return(definition: &ast::FunctionDefinition, text: &str) -> Option<String> {
+    let ends_in_return = definition
+        .statement
+        .statement_list
+        .last()
+        .is_some_and(|last| {
+            matches!(&last.content, ast::StatementData::Jump(jump)
+            if matches!(jump.content, ast::JumpStatementData::Return(_)))
+        });
+    if ends_in_return {
+        return None;
+    }
+    let ty = &definition.prototype.ty.ty;
+    if ty.array_specifier.is_some() {
+        return None;
+    }
+    if !matches!(GlslType::from_ast(&ty.ty.content), GlslType::Numeric { .. }) {
+        return None;
+    }
+    Some(format!("{}(0)", &text[span_of(&ty.ty.span)]))
 }
 
 /// Which form the generated code takes.
@@ -353,7 +382,10 @@ pub fn rewrite(
         if let Some(location) = location {
             words.push(format!("layout(location = {location})"));
         }
-        let mut interpolation: Vec<&str> = v.interpolation.clone();
+        let mut interpolation: Vec<&str> = match plan.output_interpolation.get(&v.key) {
+            Some(next_stage) if v.direction == Direction::Out => next_stage.clone(),
+            _ => v.interpolation.clone(),
+        };
         if v.ty.is_integer() && needs_flat(v.direction) && !interpolation.contains(&"flat") {
             // GL lets a vertex shader output an integer without `flat`; naga insists on it.
             interpolation.retain(|q| *q != "smooth" && *q != "noperspective");
@@ -469,6 +501,14 @@ pub fn rewrite(
                         .rewrite(span_of(&definition.prototype.name.span), STUDENT_MAIN);
                 }
                 definition.statement.visit(&mut walker);
+                if let Some(fallback) = fallback_return(definition, text) {
+                    let body = span_of(&definition.statement.span);
+                    walker.splicer.insert(
+                        body.end.saturating_sub(1),
+                        format!(" return {fallback}; "),
+                        Origin::Synthetic,
+                    );
+                }
             }
             ExternalDeclarationData::Declaration(declaration) => {
                 if let ast::DeclarationData::FunctionPrototype(prototype) = &declaration.content {

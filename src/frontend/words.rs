@@ -10,7 +10,7 @@ use super::stage::Stage;
 
 /// What the lab's OpenGL 4.5 driver accepts as a version line.
 pub const VERSION_HINT: &str =
-    "the lab's OpenGL 4.5 accepts `#version` 330, 400, 410, 420, 430, 440 or 450, core profile (the lab's shaders start with `#version 450 core`)";
+    "the lab's OpenGL 4.5 core profile accepts `#version` 130 to 450 (the lab's shaders start with `#version 450 core`)";
 
 /// A message ready for a diagnostic.
 #[derive(Clone, Debug, Default)]

@@ -160,6 +160,7 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
         }
     }
     let mut upstream: Option<(BTreeMap<String, u32>, &ParsedShader)> = None;
+    let mut interpolation_overrides: Vec<(usize, String, Vec<&'static str>)> = Vec::new();
     for (index, stage) in stages.iter().enumerate() {
         let plan = &mut plans[index];
         plan.texture_units = units.clone();
@@ -224,6 +225,18 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
                             ),
                         ));
                     };
+                    let smooth = |q: &[&'static str]| -> Vec<&'static str> {
+                        q.iter().copied().filter(|w| *w != "smooth").collect()
+                    };
+                    if stage.stage == Stage::Fragment
+                        && smooth(&output.interpolation) != smooth(&input.interpolation)
+                    {
+                        interpolation_overrides.push((
+                            index - 1,
+                            output.key.clone(),
+                            input.interpolation.clone(),
+                        ));
+                    }
                     if output.type_text != input.type_text {
                         return Err(link_error(
                             &stage.file,
@@ -243,6 +256,9 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
         let outputs =
             assign_locations(stage.declarations.varyings(Direction::Out), &HashMap::new());
         upstream = Some((outputs, stage));
+    }
+    for (index, key, interpolation) in interpolation_overrides {
+        plans[index].output_interpolation.insert(key, interpolation);
     }
     Ok(plans)
 }
