@@ -2,7 +2,7 @@
 //! accepted before the grader's own parser and naga read it: `invariant` and `precise`
 //! (they only forbid optimisations that could change a value in its last bits),
 //! precision qualifiers and `precision` statements (no effect in desktop GLSL), `smooth`
-//! (the default interpolation), and
+//! (the default interpolation), the identity swizzle `.xyzw`, and
 //! stream 0 written out (`layout(stream = 0)`, `EmitStreamVertex(0)`,
 //! `EndStreamPrimitive(0)`: without transform feedback stream 0 is the only stream, and
 //! the same as `EmitVertex()` and `EndPrimitive()`), `column_major` in a layout (the
@@ -170,6 +170,11 @@ pub fn blank_inert(text: &str) -> Option<String> {
                     continue;
                 }
             }
+            // `.xyzw` (or `.rgba`, `.stpq`) of a vec4 is the vec4 itself; naga cannot store
+            // through it (`r[2].xyzw = v`).
+            Some("xyzw" | "rgba" | "stpq") if i > 0 && punct(tokens.get(i - 1), ".") => {
+                edits.push((tokens[i - 1].range.start..t.range.end, String::new()));
+            }
             Some("layout") if punct(tokens.get(i + 1), "(") => {
                 if let Some((edit, next)) = layout_without_inert_entries(text, &tokens, i) {
                     edits.push(edit);
@@ -306,6 +311,7 @@ mod tests {
         );
         assert_eq!(blanked("precise vec4 p = a * b;"), "vec4 p = a * b;");
         assert_eq!(blanked("smooth in vec3 n;"), "in vec3 n;");
+        assert_eq!(blanked("r[2].xyzw = v.xyzw;"), "r[2] = v ;");
         assert_eq!(
             blanked("// highp in a comment\nfloat x;"),
             "// highp in a comment float x;"

@@ -466,13 +466,18 @@ fn fall_through(parsed: &ParsedShader) -> Option<Diagnostic> {
     struct Finder(Option<std::ops::Range<usize>>);
     impl Visitor for Finder {
         fn visit_switch_statement(&mut self, switch: &glsl_lang::ast::SwitchStatement) -> Visit {
+            // A run-on into `default: break;` the rewrite turns into a `break;`.
+            let trivial = rewrite::runs_into_trivial_default(&switch.body);
             let mut open: Option<std::ops::Range<usize>> = None;
             for statement in &switch.body {
                 match &statement.content {
                     S::CaseLabel(label) => {
                         let default = matches!(label.content, glsl_lang::ast::CaseLabelData::Def);
+                        let at = declarations::span_of(&label.span);
                         if let (Some(_), None, true) = (&open, &self.0, default) {
-                            self.0 = Some(declarations::span_of(&label.span));
+                            if !trivial.contains(&at.start) {
+                                self.0 = Some(at);
+                            }
                         }
                         open = None;
                     }

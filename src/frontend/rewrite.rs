@@ -26,6 +26,9 @@ pub struct LinkPlan {
     /// Outputs whose interpolation the next stage decides: GLSL 4.40+ lets the two stages
     /// differ (the fragment shader's qualifier applies), wgpu wants them equal.
     pub output_interpolation: HashMap<String, Vec<&'static str>>,
+    /// Inputs the previous stage does not write and this stage never reads: GL links
+    /// them (they stay undefined); they become plain globals, since wgpu would not.
+    pub unlinked_inputs: BTreeSet<String>,
     pub block_bindings: HashMap<String, u32>,
     pub texture_units: HashMap<String, u32>,
 }
@@ -378,6 +381,9 @@ pub fn rewrite(
         _ => false,
     };
     let declare = |v: &super::declarations::Varying, location: Option<u32>| -> String {
+        if v.direction == Direction::In && plan.unlinked_inputs.contains(&v.key) {
+            return format!("{} {}{}; ", v.type_text, v.variable, v.array_text);
+        }
         let mut words = Vec::new();
         if let Some(location) = location {
             words.push(format!("layout(location = {location})"));
@@ -1004,6 +1010,7 @@ impl BodyWalker<'_, '_, '_> {
                 self.expr(b);
             }
             ExprData::Assignment(a, _, b) => {
+                self.component_of_indexed(a);
                 self.expr(a);
                 self.expr(b);
             }
@@ -1022,9 +1029,147 @@ impl BodyWalker<'_, '_, '_> {
     }
 }
 
+impl BodyWalker<'_, '_, '_> {
+    /// `m[i].w = x` (one component of a matrix column or of an array element) as
+    /// `m[i][3] = x`: the same in GLSL, and naga cannot store through the swizzle. Left
+    /// alone where a struct of the shader has a member of that name.
+    fn component_of_indexed(&mut self, target: &ast::Expr) {
+        let ExprData::Dot(base, field) = &target.content else {
+            return;
+        };
+        if !matches!(base.content, ExprData::Bracket(..)) {
+            return;
+        }
+        let index = match field.as_str() {
+            "x" | "r" | "s" => 0,
+            "y" | "g" | "t" => 1,
+            "z" | "b" | "p" => 2,
+            "w" | "a" | "q" => 3,
+            _ => return,
+        };
+        if struct_has_member(self.text, field.as_str()) {
+            return;
+        }
+        let field_range = span_of(&field.span);
+        let base_end = span_of(&base.span).end;
+        if base_end > field_range.start || !self.text[base_end..field_range.start].trim().eq(".") {
+            return;
+        }
+        self.splicer
+            .rewrite(base_end..field_range.end, format!("[{index}]"));
+    }
+
+    /// `a = x, EmitVertex();` as `{ a = x; EmitVertex(); }`: GLSL lets a void call stand in
+    /// a comma expression, naga does not.
+    fn split_comma_statement(&mut self, statement: &ast::Statement) {
+        let ast::StatementData::Expression(expression) = &statement.content else {
+            return;
+        };
+        let Some(expr) = &expression.content.0 else {
+            return;
+        };
+        let mut operands = Vec::new();
+        let mut top = expr;
+        while let ExprData::Comma(a, b) = &top.content {
+            operands.push(b.as_ref());
+            top = a;
+        }
+        if operands.is_empty() {
+            return;
+        }
+        operands.push(top);
+        operands.reverse();
+        let calls_function = operands.iter().any(|e| {
+            matches!(
+                &e.content,
+                ExprData::FunCall(
+                    ast::FunIdentifier {
+                        content: FunIdentifierData::Expr(_),
+                        ..
+                    },
+                    _
+                )
+            )
+        });
+        if !calls_function {
+            return;
+        }
+        let whole = span_of(&statement.span);
+        self.splicer.insert(whole.start, "{ ", Origin::Synthetic);
+        for pair in operands.windows(2) {
+            let (end, start) = (span_of(&pair[0].span).end, span_of(&pair[1].span).start);
+            if let Some(comma) = self.text[end..start].find(',') {
+                self.splicer.rewrite(end + comma..end + comma + 1, ";");
+            }
+        }
+        self.splicer.insert(whole.end, " }", Origin::Synthetic);
+    }
+}
+
+/// Where a `break;` goes before a `default:` that a non-empty case runs on into, when
+/// that default does nothing but `break;` (or ends the switch).
+pub(crate) fn runs_into_trivial_default(body: &[ast::Statement]) -> Vec<usize> {
+    use ast::{JumpStatementData as J, StatementData as S};
+    let mut places = Vec::new();
+    let mut open = false;
+    for (i, statement) in body.iter().enumerate() {
+        match &statement.content {
+            S::CaseLabel(label) => {
+                let default = matches!(label.content, ast::CaseLabelData::Def);
+                let trivial = match body.get(i + 1).map(|s| &s.content) {
+                    None => true,
+                    Some(S::Jump(jump)) => matches!(jump.content, J::Break),
+                    Some(_) => false,
+                };
+                if open && default && trivial {
+                    places.push(span_of(&statement.span).start);
+                }
+                open = false;
+            }
+            S::Jump(jump)
+                if matches!(
+                    jump.content,
+                    J::Break | J::Continue | J::Return(_) | J::Discard
+                ) =>
+            {
+                open = false
+            }
+            _ => open = true,
+        }
+    }
+    places
+}
+
+/// Whether a struct the shader declares has a member called `name`.
+fn struct_has_member(text: &str, name: &str) -> bool {
+    text.match_indices("struct").any(|(at, _)| {
+        let Some(open) = text[at..].find('{').map(|i| at + i) else {
+            return false;
+        };
+        let close = text[open..].find('}').map_or(text.len(), |i| open + i);
+        text[open..close]
+            .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .any(|word| word == name)
+    })
+}
+
 impl Visitor for BodyWalker<'_, '_, '_> {
     fn visit_expr(&mut self, expr: &ast::Expr) -> Visit {
         self.expr(expr);
         Visit::Parent
+    }
+
+    fn visit_statement(&mut self, statement: &ast::Statement) -> Visit {
+        self.split_comma_statement(statement);
+        Visit::Children
+    }
+
+    fn visit_switch_statement(&mut self, switch: &ast::SwitchStatement) -> Visit {
+        // A case that runs on into `default: break;` breaks: said so, since lavapipe loses
+        // the device on the SPIR-V of a run-on after grouped labels.
+        for at in runs_into_trivial_default(&switch.body) {
+            self.splicer.insert(at, "break; ", Origin::Synthetic);
+        }
+        Visit::Children
     }
 }

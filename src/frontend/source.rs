@@ -55,3 +55,16 @@ impl SourceFile {
         self.text.get(start..end).unwrap_or("")
     }
 }
+
+/// The byte offsets where `name` stands as a whole word (an identifier) in `text`.
+pub fn word_offsets(text: &str, name: &str) -> Vec<usize> {
+    let is_word = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
+    text.match_indices(name)
+        .map(|(i, _)| i)
+        .filter(|&i| {
+            let before = i.checked_sub(1).map(|j| text.as_bytes()[j]);
+            let after = text.as_bytes().get(i + name.len()).copied();
+            !before.is_some_and(is_word) && !after.is_some_and(is_word)
+        })
+        .collect()
+}

@@ -331,15 +331,7 @@ pub fn declaration_of(file: &SourceFile, name: &str, from: usize) -> Option<Rang
 }
 
 fn word_positions(text: &str, name: &str) -> Vec<usize> {
-    let is_word = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
-    text.match_indices(name)
-        .map(|(i, _)| i)
-        .filter(|&i| {
-            let before = i.checked_sub(1).map(|j| text.as_bytes()[j]);
-            let after = text.as_bytes().get(i + name.len()).copied();
-            !before.is_some_and(is_word) && !after.is_some_and(is_word)
-        })
-        .collect()
+    super::source::word_offsets(text, name)
 }
 
 /// The member of the nameless block declared at `line` whose name a global declaration

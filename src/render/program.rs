@@ -188,6 +188,15 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
                     .map(|v| (v.key.as_str(), v))
                     .collect();
                 for input in stage.declarations.varyings(Direction::In) {
+                    let unused = input.block.is_none()
+                        && crate::frontend::source::word_offsets(&stage.file.text, &input.variable)
+                            .len()
+                            == 1;
+                    if !outputs.contains_key(input.key.as_str()) && unused {
+                        // GL links an input nothing reads, written or not.
+                        plan.unlinked_inputs.insert(input.key.clone());
+                        continue;
+                    }
                     let Some(output) = outputs.get(input.key.as_str()) else {
                         let line_start = stage.file.text[..input.range.start]
                             .rfind('\n')
