@@ -226,7 +226,7 @@ pub fn translate(
         for (handle, snippet) in &handles {
             text = text.replace(handle, snippet);
         }
-        unnamed_handles(&rephrase(&text))
+        without_internal_names(&unnamed_handles(&rephrase(&text)))
     };
     let message = readable(&specific);
     // naga spans a store's target (a global's declaration) but not the stored value; the
@@ -313,6 +313,14 @@ fn readable_types(text: &str) -> String {
 }
 
 /// Rewords naga messages that would mislead a student.
+/// The grader's own names (`_sg_student_main`, `_sg_gl_Layer`) as the student wrote them.
+fn without_internal_names(text: &str) -> String {
+    text.replace("_sg_student_main", "main")
+        .replace("_sg_gl_", "gl_")
+        .replace("_sg_EmitVertex", "EmitVertex")
+        .replace("_sg_EndPrimitive", "EndPrimitive")
+}
+
 fn rephrase(text: &str) -> String {
     // naga reports a built-in called with arguments no overload takes as an unknown function.
     if let Some(name) = text

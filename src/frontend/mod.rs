@@ -380,11 +380,54 @@ fn parse_program_unguarded(
         .collect();
     let judged =
         gl_rules::check_program(&texts).map_err(|refused| refused_error(&files, refused))?;
-    files
+    let mut parsed = files
         .into_iter()
         .zip(judged.preprocessed)
         .map(|(f, preprocessed)| parse_accepted(f.file, f.stage, preprocessed, limits))
-        .collect()
+        .collect::<Result<Vec<_>, _>>()?;
+    link_by_location(&mut parsed);
+    Ok(parsed)
+}
+
+/// GL links an input to the previous stage's output of the same `layout(location)` when
+/// their names differ; the grader links by name, so such an input takes the output's name
+/// (its key) before anything links the stages. Stages are in pipeline order.
+fn link_by_location(stages: &mut [ParsedShader]) {
+    for next in 1..stages.len() {
+        let (before, after) = stages.split_at_mut(next);
+        let upstream = &before[next - 1];
+        let downstream = &mut after[0];
+        let outputs: Vec<(&str, Option<u32>)> = upstream
+            .declarations
+            .varyings(Direction::Out)
+            .map(|v| (v.key.as_str(), v.location))
+            .collect();
+        let mut renamed = Vec::new();
+        for input in downstream
+            .declarations
+            .varyings
+            .iter_mut()
+            .filter(|v| v.direction == Direction::In)
+        {
+            let Some(location) = input.location else {
+                continue;
+            };
+            if outputs.iter().any(|(key, _)| *key == input.key) {
+                continue;
+            }
+            if let Some((key, _)) = outputs.iter().find(|(_, l)| *l == Some(location)) {
+                renamed.push((input.key.clone(), key.to_string()));
+                input.key = key.to_string();
+            }
+        }
+        if let Some(geometry) = downstream.geometry.as_mut() {
+            for input in &mut geometry.inputs {
+                if let Some((_, key)) = renamed.iter().find(|(old, _)| *old == input.key) {
+                    input.key = key.clone();
+                }
+            }
+        }
+    }
 }
 
 /// What glslang's refusal means: the student's error, or the grader's own bug when a

@@ -198,23 +198,6 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
                         continue;
                     }
                     let Some(output) = outputs.get(input.key.as_str()) else {
-                        let line_start = stage.file.text[..input.range.start]
-                            .rfind('\n')
-                            .map_or(0, |i| i + 1);
-                        let line_end = stage.file.text[input.range.start..]
-                            .find('\n')
-                            .map_or(stage.file.text.len(), |i| input.range.start + i);
-                        if stage.file.text[line_start..line_end].contains("location") {
-                            // OpenGL linked it by its location (glslang accepted the link).
-                            return Err(FrontendError::Unsupported(Diagnostics {
-                                file: stage.file.clone(),
-                                items: vec![Diagnostic::error(format!(
-                                    "`{}` is linked by its `layout(location)` to an output of another name, which the grader does not support yet",
-                                    input.key
-                                ))
-                                .with_primary(input.range.clone(), "")],
-                            }));
-                        }
                         let written: Vec<&str> = outputs.keys().copied().collect();
                         return Err(link_error(
                             &stage.file,
