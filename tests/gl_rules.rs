@@ -267,3 +267,51 @@ fn unusual_valid_glsl_is_graded_and_passes_on_vulkan() {
 fn unusual_valid_glsl_is_graded_and_passes_on_gl() {
     unusual_corpus(BackendChoice::Gl);
 }
+
+/// What the student reads for every case OpenGL refuses, reviewed as one snapshot: the
+/// messages are in GLSL's words, on the student's lines, never the grader's internals.
+#[test]
+fn refused_cases_say_it_in_glsl_words() {
+    let grader = grader(BackendChoice::Vulkan);
+    let folder = root().join("tests/gl_rules");
+    let text = std::fs::read_to_string(folder.join("cases.toml")).unwrap();
+    let cases: RuleCases = toml::from_str(&text).unwrap();
+    let mut said = String::new();
+    for case in cases.case.iter().filter(|c| c.expect != "ok") {
+        let task = task(&grader, &case.task);
+        let result = grade_case(&grader, &task, &folder.join(&case.name), "gl-words");
+        let rendered = result
+            .problems
+            .iter()
+            .filter_map(|p| p.rendered.clone())
+            .collect::<Vec<_>>()
+            .join("\n");
+        for internal in ["_sg_", "naga", "Expression [", "Compute", "Handle"] {
+            assert!(
+                !rendered.contains(internal),
+                "{}: `{internal}` in\n{rendered}",
+                case.name
+            );
+        }
+        // The staging folder differs from run to run; the file name is what matters.
+        let rendered = rendered
+            .lines()
+            .map(|line| match line.find("┌─ ") {
+                Some(at) => {
+                    let path = &line[at + "┌─ ".len()..];
+                    let name = path.rsplit('/').next().unwrap_or(path);
+                    format!("{}┌─ {name}", &line[..at])
+                }
+                None => line.to_owned(),
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        said.push_str(&format!(
+            "## {} ({})\n{}\n\n",
+            case.name,
+            case.task,
+            rendered.trim_end()
+        ));
+    }
+    insta::assert_snapshot!("refused_cases", said);
+}

@@ -287,6 +287,15 @@ fn diagnostics_of(file: &SourceFile, stage: Stage, log: &str) -> Diagnostics {
             "OpenGL does not compile this {stage} shader"
         )));
     }
+    let has_version = file.text.lines().any(|l| {
+        l.trim_start()
+            .strip_prefix('#')
+            .is_some_and(|d| d.trim_start().starts_with("version"))
+    });
+    if !has_version {
+        let note = "the file has no `#version` line, so OpenGL reads it as GLSL 1.10; start it with `#version 450 core`";
+        items[0].notes.push(note.to_owned());
+    }
     Diagnostics {
         file: file.clone(),
         items,

@@ -49,9 +49,7 @@ pub fn plain_types(text: &str) -> String {
         };
         out.push_str(&rest[..start]);
         let inner = &rest[start + 1..start + 1 + len];
-        out.push('`');
         out.push_str(&plain_type(inner));
-        out.push('`');
         rest = &rest[start + len + 2..];
     }
     out.push_str(rest);
@@ -99,11 +97,11 @@ fn plain_type(inner: &str) -> String {
     }
     let ty = glsl_type_name(&kept.join(" "));
     match builtin {
-        Some(name) if !ty.is_empty() => format!("{name}` (an `{ty}`)")
-            .trim_end_matches('`')
-            .to_owned(),
-        Some(name) => name.to_owned(),
-        None => ty,
+        Some(name) if !ty.is_empty() => format!("`{name}` (an `{ty}`)"),
+        Some(name) => format!("`{name}`"),
+        // Nothing but qualifiers (`'const'`, `'out'`): they are what the message is about.
+        None if ty.is_empty() => format!("`{}`", inner.trim()),
+        None => format!("`{ty}`"),
     }
 }
 
@@ -182,6 +180,9 @@ pub fn compile_message(message: &LogMessage, stage: Stage) -> Said {
                 "add `#extension {extension} : require` right after `#version`"
             ));
             format!("`{token}` needs the extension `{extension}`, which the shader does not enable")
+        }
+        "not supported in this stage: fragment" if token == "output block" => {
+            "an `out` block is not allowed in a fragment shader".to_owned()
         }
         _ if token.is_empty() => text.clone(),
         _ => format!("`{token}`: {text}"),
@@ -407,7 +408,17 @@ pub fn link_message(
 ) -> Said {
     let names: Vec<String> = stages
         .iter()
-        .map(|s| format!("{} ({})", s.file.name, s.stage))
+        .map(|s| {
+            let name = std::path::Path::new(&s.file.name)
+                .file_name()
+                .map_or(s.file.name.clone(), |n| n.to_string_lossy().into_owned());
+            let whose = if s.student {
+                "yours"
+            } else {
+                "the framework's"
+            };
+            format!("{name} ({} shader, {whose})", s.stage)
+        })
         .collect();
     if message.text.contains("Recursion detected") {
         if let Some(function) = recursive_function(message) {

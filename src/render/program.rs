@@ -198,7 +198,12 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
                         continue;
                     }
                     let Some(output) = outputs.get(input.key.as_str()) else {
-                        let written: Vec<&str> = outputs.keys().copied().collect();
+                        // In declaration order, so the message is the same every time.
+                        let written: Vec<&str> = previous
+                            .declarations
+                            .varyings(Direction::Out)
+                            .map(|v| v.key.as_str())
+                            .collect();
                         return Err(link_error(
                             &stage.file,
                             input.range.clone(),
