@@ -141,10 +141,7 @@ pub fn compile_message(message: &LogMessage, stage: Stage) -> Said {
     let mut notes = Vec::new();
     let message_text = match text.as_str() {
         "undeclared identifier" if is_builtin(token) => {
-            notes.push(format!(
-                "`{token}` does not exist in a {stage} shader{}",
-                builtin_home(token)
-            ));
+            notes.extend(builtin_home(token));
             format!("`{token}` does not exist in a {stage} shader")
         }
         "undeclared identifier" => format!("`{token}` is not declared"),
@@ -161,10 +158,7 @@ pub fn compile_message(message: &LogMessage, stage: Stage) -> Said {
         }
         "redefinition" => format!("`{token}` is declared twice"),
         "no matching overloaded function found" if is_builtin(token) => {
-            notes.push(format!(
-                "`{token}` does not exist in a {stage} shader{}",
-                builtin_home(token)
-            ));
+            notes.extend(builtin_home(token));
             format!("`{token}` does not exist in a {stage} shader")
         }
         "no matching overloaded function found" => {
@@ -206,16 +200,22 @@ fn is_builtin(token: &str) -> bool {
         .contains(&token)
 }
 
-fn builtin_home(token: &str) -> &'static str {
-    match token {
-        "gl_InstanceID" | "gl_VertexID" => " (it is an input of the vertex shader; pass it on as an output)",
-        "gl_InvocationID" | "gl_PrimitiveIDIn" | "EmitVertex" | "EndPrimitive" | "EmitStreamVertex"
-        | "EndStreamPrimitive" | "gl_in" => {
-            " (it belongs to the geometry shader)"
+/// Where a built-in a stage lacks belongs, as a note.
+fn builtin_home(token: &str) -> Option<String> {
+    let home = match token {
+        "gl_InstanceID" | "gl_VertexID" => {
+            "it is an input of the vertex shader; pass it on to the next stage as an output"
         }
-        "gl_Layer" => " without `#extension GL_ARB_shader_viewport_layer_array : require` (it is an output of the geometry shader)",
-        _ => "",
-    }
+        "gl_InvocationID" | "gl_PrimitiveIDIn" | "EmitVertex" | "EndPrimitive"
+        | "EmitStreamVertex" | "EndStreamPrimitive" | "gl_in" => {
+            "it belongs to the geometry shader"
+        }
+        "gl_Layer" => {
+            "a vertex shader writes it only with `#extension GL_ARB_shader_viewport_layer_array : require`; it is an output of the geometry shader"
+        }
+        _ => return None,
+    };
+    Some(home.to_owned())
 }
 
 /// Where a message is better pointed at than glslang's own position: the declaration a
