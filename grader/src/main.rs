@@ -616,7 +616,7 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
     })?;
     bar.finish_and_clear();
     let submissions: std::collections::BTreeSet<&str> =
-        records.iter().map(|r| r.submission.as_str()).collect();
+        records.iter().map(|r| r.id.as_str()).collect();
     println!(
         "graded {} submission-tasks of {} submissions into {}",
         records.len(),

@@ -275,3 +275,151 @@ fn the_kit_has_no_solutions() {
     );
     assert!(String::from_utf8_lossy(&graded.stdout).contains("goldens"));
 }
+
+/// `grade batch` with explicit arguments (the class, `--out` and the rest).
+fn batch_with(class: &Path, out: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_grade"))
+        .current_dir(root())
+        .args(["batch"])
+        .arg(class)
+        .arg("--out")
+        .arg(out)
+        .args(["--timeout", "10", "--jobs", "2"])
+        .args(args)
+        .env_remove("WGPU_BACKEND")
+        .output()
+        .unwrap()
+}
+
+/// grades.csv as rows of cells (the writer quotes cells with commas or quotes).
+fn grades(out: &Path) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(out.join("grades.csv")).unwrap();
+    text.lines()
+        .map(|line| {
+            let mut cells = Vec::new();
+            let mut cell = String::new();
+            let mut quoted = false;
+            let mut chars = line.chars().peekable();
+            while let Some(c) = chars.next() {
+                match (c, quoted) {
+                    ('"', true) if chars.peek() == Some(&'"') => {
+                        cell.push('"');
+                        chars.next();
+                    }
+                    ('"', _) => quoted = !quoted,
+                    (',', false) => cells.push(std::mem::take(&mut cell)),
+                    (c, _) => cell.push(c),
+                }
+            }
+            cells.push(cell);
+            cells
+        })
+        .collect()
+}
+
+fn row<'a>(rows: &'a [Vec<String>], submission: &str) -> &'a Vec<String> {
+    rows.iter()
+        .find(|r| r[0] == submission)
+        .unwrap_or_else(|| panic!("no row for {submission:?} in {rows:?}"))
+}
+
+/// Names that decode alike, a symlinked folder, a formula for a name, the output folder
+/// inside the class, a crashed record resumed and a task subset: every student keeps their
+/// own points, and only theirs.
+#[cfg(unix)]
+#[test]
+fn no_point_is_lost_merged_or_misattributed() {
+    use std::os::unix::ffi::OsStrExt;
+    let base = scratch("points");
+    let class = base.join("class");
+    copy_shaders(&root().join("reference_shaders"), &class.join("honest"));
+    // Latin-1 `Müller` (correct) and `Möller` (the skeletons): both decode as `M?ller`.
+    let muller = class.join(std::ffi::OsStr::from_bytes(b"M\xFCller"));
+    let moller = class.join(std::ffi::OsStr::from_bytes(b"M\xF6ller"));
+    copy_shaders(&root().join("reference_shaders"), &muller);
+    copy_shaders(&root().join("student_shaders"), &moller);
+    copy_shaders(
+        &root().join("student_shaders"),
+        &class.join("=HYPERLINK(\"http:x\";\"y\")"),
+    );
+    std::os::unix::fs::symlink(class.join("honest"), class.join("linked")).unwrap();
+    // The output folder inside the class: never graded as a submission.
+    let out = class.join("grades-out");
+    let first = batch_with(&class, &out, &["--tasks", "task1,task2"]);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let again = batch_with(&class, &out, &["--tasks", "task1,task2"]);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let rows = grades(&out);
+    assert_eq!(rows.len(), 1 + 5, "a header and five submissions: {rows:?}");
+    assert!(
+        !rows.iter().any(|r| r[0].contains("grades-out")),
+        "{rows:?}"
+    );
+    assert_eq!(
+        row(&rows, "honest")[1..3],
+        ["20.00".to_owned(), "20.00".to_owned()]
+    );
+    assert_eq!(row(&rows, "M\\xFCller")[1], "20.00");
+    assert_eq!(row(&rows, "M\\xF6ller")[1], "0.00");
+    let linked = row(&rows, "linked");
+    assert_eq!(linked[1], "0.00");
+    assert!(
+        linked.last().unwrap().contains("symbolic link"),
+        "{linked:?}"
+    );
+    // A spreadsheet would run this name as a formula; the CSV quotes it.
+    assert!(
+        rows.iter().any(|r| r[0] == "'=HYPERLINK(\"http:x\";\"y\")"),
+        "{rows:?}"
+    );
+
+    // A record that ended for the machine's reasons is graded again on --resume.
+    let journal = out.join("results.jsonl");
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let mut lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    for line in &mut lines {
+        if line["submission"] == "honest" && line["task"] == "task1" {
+            line["status"] = "crashed".into();
+            line["points"] = 0.0.into();
+            line["reason"] = "the grader process died".into();
+        }
+    }
+    let crashed: String = lines.iter().map(|l| format!("{l}\n")).collect();
+    std::fs::write(&journal, crashed).unwrap();
+    let resumed = batch_with(&class, &out, &["--tasks", "task1,task2", "--resume"]);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert_eq!(row(&grades(&out), "honest")[1], "20.00");
+    let honest_task1 = records(&out)
+        .into_iter()
+        .filter(|r| r.submission == "honest")
+        .count();
+    assert_eq!(honest_task1, 2, "one line per task, no duplicates");
+
+    // A subset of the tasks: the totals and the maximum over the same tasks.
+    let subset = batch_with(&class, &out, &["--tasks", "task1", "--resume"]);
+    assert!(
+        subset.status.success(),
+        "{}",
+        String::from_utf8_lossy(&subset.stderr)
+    );
+    let rows = grades(&out);
+    assert_eq!(
+        row(&rows, "honest")[1..3],
+        ["10.00".to_owned(), "10.00".to_owned()]
+    );
+}

@@ -23,20 +23,32 @@ fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {
     std::fs::rename(&temporary, path).map_err(error)
 }
 
-/// Records grouped by submission, in class order.
+/// Records grouped by submission id (unique, unlike names that decode alike), in class
+/// order.
 fn by_submission(records: &[Record]) -> BTreeMap<&str, Vec<&Record>> {
     let mut map: BTreeMap<&str, Vec<&Record>> = BTreeMap::new();
     for record in records {
-        map.entry(record.submission.as_str())
-            .or_default()
-            .push(record);
+        map.entry(record.id.as_str()).or_default().push(record);
     }
     map
+}
+
+/// A cell a spreadsheet would run as a formula (`=`, `+`, `-`, `@`, a tab or a carriage
+/// return first), quoted with a leading `'` as OWASP advises against CSV injection. Numbers
+/// (`-0.5`) stay numbers.
+pub fn neutralised(cell: &str) -> String {
+    let risky = cell.starts_with(['=', '+', '-', '@', '\t', '\r']);
+    if risky && cell.parse::<f64>().is_err() {
+        format!("'{cell}")
+    } else {
+        cell.to_owned()
+    }
 }
 
 fn csv_bytes(rows: Vec<Vec<String>>) -> Result<Vec<u8>, BatchError> {
     let mut writer = csv::Writer::from_writer(Vec::new());
     for row in rows {
+        let row: Vec<String> = row.iter().map(|cell| neutralised(cell)).collect();
         writer.write_record(&row).map_err(|e| BatchError::Write {
             path: "csv".into(),
             source: std::io::Error::other(e.to_string()),
@@ -97,7 +109,7 @@ fn contact_sheet(out: &Path, record: &Record) -> Option<String> {
 pub fn write_all(
     config: &BatchConfig,
     records: &[Record],
-    notes: &BTreeMap<String, Vec<FileNote>>,
+    notes: &BTreeMap<String, (String, Vec<FileNote>)>,
 ) -> Result<(), BatchError> {
     let out = &config.out;
     let grouped = by_submission(records);
@@ -114,8 +126,8 @@ pub fn write_all(
         header.push("reason".to_owned());
         header
     }];
-    for name in notes.keys() {
-        let records = grouped.get(name.as_str()).cloned().unwrap_or_default();
+    for (id, (name, _)) in notes {
+        let records = grouped.get(id.as_str()).cloned().unwrap_or_default();
         let total: f32 = records.iter().map(|r| r.points).sum();
         let max: f32 = config
             .tasks
@@ -209,8 +221,8 @@ pub fn write_all(
     atomic_write(&out.join("grades-long.csv"), &csv_bytes(rows)?)?;
 
     // Per submission: Gradescope and PrairieLearn.
-    for (name, records) in &grouped {
-        let id = &records[0].id;
+    for (id, records) in &grouped {
+        let name = &records[0].submission;
         let mut tests = Vec::new();
         for record in records {
             if record.images.is_empty() {
@@ -309,7 +321,8 @@ pub fn write_all(
     let mut xml = String::from(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"shadergrade\">\n",
     );
-    for (name, records) in &grouped {
+    for records in grouped.values() {
+        let name = &records[0].submission;
         let cases: usize = records.iter().map(|r| r.images.len().max(1)).sum();
         let failures: usize = records
             .iter()
@@ -376,8 +389,8 @@ pub fn write_all(
     // The HTML class overview.
     let rows: Vec<serde_json::Value> = notes
         .iter()
-        .map(|(name, file_notes)| {
-            let records = grouped.get(name.as_str()).cloned().unwrap_or_default();
+        .map(|(id, (name, file_notes))| {
+            let records = grouped.get(id.as_str()).cloned().unwrap_or_default();
             let tasks: Vec<serde_json::Value> = task_names
                 .iter()
                 .map(|t| {

@@ -51,6 +51,20 @@ pub struct ImageRecord {
     pub reason: String,
 }
 
+impl RecordStatus {
+    /// Whether the record is a verdict on the student's work (and not the machine's
+    /// failure), so that `--resume` keeps it.
+    pub fn is_verdict(self) -> bool {
+        matches!(
+            self,
+            RecordStatus::Passed
+                | RecordStatus::Failed
+                | RecordStatus::Missing
+                | RecordStatus::TimedOut
+        )
+    }
+}
+
 /// One line of `results.jsonl`.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Record {
@@ -413,14 +427,24 @@ pub fn run(
     std::fs::create_dir_all(&work).map_err(write_error(&work))?;
     let staging = work.join("staging");
     let _ = std::fs::remove_dir_all(&staging);
-    let submissions = submission::discover(&config.class, &staging, config.max_file_bytes)
-        .map_err(|source| BatchError::Class {
-            path: config.class.display().to_string(),
-            source,
-        })?;
+    let submissions = submission::discover(
+        &config.class,
+        &staging,
+        config.max_file_bytes,
+        Some(&config.out),
+    )
+    .map_err(|source| BatchError::Class {
+        path: config.class.display().to_string(),
+        source,
+    })?;
     let results_path = config.out.join("results.jsonl");
-    let mut records = if config.resume {
+    // A resumed run keeps the verdicts on the students' work; a record that ended for
+    // another reason (a crashed worker, an error of the grader's) is graded again.
+    let mut records: Vec<Record> = if config.resume {
         read_records(&results_path)
+            .into_iter()
+            .filter(|r| r.status.is_verdict())
+            .collect()
     } else {
         Vec::new()
     };
@@ -434,7 +458,7 @@ pub fn run(
     std::fs::write(&results_path, kept).map_err(write_error(&results_path))?;
     let done: BTreeSet<(String, String)> = records
         .iter()
-        .map(|r| (r.submission.clone(), r.task.clone()))
+        .map(|r| (r.id.clone(), r.task.clone()))
         .collect();
     let journal = Arc::new(Mutex::new(
         std::fs::OpenOptions::new()
@@ -448,7 +472,13 @@ pub fn run(
     let total = submissions.len() * config.tasks.len();
     for submission in &submissions {
         for task in &config.tasks {
-            if done.contains(&(submission.name.clone(), task.name.clone())) {
+            if done.contains(&(submission.id.clone(), task.name.clone())) {
+                continue;
+            }
+            if let Some(reason) = &submission.refused {
+                let mut record = missing_record(submission, task, &[], &config.rubric);
+                record.reason = reason.clone();
+                immediate.push(record);
                 continue;
             }
             let missing: Vec<String> = task
@@ -471,18 +501,35 @@ pub fn run(
         total,
         skipped: done.len(),
     });
-    let append = |record: &Record| {
+    // A line that cannot be written stops the batch: a grade only on screen is a grade
+    // lost. The first failure is kept and returned.
+    let journal_error: Mutex<Option<BatchError>> = Mutex::new(None);
+    let append = |record: &Record| -> bool {
         let mut file = journal.lock().expect("the journal lock");
         // One line per record, flushed at once: a killed batch keeps every finished line.
-        let _ = writeln!(
+        let written = writeln!(
             file,
             "{}",
             serde_json::to_string(record).expect("records serialise")
-        );
-        let _ = file.flush();
+        )
+        .and_then(|_| file.flush())
+        .and_then(|_| file.sync_data());
+        match written {
+            Ok(()) => true,
+            Err(source) => {
+                let mut first = journal_error.lock().expect("the error lock");
+                first.get_or_insert(BatchError::Write {
+                    path: results_path.display().to_string(),
+                    source,
+                });
+                false
+            }
+        }
     };
     for record in immediate {
-        append(&record);
+        if !append(&record) {
+            break;
+        }
         progress(Progress::Finished(&record));
         records.push(record);
     }
@@ -494,11 +541,29 @@ pub fn run(
             scope.spawn(|| {
                 let mut worker: Option<Worker> = None;
                 loop {
+                    if journal_error.lock().expect("the error lock").is_some() {
+                        break;
+                    }
                     let Some(job) = queue.lock().expect("the queue lock").pop_front() else {
                         break;
                     };
-                    let record = run_job(config, &mut worker, &job);
-                    append(&record);
+                    let mut record = run_job(config, &mut worker, &job);
+                    if !record.status.is_verdict() {
+                        // Not the student's doing (a worker killed from outside, say): once
+                        // more, in a fresh worker.
+                        if let Some(dead) = worker.take() {
+                            dead.stop();
+                        }
+                        let first = record.reason.clone();
+                        record = run_job(config, &mut worker, &job);
+                        if !record.status.is_verdict() {
+                            record.reason =
+                                format!("{} (and on the first try: {first})", record.reason);
+                        }
+                    }
+                    if !append(&record) {
+                        break;
+                    }
                     (progress.lock().expect("the progress lock"))(Progress::Finished(&record));
                     finished.lock().expect("the results lock").push(record);
                 }
@@ -516,6 +581,9 @@ pub fn run(
             });
         }
     });
+    if let Some(error) = journal_error.into_inner().expect("the error lock") {
+        return Err(error);
+    }
     records.extend(
         Arc::try_unwrap(finished)
             .map(|m| m.into_inner().unwrap_or_default())
@@ -528,12 +596,14 @@ pub fn run(
         .map(|(i, t)| (t.name.as_str(), i))
         .collect();
     records.sort_by(|a, b| {
-        (&a.submission, order.get(a.task.as_str()))
-            .cmp(&(&b.submission, order.get(b.task.as_str())))
+        (&a.id, order.get(a.task.as_str())).cmp(&(&b.id, order.get(b.task.as_str())))
     });
-    let notes: BTreeMap<String, Vec<FileNote>> = submissions
+    // The journal keeps every task a run graded; the exports and the totals cover the
+    // tasks of this run only, so `total` and `max_total` count the same tasks.
+    records.retain(|r| order.contains_key(r.task.as_str()));
+    let notes: BTreeMap<String, (String, Vec<FileNote>)> = submissions
         .iter()
-        .map(|s| (s.name.clone(), s.notes.clone()))
+        .map(|s| (s.id.clone(), (s.name.clone(), s.notes.clone())))
         .collect();
     export::write_all(config, &records, &notes)?;
     Ok(records)

@@ -18,13 +18,48 @@ pub struct FileNote {
 /// A submission, its accepted files staged.
 #[derive(Clone, Debug)]
 pub struct Submission {
-    /// The folder's name, as shown in exports (lossy for names that are not UTF-8).
+    /// The folder's name, as shown in exports; bytes that are not UTF-8 are written as
+    /// `\xFC`, so that two names never look alike.
     pub name: String,
     /// A name safe for file paths, unique in the class.
     pub id: String,
     pub staged: PathBuf,
     pub accepted: Vec<String>,
     pub notes: Vec<FileNote>,
+    /// Why the folder is not graded at all (a symbolic link, unreadable); every task of
+    /// it gets a row that says so.
+    pub refused: Option<String>,
+}
+
+/// A folder name for people: valid UTF-8 as it is, other bytes as `\xNN`.
+pub fn shown_name(name: &std::ffi::OsStr) -> String {
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStrExt;
+        let mut shown = String::new();
+        let mut bytes = name.as_bytes();
+        loop {
+            match std::str::from_utf8(bytes) {
+                Ok(valid) => {
+                    shown.push_str(valid);
+                    return shown;
+                }
+                Err(error) => {
+                    let (valid, rest) = bytes.split_at(error.valid_up_to());
+                    shown.push_str(std::str::from_utf8(valid).expect("checked"));
+                    let bad = error.error_len().unwrap_or(rest.len()).max(1);
+                    for byte in &rest[..bad] {
+                        shown.push_str(&format!("\\x{byte:02X}"));
+                    }
+                    bytes = &rest[bad..];
+                }
+            }
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        name.to_string_lossy().into_owned()
+    }
 }
 
 /// Turns any folder name into a file-name-safe id.
@@ -49,25 +84,32 @@ pub fn safe_id(name: &str) -> String {
 
 /// Lists the submissions of `class` (sorted by name) and stages their files under
 /// `staging`. Nothing outside a submission's own folder is ever opened.
+/// `skip` is a folder inside the class not to take for a submission (the batch's own
+/// output folder).
 pub fn discover(
     class: &Path,
     staging: &Path,
     max_file_bytes: u64,
+    skip: Option<&Path>,
 ) -> std::io::Result<Vec<Submission>> {
     let mut entries: Vec<_> = std::fs::read_dir(class)?.filter_map(Result::ok).collect();
     entries.sort_by_key(|e| e.file_name());
+    let skip = skip.and_then(|s| s.canonicalize().ok());
     let mut submissions = Vec::new();
     let mut used_ids = std::collections::BTreeSet::new();
     for entry in entries {
-        let metadata = match std::fs::symlink_metadata(entry.path()) {
-            Ok(m) => m,
-            Err(_) => continue,
+        let Ok(metadata) = std::fs::symlink_metadata(entry.path()) else {
+            continue;
         };
-        // A symlinked submission folder could point anywhere: it is not a submission.
-        if !metadata.is_dir() {
+        let link = metadata.file_type().is_symlink();
+        // Files beside the submissions (a README, a zip) are not submissions.
+        if !metadata.is_dir() && !link {
             continue;
         }
-        let name = entry.file_name().to_string_lossy().into_owned();
+        if skip.is_some() && entry.path().canonicalize().ok() == skip {
+            continue;
+        }
+        let name = shown_name(&entry.file_name());
         let mut id = safe_id(&name);
         while !used_ids.insert(id.clone()) {
             id.push('_');
@@ -80,8 +122,17 @@ pub fn discover(
             staged,
             accepted: Vec::new(),
             notes: Vec::new(),
+            refused: None,
         };
-        stage_files(&entry.path(), &mut submission, max_file_bytes)?;
+        if link {
+            // A symlinked submission folder could point anywhere: it is never read.
+            submission.refused = Some("refused: the submission folder is a symbolic link".into());
+        } else if let Err(error) = stage_files(&entry.path(), &mut submission, max_file_bytes) {
+            submission.refused = Some(format!(
+                "the submission folder {} cannot be read: {error}",
+                entry.path().display()
+            ));
+        }
         submissions.push(submission);
     }
     Ok(submissions)
@@ -149,7 +200,13 @@ fn stage_files(
                 continue;
             }
         }
-        std::fs::write(submission.staged.join(name), &bytes)?;
+        let copy = submission.staged.join(name);
+        std::fs::write(&copy, &bytes).map_err(|error| {
+            std::io::Error::new(
+                error.kind(),
+                format!("cannot write the staging copy {}: {error}", copy.display()),
+            )
+        })?;
         submission.accepted.push(name.to_owned());
     }
     Ok(())
