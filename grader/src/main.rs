@@ -542,8 +542,12 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
             .collect::<Result<_, _>>()?
     };
     let rubric = load_rubric(args.rubric.as_deref())?;
-    std::fs::create_dir_all(&args.out)?;
-    let out = args.out.canonicalize()?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
+    let out = args
+        .out
+        .canonicalize()
+        .with_context(|| format!("cannot find the output folder {}", args.out.display()))?;
     // The expected images, once for the whole class: rendered from the reference where
     // there is one, else the committed goldens.
     let reference = if args.goldens {

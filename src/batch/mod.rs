@@ -8,6 +8,7 @@
 
 pub mod export;
 pub mod kit;
+pub mod lock;
 pub mod rubric;
 pub mod submission;
 
@@ -106,17 +107,23 @@ pub struct BatchConfig {
 
 #[derive(Debug, thiserror::Error)]
 pub enum BatchError {
-    #[error("cannot read the class folder {path}: {source}")]
+    #[error("cannot read the class folder {path}")]
     Class {
         path: String,
         #[source]
         source: std::io::Error,
     },
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {path}")]
     Write {
         path: String,
         #[source]
         source: std::io::Error,
+    },
+    #[error("another batch (process {pid}, {since}) is writing to {path}; wait for it, or choose another --out")]
+    Locked {
+        path: String,
+        pid: u32,
+        since: String,
     },
 }
 
@@ -425,6 +432,7 @@ pub fn run(
     };
     let work = config.out.join(".work");
     std::fs::create_dir_all(&work).map_err(write_error(&work))?;
+    let _lock = lock::OutLock::acquire(&config.out)?;
     let staging = work.join("staging");
     let _ = std::fs::remove_dir_all(&staging);
     let submissions = submission::discover(
@@ -432,11 +440,7 @@ pub fn run(
         &staging,
         config.max_file_bytes,
         Some(&config.out),
-    )
-    .map_err(|source| BatchError::Class {
-        path: config.class.display().to_string(),
-        source,
-    })?;
+    )?;
     let results_path = config.out.join("results.jsonl");
     // A resumed run keeps the verdicts on the students' work; a record that ended for
     // another reason (a crashed worker, an error of the grader's) is graded again.

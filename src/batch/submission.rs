@@ -91,8 +91,14 @@ pub fn discover(
     staging: &Path,
     max_file_bytes: u64,
     skip: Option<&Path>,
-) -> std::io::Result<Vec<Submission>> {
-    let mut entries: Vec<_> = std::fs::read_dir(class)?.filter_map(Result::ok).collect();
+) -> Result<Vec<Submission>, super::BatchError> {
+    let mut entries: Vec<_> = std::fs::read_dir(class)
+        .map_err(|source| super::BatchError::Class {
+            path: class.display().to_string(),
+            source,
+        })?
+        .filter_map(Result::ok)
+        .collect();
     entries.sort_by_key(|e| e.file_name());
     let skip = skip.and_then(|s| s.canonicalize().ok());
     let mut submissions = Vec::new();
@@ -115,7 +121,10 @@ pub fn discover(
             id.push('_');
         }
         let staged = staging.join(&id);
-        std::fs::create_dir_all(&staged)?;
+        std::fs::create_dir_all(&staged).map_err(|source| super::BatchError::Write {
+            path: staged.display().to_string(),
+            source,
+        })?;
         let mut submission = Submission {
             name,
             id,

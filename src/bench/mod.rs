@@ -91,7 +91,7 @@ pub struct BenchReport {
 
 #[derive(Debug, thiserror::Error)]
 pub enum BenchError {
-    #[error("cannot build {method}: {source}")]
+    #[error("cannot build {method}")]
     Program {
         method: String,
         #[source]
@@ -103,7 +103,7 @@ pub enum BenchError {
     UnknownMethod { name: String, known: String },
     #[error("{0}")]
     Bind(#[from] crate::render::program::BindError),
-    #[error("cannot write the scene to {path}: {source}")]
+    #[error("cannot write the scene to {path}")]
     Export {
         path: String,
         #[source]

@@ -20,6 +20,7 @@ use glslang::{
 };
 
 use super::diagnostic::{Diagnostic, Diagnostics};
+use super::lexer;
 use super::source::SourceFile;
 use super::stage::Stage;
 use super::words;
@@ -43,12 +44,18 @@ pub enum Refused {
     },
     /// The stages compile but do not link; the diagnostics are on the student's file.
     Link(Diagnostics),
+    /// glslang itself could not be started: the grader's problem.
+    Unavailable,
 }
 
 impl Refused {
     pub fn into_diagnostics(self) -> Diagnostics {
         match self {
             Refused::Compile { diagnostics, .. } | Refused::Link(diagnostics) => diagnostics,
+            Refused::Unavailable => Diagnostics {
+                file: SourceFile::new("", ""),
+                items: vec![Diagnostic::error("glslang could not be started")],
+            },
         }
     }
 }
@@ -223,11 +230,7 @@ fn range_of(file: &SourceFile, message: &LogMessage) -> Range<usize> {
     let text = &file.text[line_range.clone()];
     let from = message
         .column
-        .map(|c| {
-            text.char_indices()
-                .nth(c.saturating_sub(1))
-                .map_or(text.len(), |(i, _)| i)
-        })
+        .map(|c| words::byte_column(text, c))
         .unwrap_or(0);
     let token = message.token.trim();
     if !token.is_empty() {
@@ -304,7 +307,7 @@ fn diagnostics_of(file: &SourceFile, stage: Stage, log: &str) -> Diagnostics {
 
 /// Compiles one stage on its own. Returns the diagnostics when OpenGL's rules refuse it.
 pub fn check_stage(file: &SourceFile, stage: Stage) -> Result<(), Refused> {
-    let compiler = compiler().ok_or_else(|| unavailable(file, stage))?;
+    let compiler = compiler().ok_or(Refused::Unavailable)?;
     let source = ShaderSource::from(file.text.as_str());
     let options = options();
     let input =
@@ -325,16 +328,6 @@ fn error_log(error: &glslang::error::GlslangError) -> String {
             log.log.clone()
         }
         other => other.to_string(),
-    }
-}
-
-fn unavailable(file: &SourceFile, stage: Stage) -> Refused {
-    Refused::Compile {
-        stage,
-        diagnostics: Diagnostics {
-            file: file.clone(),
-            items: vec![Diagnostic::error("glslang could not be started")],
-        },
     }
 }
 
@@ -403,10 +396,7 @@ fn preprocessed_text(shader: &glslang::Shader<'_>, original: &str) -> String {
 
 /// Compiles every stage and links them, as the lab's OpenGL driver would.
 pub fn check_program(stages: &[StageText<'_>]) -> Result<Judged, Refused> {
-    let compiler = match compiler() {
-        Some(c) => c,
-        None => return Err(unavailable(stages[0].file, stages[0].stage)),
-    };
+    let compiler = compiler().ok_or(Refused::Unavailable)?;
     let options = options();
     let sources: Vec<ShaderSource> = stages
         .iter()
@@ -527,9 +517,13 @@ fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
         for member in body.split_inclusive(';') {
             let words: Vec<&str> = member.trim_end_matches(';').split_whitespace().collect();
             if words.last() == Some(&"gl_Layer") {
+                // One space per byte, so every later offset stays where it was.
                 let blank: String = member
                     .chars()
-                    .map(|c| if c == '\n' || c == '\r' { c } else { ' ' })
+                    .map(|c| match c {
+                        '\n' | '\r' => c.to_string(),
+                        _ => " ".repeat(c.len_utf8()),
+                    })
                     .collect();
                 text.replace_range(offset..offset + member.len(), &blank);
             }
@@ -540,68 +534,58 @@ fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
     text
 }
 
-/// Rules of the lab's driver (Mesa) that glslang does not hold a desktop shader to: the
-/// core profile (the lab's context has no compatibility profile), and `#extension`
+/// Rules of the lab's driver (Mesa) that glslang does not hold a desktop shader to: a
+/// `#version` line (without one glslang reads GLSL ES 1.00), at most 450 (the lab's
+/// OpenGL 4.5), no compatibility profile (the lab's context is core), and `#extension`
 /// before any code (GLSL 4.50 section 3.3).
 fn driver_rules(file: &SourceFile) -> Option<Diagnostic> {
-    let mut code_seen = false;
-    let mut in_comment = false;
-    for line_number in 1..=file.text.lines().count() {
-        let range = file.line_range(line_number)?;
-        let line = &file.text[range.clone()];
-        let trimmed = line.trim_start();
-        if !in_comment {
-            if let Some(directive) = trimmed.strip_prefix('#') {
-                let words: Vec<&str> = directive.split_whitespace().collect();
-                match words.first().copied() {
-                    Some("version") if words.get(2) == Some(&"compatibility") => {
-                        return Some(
-                            Diagnostic::error(
-                                "the lab's OpenGL context has no compatibility profile",
-                            )
-                            .with_primary(range, "")
-                            .with_note(VERSION_NOTE),
-                        );
-                    }
-                    Some("extension") if code_seen => {
-                        return Some(
-                            Diagnostic::error("`#extension` must come before any code")
-                                .with_primary(range.start + line.len() - trimmed.len()..range.end, "")
-                                .with_note("GLSL 4.50, section 3.3: extension directives go right after `#version`, before the first declaration"),
-                        );
-                    }
-                    _ => {}
-                }
-                continue;
-            }
-        }
-        // Does this line hold code outside comments?
-        let mut rest = line;
-        while !rest.is_empty() {
-            if in_comment {
-                match rest.find("*/") {
-                    Some(end) => {
-                        in_comment = false;
-                        rest = &rest[end + 2..];
-                    }
-                    None => rest = "",
-                }
-                continue;
-            }
-            let rest_trimmed = rest.trim_start();
-            if rest_trimmed.is_empty() || rest_trimmed.starts_with("//") {
-                break;
-            }
-            if let Some(after) = rest_trimmed.strip_prefix("/*") {
-                in_comment = true;
-                rest = after;
-                continue;
-            }
-            code_seen = true;
-            break;
-        }
+    let text = &file.text;
+    let directives = lexer::directives(text);
+    let first_code = lexer::tokens(text).first().map(|t| t.range.start);
+    let words = |range: &Range<usize>| -> Vec<&str> {
+        text[range.clone()]
+            .trim_start_matches('#')
+            .split_whitespace()
+            .collect()
+    };
+    let Some(version) = directives
+        .iter()
+        .find(|d| words(d).first() == Some(&"version"))
+    else {
+        let first_line = file.line_range(1).unwrap_or(0..0);
+        return Some(
+            Diagnostic::error("the shader does not start with a `#version` line")
+                .with_primary(
+                    first_line.start..first_line.end.max(first_line.start + 1).min(text.len()),
+                    "",
+                )
+                .with_note(VERSION_NOTE),
+        );
+    };
+    let version_words = words(version);
+    let number = version_words.get(1).and_then(|n| n.parse::<u32>().ok());
+    if version_words.get(2) == Some(&"compatibility") {
+        return Some(
+            Diagnostic::error("the lab's OpenGL context has no compatibility profile")
+                .with_primary(version.clone(), "")
+                .with_note(VERSION_NOTE),
+        );
     }
-    None
+    if number.is_some_and(|n| n > 450) && version_words.get(2) != Some(&"es") {
+        return Some(
+            Diagnostic::error("the lab's OpenGL 4.5 does not accept this `#version`")
+                .with_primary(version.clone(), "")
+                .with_note(VERSION_NOTE),
+        );
+    }
+    let late = directives.iter().find(|d| {
+        words(d).first() == Some(&"extension") && first_code.is_some_and(|code| code < d.start)
+    })?;
+    Some(
+        Diagnostic::error("`#extension` must come before any code")
+            .with_primary(late.clone(), "")
+            .with_note("GLSL 4.50, section 3.3: extension directives go right after `#version`, before the first declaration"),
+    )
 }
 
 const VERSION_NOTE: &str = words::VERSION_HINT;
@@ -663,6 +647,20 @@ mod tests {
         )
         .unwrap()
         .contains("compatibility"));
+        // Commented out after code, or inside a comment opened on a directive's line.
+        assert!(refused(
+            "#version 450 core\n#define N 4 /* lights\n#extension GL_ARB_shader_viewport_layer_array : require */\nout vec4 c; /* old:\n#extension GL_ARB_shader_viewport_layer_array : require\n*/\nvoid main() { c = vec4(N); }\n",
+            Stage::Fragment
+        )
+        .is_none());
+        assert!(
+            refused("#version 460 core\nvoid main() {}\n", Stage::Fragment)
+                .unwrap()
+                .contains("does not accept this `#version`")
+        );
+        assert!(refused("void main() {}\n", Stage::Fragment)
+            .unwrap()
+            .contains("does not start with a `#version` line"));
     }
 
     #[test]

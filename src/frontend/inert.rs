@@ -14,86 +14,7 @@
 
 use std::ops::Range;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Kind {
-    Word,
-    Number,
-    Punct,
-}
-
-#[derive(Clone, Debug)]
-struct Token {
-    kind: Kind,
-    range: Range<usize>,
-}
-
-/// The tokens of `text` outside comments and preprocessor lines.
-fn tokens(text: &str) -> Vec<Token> {
-    let bytes = text.as_bytes();
-    let mut out = Vec::new();
-    let mut i = 0;
-    let mut line_start = true;
-    while i < bytes.len() {
-        let b = bytes[i];
-        if b == b'\n' {
-            line_start = true;
-            i += 1;
-            continue;
-        }
-        if b.is_ascii_whitespace() {
-            i += 1;
-            continue;
-        }
-        if line_start && b == b'#' {
-            // A directive runs to the end of its line, continuations included.
-            while i < bytes.len() && bytes[i] != b'\n' {
-                if bytes[i] == b'\\' && bytes.get(i + 1) == Some(&b'\n') {
-                    i += 1;
-                } else if bytes[i] == b'\\' && bytes.get(i + 1) == Some(&b'\r') {
-                    i += 2;
-                }
-                i += 1;
-            }
-            continue;
-        }
-        line_start = false;
-        if b == b'/' && bytes.get(i + 1) == Some(&b'/') {
-            while i < bytes.len() && bytes[i] != b'\n' {
-                i += 1;
-            }
-            continue;
-        }
-        if b == b'/' && bytes.get(i + 1) == Some(&b'*') {
-            i += 2;
-            while i < bytes.len() && !(bytes[i] == b'*' && bytes.get(i + 1) == Some(&b'/')) {
-                i += 1;
-            }
-            i = (i + 2).min(bytes.len());
-            continue;
-        }
-        let start = i;
-        let kind = if b.is_ascii_alphabetic() || b == b'_' {
-            while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_') {
-                i += 1;
-            }
-            Kind::Word
-        } else if b.is_ascii_digit() {
-            while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'.') {
-                i += 1;
-            }
-            Kind::Number
-        } else {
-            // One character (a multi-byte one is never part of GLSL outside comments).
-            i += text[i..].chars().next().map_or(1, char::len_utf8);
-            Kind::Punct
-        };
-        out.push(Token {
-            kind,
-            range: start..i,
-        });
-    }
-    out
-}
+use super::lexer::{tokens, Kind, Token};
 
 /// The text with every inert word blanked, or `None` when there is none.
 pub fn blank_inert(text: &str) -> Option<String> {
@@ -131,16 +52,18 @@ pub fn blank_inert(text: &str) -> Option<String> {
             }
             Some("invariant") => {
                 // `invariant gl_Position;` redeclares; `invariant out vec4 x;` qualifies.
+                // A redeclaration names variables, one word between commas; a declaration
+                // has a type and a name, two words in a row.
                 let redeclaration = (i + 1..tokens.len())
                     .take_while(|&j| word(&tokens[j]).is_some() || punct(tokens.get(j), ","))
                     .last()
-                    .filter(|&j| punct(tokens.get(j + 1), ";"));
+                    .filter(|&j| punct(tokens.get(j + 1), ";"))
+                    .filter(|&j| {
+                        (i + 1..=j).all(|k| (k - i) % 2 == 1 || punct(tokens.get(k), ","))
+                            && (i + 1..=j).all(|k| (k - i) % 2 == 0 || word(&tokens[k]).is_some())
+                    });
                 match redeclaration {
-                    Some(j)
-                        if word(&tokens[j]).is_some()
-                            && i < j
-                            && !is_type_word(word(&tokens[i + 1])) =>
-                    {
+                    Some(j) if word(&tokens[j]).is_some() => {
                         edits.push((t.range.start..tokens[j + 1].range.end, String::new()));
                         i = j + 2;
                         continue;
@@ -194,47 +117,18 @@ pub fn blank_inert(text: &str) -> Option<String> {
         let original = &text[range.clone()];
         // Keep the line breaks of what is replaced (a statement may span lines).
         let mut padded = replacement;
+        // One space per byte: the text keeps its length whatever the characters.
         for c in original.chars().skip(padded.chars().count()) {
-            padded.push(if c == '\n' || c == '\r' { c } else { ' ' });
+            match c {
+                '\n' | '\r' => padded.push(c),
+                _ => padded.push_str(&" ".repeat(c.len_utf8())),
+            }
         }
         if padded.len() == original.len() {
             out.replace_range(range, &padded);
         }
     }
     Some(out)
-}
-
-fn is_type_word(word: Option<&str>) -> bool {
-    matches!(
-        word,
-        Some(
-            "in" | "out"
-                | "uniform"
-                | "flat"
-                | "smooth"
-                | "noperspective"
-                | "centroid"
-                | "layout"
-                | "float"
-                | "int"
-                | "uint"
-                | "bool"
-                | "vec2"
-                | "vec3"
-                | "vec4"
-                | "ivec2"
-                | "ivec3"
-                | "ivec4"
-                | "uvec2"
-                | "uvec3"
-                | "uvec4"
-                | "mat3"
-                | "mat4"
-                | "highp"
-                | "mediump"
-                | "lowp"
-        )
-    )
 }
 
 /// `layout(stream = 0, column_major, ...)` without its inert entries: the whole qualifier

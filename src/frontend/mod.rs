@@ -14,6 +14,7 @@ pub mod diagnostic;
 pub mod geometry;
 pub mod gl_rules;
 pub mod inert;
+pub mod lexer;
 pub mod limits;
 pub mod parse;
 pub mod passthrough;
@@ -389,9 +390,9 @@ fn parse_program_unguarded(
     Ok(parsed)
 }
 
-/// GL links an input to the previous stage's output of the same `layout(location)` when
-/// their names differ; the grader links by name, so such an input takes the output's name
-/// (its key) before anything links the stages. Stages are in pipeline order.
+/// GL links an input to the previous stage's output of the same `layout(location)`, whatever
+/// their names; the grader links by name, so such an input takes the output's name (its
+/// key) before anything links the stages. Stages are in pipeline order.
 fn link_by_location(stages: &mut [ParsedShader]) {
     for next in 1..stages.len() {
         let (before, after) = stages.split_at_mut(next);
@@ -409,15 +410,15 @@ fn link_by_location(stages: &mut [ParsedShader]) {
             .iter_mut()
             .filter(|v| v.direction == Direction::In)
         {
+            // Where both sides give a location, GL links by it, whatever the names.
             let Some(location) = input.location else {
                 continue;
             };
-            if outputs.iter().any(|(key, _)| *key == input.key) {
-                continue;
-            }
             if let Some((key, _)) = outputs.iter().find(|(_, l)| *l == Some(location)) {
-                renamed.push((input.key.clone(), key.to_string()));
-                input.key = key.to_string();
+                if *key != input.key {
+                    renamed.push((input.key.clone(), key.to_string()));
+                    input.key = key.to_string();
+                }
             }
         }
         if let Some(geometry) = downstream.geometry.as_mut() {
@@ -453,6 +454,15 @@ fn refused_error(files: &[StageFile], refused: gl_rules::Refused) -> FrontendErr
             }
         }
         gl_rules::Refused::Link(diagnostics) => FrontendError::Unlinked(diagnostics),
+        gl_rules::Refused::Unavailable => FrontendError::Internal {
+            path: files
+                .first()
+                .map(|f| f.file.name.clone())
+                .unwrap_or_default(),
+            message: "glslang, the compiler that checks OpenGL's rules, could not be started"
+                .into(),
+            generated: None,
+        },
     }
 }
 
@@ -504,7 +514,7 @@ fn parse_accepted(
 /// valid GLSL, but the SPIR-V the grader hands lavapipe for it loses the device, so it is
 /// refused as the grader's limitation on every backend alike.
 fn fall_through(parsed: &ParsedShader) -> Option<Diagnostic> {
-    use glsl_lang::ast::{JumpStatementData as J, StatementData as S};
+    use glsl_lang::ast::StatementData as S;
     use glsl_lang::visitor::{Host, Visit, Visitor};
     struct Finder(Option<std::ops::Range<usize>>);
     impl Visitor for Finder {
@@ -524,14 +534,7 @@ fn fall_through(parsed: &ParsedShader) -> Option<Diagnostic> {
                         }
                         open = None;
                     }
-                    S::Jump(jump)
-                        if matches!(
-                            jump.content,
-                            J::Break | J::Continue | J::Return(_) | J::Discard
-                        ) =>
-                    {
-                        open = None
-                    }
+                    _ if rewrite::ends_in_jump(statement) => open = None,
                     _ => open = Some(declarations::span_of(&statement.span)),
                 }
             }

@@ -1126,18 +1126,24 @@ pub(crate) fn runs_into_trivial_default(body: &[ast::Statement]) -> Vec<usize> {
                 }
                 open = false;
             }
-            S::Jump(jump)
-                if matches!(
-                    jump.content,
-                    J::Break | J::Continue | J::Return(_) | J::Discard
-                ) =>
-            {
-                open = false
-            }
+            _ if ends_in_jump(statement) => open = false,
             _ => open = true,
         }
     }
     places
+}
+
+/// Whether control cannot run on past this statement: a jump, or a block ending in one.
+pub(crate) fn ends_in_jump(statement: &ast::Statement) -> bool {
+    use ast::{JumpStatementData as J, StatementData as S};
+    match &statement.content {
+        S::Jump(jump) => matches!(
+            jump.content,
+            J::Break | J::Continue | J::Return(_) | J::Discard
+        ),
+        S::Compound(block) => block.statement_list.last().is_some_and(ends_in_jump),
+        _ => false,
+    }
 }
 
 /// Whether a struct the shader declares has a member called `name`.

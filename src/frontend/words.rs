@@ -10,7 +10,7 @@ use super::stage::Stage;
 
 /// What the lab's OpenGL 4.5 driver accepts as a version line.
 pub const VERSION_HINT: &str =
-    "the lab's OpenGL 4.5 core profile accepts `#version` 130 to 450 (the lab's shaders start with `#version 450 core`)";
+    "the lab's OpenGL 4.5 (core profile) accepts `#version` up to 450; the lab's shaders start with `#version 450 core`";
 
 /// A message ready for a diagnostic.
 #[derive(Clone, Debug, Default)]
@@ -145,7 +145,25 @@ pub fn compile_message(message: &LogMessage, stage: Stage) -> Said {
             format!("`{token}` does not exist in a {stage} shader")
         }
         "undeclared identifier" => format!("`{token}` is not declared"),
-        _ if token == "assign" && text.starts_with("cannot convert from ") => {
+        _ if token == "assign" && text.starts_with("l-value required") => {
+            // `l-value required "fs_normal" (can't modify shader input)`
+            let name = text.split('"').nth(1).unwrap_or(token);
+            let what = text
+                .rsplit_once('(')
+                .map(|(_, w)| {
+                    w.trim_end_matches(')')
+                        .trim_start_matches("can't modify ")
+                        .to_owned()
+                })
+                .unwrap_or_default();
+            let what = if what.starts_with("a ") || what.is_empty() {
+                what
+            } else {
+                format!("a {what}")
+            };
+            format!("cannot assign to `{name}`: it is {what}, which a shader only reads")
+        }
+        _ if (token == "assign" || token == "=") && text.starts_with("cannot convert from ") => {
             let (from, to) = text["cannot convert from ".len()..]
                 .split_once(" to ")
                 .unwrap_or((&text, ""));
@@ -238,11 +256,7 @@ pub fn better_range(file: &SourceFile, message: &LogMessage) -> Option<Range<usi
     }
     let line = file.line_range(message.line?)?;
     let column = message.column?;
-    let at = line.start
-        + file.text[line.clone()]
-            .char_indices()
-            .nth(column.saturating_sub(1))
-            .map_or(line.len(), |(i, _)| i);
+    let at = line.start + byte_column(&file.text[line.clone()], column);
     let token = message.token.trim();
     if ["max_vertices", "invocations"].contains(&token) {
         // The qualifier with its value: `max_vertices = 1100`.
@@ -281,6 +295,16 @@ pub fn better_range(file: &SourceFile, message: &LogMessage) -> Option<Range<usi
     None
 }
 
+/// glslang's 1-based column, which counts bytes, as a byte offset into `line` on a
+/// character boundary (a Czech comment earlier on the line has two-byte letters).
+pub fn byte_column(line: &str, column: usize) -> usize {
+    let mut at = column.saturating_sub(1).min(line.len());
+    while !line.is_char_boundary(at) {
+        at -= 1;
+    }
+    at
+}
+
 fn is_word_byte(b: u8) -> bool {
     b.is_ascii_alphanumeric() || b == b'_'
 }
@@ -288,7 +312,10 @@ fn is_word_byte(b: u8) -> bool {
 /// The identifier or number that contains `at` (or the one character there).
 fn word_around(text: &str, at: usize) -> Range<usize> {
     let bytes = text.as_bytes();
-    let at = at.min(bytes.len().saturating_sub(1));
+    let mut at = at.min(bytes.len().saturating_sub(1));
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
     if !bytes.get(at).copied().is_some_and(is_word_byte) {
         let end = text[at..].chars().next().map_or(at, |c| at + c.len_utf8());
         return at..end;
@@ -318,7 +345,10 @@ fn previous_word(text: &str, at: usize) -> Range<usize> {
 }
 
 fn next_word_start(text: &str, from: usize) -> usize {
-    let from = from.min(text.len());
+    let mut from = from.min(text.len());
+    while !text.is_char_boundary(from) {
+        from += 1;
+    }
     from + (text[from..].len() - text[from..].trim_start_matches([' ', '\t']).len())
 }
 

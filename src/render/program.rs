@@ -188,9 +188,12 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
                     .map(|v| (v.key.as_str(), v))
                     .collect();
                 for input in stage.declarations.varyings(Direction::In) {
+                    // Read nowhere but its declaration (comments do not count).
                     let unused = input.block.is_none()
-                        && crate::frontend::source::word_offsets(&stage.file.text, &input.variable)
-                            .len()
+                        && crate::frontend::lexer::tokens(&stage.file.text)
+                            .iter()
+                            .filter(|t| stage.file.text[t.range.clone()] == *input.variable)
+                            .count()
                             == 1;
                     if !outputs.contains_key(input.key.as_str()) && unused {
                         // GL links an input nothing reads, written or not.

@@ -1,4 +1,4 @@
-#version 460 core
+#version 450 core
 // gl_Layer and gl_ViewportIndex in a vertex shader need this extension.
 #extension GL_ARB_shader_viewport_layer_array : require
 // Note: GLSL 4.60 needs an OpenGL 4.6 driver. Mesa llvmpipe 22.3 offers GL 4.5 and

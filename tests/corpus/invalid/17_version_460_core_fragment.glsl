@@ -1,6 +1,7 @@
+// expect-error: 4:1 GLSL 4.60 needs an OpenGL 4.6 driver: the lab's Mesa llvmpipe 22.3 offers GL 4.5 and
+// refuses the line ("GLSL 4.60 is not supported"). Until the grader judged by OpenGL's rules this file
+// sat in the valid corpus.
 #version 460 core
-// Note: GLSL 4.60 needs an OpenGL 4.6 driver. Mesa llvmpipe 22.3 offers GL 4.5 and
-// rejects the version line unless run with MESA_GLSL_VERSION_OVERRIDE=460.
 
 // GLSL 4.60 core: a loose uniform next to a uniform block and a sampler binding.
 
