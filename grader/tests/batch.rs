@@ -423,3 +423,51 @@ fn no_point_is_lost_merged_or_misattributed() {
         ["10.00".to_owned(), "10.00".to_owned()]
     );
 }
+
+/// One batch at a time on an output folder: a live owner refuses the second, a dead
+/// owner's lock is taken over, and a finished batch leaves no lock behind.
+#[cfg(unix)]
+#[test]
+fn a_second_batch_on_the_same_output_is_refused() {
+    let base = scratch("lock");
+    let class = base.join("class");
+    copy_shaders(&root().join("reference_shaders"), &class.join("honest"));
+    let out = base.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    // This test's own process stands for a batch that is still running.
+    std::fs::write(
+        out.join(".lock"),
+        format!("{} started-at-unix-seconds 0\n", std::process::id()),
+    )
+    .unwrap();
+    let refused = batch_with(&class, &out, &["--tasks", "task1"]);
+    assert_eq!(refused.status.code(), Some(2));
+    let said = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        said.contains(&format!("another batch (process {}", std::process::id())),
+        "{said}"
+    );
+    assert!(
+        !out.join("results.jsonl").exists(),
+        "the refused batch wrote a journal"
+    );
+    // A process that has ended: its lock is stale.
+    let mut ended = Command::new("true").spawn().unwrap();
+    let pid = ended.id();
+    ended.wait().unwrap();
+    std::fs::write(
+        out.join(".lock"),
+        format!("{pid} started-at-unix-seconds 0\n"),
+    )
+    .unwrap();
+    let taken = batch_with(&class, &out, &["--tasks", "task1"]);
+    assert!(
+        taken.status.success(),
+        "{}",
+        String::from_utf8_lossy(&taken.stderr)
+    );
+    assert!(
+        !out.join(".lock").exists(),
+        "a finished batch leaves no lock"
+    );
+}
