@@ -375,6 +375,29 @@ fn no_point_is_lost_merged_or_misattributed() {
         linked.last().unwrap().contains("symbolic link"),
         "{linked:?}"
     );
+    // Gradescope: a top-level score, and per-test scores of two decimals that add up to it
+    // (task 1's 10 points over three images are 3.33, 3.33 and 3.34).
+    let gradescope: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("gradescope/honest/results.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(gradescope["score"], 20.0, "{gradescope}");
+    let scores: Vec<f64> = gradescope["tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["score"].as_f64().unwrap())
+        .collect();
+    assert!(
+        scores
+            .iter()
+            .all(|s| ((s * 100.0).round() - s * 100.0).abs() < 1e-6),
+        "{scores:?}"
+    );
+    assert!(
+        (scores.iter().sum::<f64>() - 20.0).abs() < 1e-6,
+        "{scores:?}"
+    );
     // A spreadsheet would run this name as a formula; the CSV quotes it.
     assert!(
         rows.iter().any(|r| r[0] == "'=HYPERLINK(\"http:x\";\"y\")"),

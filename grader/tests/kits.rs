@@ -143,6 +143,45 @@ fn gradescope_bundle_grades_as_the_batch_does() {
         .as_str()
         .unwrap()
         .contains("data:image/png;base64,"));
+
+    // A grader that cannot run, and says so with a tab, quotes, a backslash and a control
+    // character: the fallback results.json is still JSON Gradescope reads.
+    let broken = base.join("broken-kit");
+    std::fs::create_dir_all(broken.join("bin")).unwrap();
+    std::fs::write(
+        broken.join("bin/grade"),
+        "#!/usr/bin/env bash\nprintf 'error:\\tcannot open \"the\" device \\\\ \\001 here\\n'\nexit 2\n",
+    )
+    .unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(
+            broken.join("bin/grade"),
+            std::fs::Permissions::from_mode(0o755),
+        )
+        .unwrap();
+    }
+    std::fs::remove_file(autograder.join("results/results.json")).unwrap();
+    let fallback = Command::new("bash")
+        .arg(source.join("run_autograder"))
+        .env("AUTOGRADER_ROOT", &autograder)
+        .env("GRADE_KIT", &broken)
+        .output()
+        .unwrap();
+    assert!(
+        fallback.status.success(),
+        "{}",
+        String::from_utf8_lossy(&fallback.stderr)
+    );
+    let text = std::fs::read_to_string(autograder.join("results/results.json")).unwrap();
+    let said: serde_json::Value =
+        serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text:?}"));
+    assert_eq!(said["score"], 0, "{said}");
+    assert!(
+        said["output"].as_str().unwrap().contains("cannot open"),
+        "{said}"
+    );
 }
 
 #[test]

@@ -60,6 +60,32 @@ fn csv_bytes(rows: Vec<Vec<String>>) -> Result<Vec<u8>, BatchError> {
     })
 }
 
+/// A number of points to two decimals.
+fn cents(points: f32) -> f64 {
+    (f64::from(points) * 100.0).round() / 100.0
+}
+
+/// The total of `earned` to two decimals, and each share to two decimals so that the
+/// shares add up to that total exactly (largest remainder first).
+fn in_cents(earned: &[f32]) -> (f64, Vec<f64>) {
+    let exact: Vec<f64> = earned.iter().map(|&p| f64::from(p) * 100.0).collect();
+    let total = exact.iter().sum::<f64>().round() as i64;
+    let mut shares: Vec<i64> = exact.iter().map(|e| e.floor() as i64).collect();
+    let mut order: Vec<usize> = (0..exact.len()).collect();
+    order.sort_by(|&a, &b| {
+        let fraction = |i: usize| exact[i] - exact[i].floor();
+        fraction(b).total_cmp(&fraction(a))
+    });
+    let missing = total - shares.iter().sum::<i64>();
+    for &i in order.iter().cycle().take(missing.max(0) as usize) {
+        shares[i] += 1;
+    }
+    (
+        total as f64 / 100.0,
+        shares.into_iter().map(|c| c as f64 / 100.0).collect(),
+    )
+}
+
 fn points(p: f32) -> String {
     // `+ 0.0` turns a negative zero (the sum of nothing) into a plain zero.
     format!("{:.2}", p + 0.0)
@@ -224,17 +250,31 @@ pub fn write_all(
     for (id, records) in &grouped {
         let name = &records[0].submission;
         let mut tests = Vec::new();
+        // Gradescope shows each test's score as written: two decimals that add up to the
+        // top-level score, never 3.3333332538604736.
+        let earned: Vec<f32> = records
+            .iter()
+            .flat_map(|r| {
+                if r.images.is_empty() {
+                    vec![r.points]
+                } else {
+                    r.images.iter().map(|i| i.points).collect()
+                }
+            })
+            .collect();
+        let (score, shares) = in_cents(&earned);
+        let mut shares = shares.into_iter();
         for record in records {
             if record.images.is_empty() {
                 tests.push(serde_json::json!({
-                    "name": record.task, "score": record.points, "max_score": record.max_points,
+                    "name": record.task, "score": shares.next().unwrap_or(0.0), "max_score": cents(record.max_points),
                     "status": if record.status == RecordStatus::Passed { "passed" } else { "failed" },
                     "output": record.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
                 }));
             }
             for image in &record.images {
                 tests.push(serde_json::json!({
-                    "name": format!("{}: {}", record.task, image.name), "score": image.points, "max_score": image.max_points,
+                    "name": format!("{}: {}", record.task, image.name), "score": shares.next().unwrap_or(0.0), "max_score": cents(image.max_points),
                     "status": if image.passed { "passed" } else { "failed" },
                     "output": image.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
                 }));
@@ -268,7 +308,7 @@ pub fn write_all(
             }
         }
         let gradescope = serde_json::json!({
-            "tests": tests, "execution_time": seconds.round() as u64, "output": html,
+            "score": score, "tests": tests, "execution_time": seconds.round() as u64, "output": html,
             "output_format": "html", "visibility": "visible", "stdout_visibility": "hidden",
             "extra_data": { "submission": name, "grader_version": env!("CARGO_PKG_VERSION") },
         });

@@ -121,7 +121,8 @@ status=$?
 if [ -f "$WORK/out/{export}/submission/results.json" ]; then
   cp "$WORK/out/{export}/submission/results.json" "$ROOT/{results}"
 else
-  message="The grader could not run (exit $status): $(tail -n 3 "$WORK/batch.log" | tr '"\\' "'/" | tr '\n' ' ')"
+  # JSON strings may hold no quote, backslash or control character: they are replaced.
+  message="The grader could not run (exit $status): $(tail -n 3 "$WORK/batch.log" | tr '\n\t"\\' "  '/" | tr -d '\000-\037\177')"
   {fallback}
 fi
 "#,
