@@ -343,6 +343,17 @@ fn no_point_is_lost_merged_or_misattributed() {
         &class.join("=HYPERLINK(\"http:x\";\"y\")"),
     );
     std::os::unix::fs::symlink(class.join("honest"), class.join("linked")).unwrap();
+    // Zipped as a folder (the shaders one folder down), and a name in other letter case.
+    copy_shaders(
+        &root().join("reference_shaders"),
+        &class.join("zipped/lab8"),
+    );
+    copy_shaders(&root().join("reference_shaders"), &class.join("cased"));
+    std::fs::rename(
+        class.join("cased/reflection_fragment.glsl"),
+        class.join("cased/Reflection_Fragment.glsl"),
+    )
+    .unwrap();
     // The output folder inside the class: never graded as a submission.
     let out = class.join("grades-out");
     let first = batch_with(&class, &out, &["--tasks", "task1,task2"]);
@@ -358,7 +369,18 @@ fn no_point_is_lost_merged_or_misattributed() {
         String::from_utf8_lossy(&again.stderr)
     );
     let rows = grades(&out);
-    assert_eq!(rows.len(), 1 + 5, "a header and five submissions: {rows:?}");
+    assert_eq!(
+        rows.len(),
+        1 + 7,
+        "a header and seven submissions: {rows:?}"
+    );
+    for found in ["zipped", "cased"] {
+        assert_eq!(row(&rows, found)[1], "20.00", "{found}: {rows:?}");
+        let noted = records(&out)
+            .into_iter()
+            .any(|r| r.submission == found && r.points > 0.0 && r.reason.contains("note:"));
+        assert!(noted, "{found}: no note in the record's reason");
+    }
     assert!(
         !rows.iter().any(|r| r[0].contains("grades-out")),
         "{rows:?}"

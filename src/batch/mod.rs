@@ -319,6 +319,25 @@ impl Worker {
     }
 }
 
+/// Adds what staging noticed about the task's files (a name matched across letter case,
+/// shaders found one folder down) to the record's reason, where the student reads it.
+fn annotate(record: &mut Record, job: &Job) {
+    let files = job.task.student_files();
+    let notes: Vec<String> = job
+        .submission
+        .notes
+        .iter()
+        .filter(|n| {
+            n.note.starts_with("graded as") && files.iter().any(|f| f.eq_ignore_ascii_case(&n.file))
+                || n.note.starts_with("the shaders were found one folder down")
+        })
+        .map(|n| format!("note: {}: {}", n.file, n.note))
+        .collect();
+    if !notes.is_empty() {
+        record.reason = format!("{} ({})", record.reason, notes.join("; "));
+    }
+}
+
 /// Runs one job on `worker` (starting one if needed) and waits at most the time limit.
 fn run_job(config: &BatchConfig, worker: &mut Option<Worker>, job: &Job) -> Record {
     let started = Instant::now();
@@ -435,12 +454,19 @@ pub fn run(
     let _lock = lock::OutLock::acquire(&config.out)?;
     let staging = work.join("staging");
     let _ = std::fs::remove_dir_all(&staging);
-    let submissions = submission::discover(
+    let mut submissions = submission::discover(
         &config.class,
         &staging,
         config.max_file_bytes,
         Some(&config.out),
     )?;
+    for submission in &mut submissions {
+        for task in &config.tasks {
+            for file in task.student_files() {
+                submission.match_case(file);
+            }
+        }
+    }
     let results_path = config.out.join("results.jsonl");
     // A resumed run keeps the verdicts on the students' work; a record that ended for
     // another reason (a crashed worker, an error of the grader's) is graded again.
@@ -552,6 +578,7 @@ pub fn run(
                         break;
                     };
                     let mut record = run_job(config, &mut worker, &job);
+                    annotate(&mut record, &job);
                     if !record.status.is_verdict() {
                         // Not the student's doing (a worker killed from outside, say): once
                         // more, in a fresh worker.

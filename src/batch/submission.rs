@@ -141,10 +141,77 @@ pub fn discover(
                 "the submission folder {} cannot be read: {error}",
                 entry.path().display()
             ));
+        } else if submission.accepted.is_empty() {
+            stage_one_folder_down(&entry.path(), &mut submission, max_file_bytes)?;
         }
         submissions.push(submission);
     }
     Ok(submissions)
+}
+
+/// A submission zipped as a folder has its shaders one folder down: where the top level
+/// has none and exactly one folder, that folder's shaders are taken, with a note.
+fn stage_one_folder_down(
+    folder: &Path,
+    submission: &mut Submission,
+    max_file_bytes: u64,
+) -> Result<(), super::BatchError> {
+    let folders: Vec<PathBuf> = std::fs::read_dir(folder)
+        .map(|entries| {
+            entries
+                .filter_map(Result::ok)
+                .filter(|e| std::fs::symlink_metadata(e.path()).is_ok_and(|m| m.is_dir()))
+                .map(|e| e.path())
+                .collect()
+        })
+        .unwrap_or_default();
+    let [inner] = folders.as_slice() else {
+        return Ok(());
+    };
+    let before = submission.notes.len();
+    if let Err(error) = stage_files(inner, submission, max_file_bytes) {
+        submission.notes.truncate(before);
+        submission.notes.push(FileNote {
+            file: shown_name(inner.file_name().unwrap_or_default()),
+            note: format!("ignored: cannot be read ({error})"),
+        });
+        return Ok(());
+    }
+    if !submission.accepted.is_empty() {
+        let name = shown_name(inner.file_name().unwrap_or_default());
+        submission.notes.push(FileNote {
+            file: format!("{name}/"),
+            note: format!(
+                "the shaders were found one folder down, in `{name}/` (zipped as a folder?); they were graded from there"
+            ),
+        });
+    }
+    Ok(())
+}
+
+impl Submission {
+    /// Takes a staged file whose name differs from `wanted` only in letter case as
+    /// `wanted` (Windows and macOS keep such names apart from the lab's), with a note.
+    pub fn match_case(&mut self, wanted: &str) {
+        if self.accepted.iter().any(|a| a == wanted) {
+            return;
+        }
+        let Some(found) = self
+            .accepted
+            .iter()
+            .find(|a| a.eq_ignore_ascii_case(wanted))
+            .cloned()
+        else {
+            return;
+        };
+        if std::fs::copy(self.staged.join(&found), self.staged.join(wanted)).is_ok() {
+            self.accepted.push(wanted.to_owned());
+            self.notes.push(FileNote {
+                file: found.clone(),
+                note: format!("graded as `{wanted}`: the names differ only in letter case; name it `{wanted}`"),
+            });
+        }
+    }
 }
 
 fn stage_files(
@@ -183,7 +250,8 @@ fn stage_files(
             note("ignored: not a regular file");
             continue;
         }
-        if Stage::from_path(Path::new(name)).is_none() {
+        // `Reflection_Fragment.glsl` is still a shader; `match_case` takes it by its name.
+        if Stage::from_path(Path::new(&name.to_ascii_lowercase())).is_none() {
             note("ignored: not a shader file (its name names no stage)");
             continue;
         }
