@@ -269,6 +269,12 @@ fn diagnostics_of(file: &SourceFile, stage: Stage, log: &str) -> Diagnostics {
             for note in said.notes {
                 diagnostic = diagnostic.with_note(note);
             }
+            if let Some(line) = m.line {
+                for (name, definition) in macros_used_on(file, line) {
+                    diagnostic =
+                        diagnostic.with_secondary(definition, format!("`{name}` is defined here"));
+                }
+            }
             diagnostic
         })
         .collect();
@@ -303,6 +309,34 @@ fn diagnostics_of(file: &SourceFile, stage: Stage, log: &str) -> Diagnostics {
         file: file.clone(),
         items,
     }
+}
+
+/// The `#define`s of the macros a line uses: an error glslang reports on the line of a
+/// macro's use may lie in the macro's text.
+fn macros_used_on(file: &SourceFile, line: usize) -> Vec<(String, Range<usize>)> {
+    let Some(range) = file.line_range(line) else {
+        return Vec::new();
+    };
+    let used: Vec<&str> = lexer::tokens(&file.text)
+        .into_iter()
+        .filter(|t| t.range.start >= range.start && t.range.end <= range.end)
+        .map(|t| &file.text[t.range])
+        .collect();
+    lexer::directives(&file.text)
+        .into_iter()
+        .filter_map(|d| {
+            let words: Vec<&str> = file.text[d.clone()]
+                .trim_start_matches('#')
+                .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .filter(|w| !w.is_empty())
+                .take(2)
+                .collect();
+            match words.as_slice() {
+                ["define", name] if used.contains(name) => Some((name.to_string(), d)),
+                _ => None,
+            }
+        })
+        .collect()
 }
 
 /// Compiles one stage on its own. Returns the diagnostics when OpenGL's rules refuse it.
