@@ -132,6 +132,67 @@ fn contact_sheet(out: &Path, record: &Record) -> Option<String> {
     ))
 }
 
+/// A submission's Gradescope `results.json`: a test per task image (or per task without
+/// images), scores to two decimals that add up to the top-level score, and HTML feedback
+/// with each task's contact sheet.
+fn gradescope_results(out: &Path, records: &[&Record]) -> serde_json::Value {
+    let name = &records[0].submission;
+    let mut tests = Vec::new();
+    // Gradescope shows each test's score as written: two decimals that add up to the
+    // top-level score, never 3.3333332538604736.
+    let earned: Vec<f32> = records
+        .iter()
+        .flat_map(|r| {
+            if r.images.is_empty() {
+                vec![r.points]
+            } else {
+                r.images.iter().map(|i| i.points).collect()
+            }
+        })
+        .collect();
+    let (score, shares) = in_cents(&earned);
+    let mut shares = shares.into_iter();
+    for record in records {
+        if record.images.is_empty() {
+            tests.push(serde_json::json!({
+                "name": record.task, "score": shares.next().unwrap_or(0.0), "max_score": cents(record.max_points),
+                "status": if record.status == RecordStatus::Passed { "passed" } else { "failed" },
+                "output": record.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
+            }));
+        }
+        for image in &record.images {
+            tests.push(serde_json::json!({
+                "name": format!("{}: {}", record.task, image.name), "score": shares.next().unwrap_or(0.0), "max_score": cents(image.max_points),
+                "status": if image.passed { "passed" } else { "failed" },
+                "output": image.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
+            }));
+        }
+    }
+    let seconds: f64 = records.iter().map(|r| r.seconds).sum();
+    // The overall feedback as HTML: each task's line and the contact sheet of its images.
+    let mut html = String::new();
+    for record in records {
+        html.push_str(&format!(
+            "<p><strong>{}</strong>: {:.1}/{:.1} {}</p>",
+            xml_escape(&record.task),
+            record.points,
+            record.max_points,
+            xml_escape(&record.reason)
+        ));
+        if let Some(url) = contact_sheet(out, record) {
+            html.push_str(&format!(
+                "<img alt=\"{} images\" src=\"{url}\">",
+                xml_escape(&record.task)
+            ));
+        }
+    }
+    serde_json::json!({
+        "score": score, "tests": tests, "execution_time": seconds.round() as u64, "output": html,
+        "output_format": "html", "visibility": "visible", "stdout_visibility": "hidden",
+        "extra_data": { "submission": name, "grader_version": env!("CARGO_PKG_VERSION") },
+    })
+}
+
 pub fn write_all(
     config: &BatchConfig,
     records: &[Record],
@@ -248,39 +309,7 @@ pub fn write_all(
 
     // Per submission: Gradescope and PrairieLearn.
     for (id, records) in &grouped {
-        let name = &records[0].submission;
-        let mut tests = Vec::new();
-        // Gradescope shows each test's score as written: two decimals that add up to the
-        // top-level score, never 3.3333332538604736.
-        let earned: Vec<f32> = records
-            .iter()
-            .flat_map(|r| {
-                if r.images.is_empty() {
-                    vec![r.points]
-                } else {
-                    r.images.iter().map(|i| i.points).collect()
-                }
-            })
-            .collect();
-        let (score, shares) = in_cents(&earned);
-        let mut shares = shares.into_iter();
-        for record in records {
-            if record.images.is_empty() {
-                tests.push(serde_json::json!({
-                    "name": record.task, "score": shares.next().unwrap_or(0.0), "max_score": cents(record.max_points),
-                    "status": if record.status == RecordStatus::Passed { "passed" } else { "failed" },
-                    "output": record.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
-                }));
-            }
-            for image in &record.images {
-                tests.push(serde_json::json!({
-                    "name": format!("{}: {}", record.task, image.name), "score": shares.next().unwrap_or(0.0), "max_score": cents(image.max_points),
-                    "status": if image.passed { "passed" } else { "failed" },
-                    "output": image.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
-                }));
-            }
-        }
-        let seconds: f64 = records.iter().map(|r| r.seconds).sum();
+        let gradescope = gradescope_results(out, records);
         let summary: Vec<String> = records
             .iter()
             .map(|r| {
@@ -290,28 +319,6 @@ pub fn write_all(
                 )
             })
             .collect();
-        // The overall feedback as HTML: each task's line and the contact sheet of its images.
-        let mut html = String::new();
-        for record in records {
-            html.push_str(&format!(
-                "<p><strong>{}</strong>: {:.1}/{:.1} {}</p>",
-                xml_escape(&record.task),
-                record.points,
-                record.max_points,
-                xml_escape(&record.reason)
-            ));
-            if let Some(url) = contact_sheet(out, record) {
-                html.push_str(&format!(
-                    "<img alt=\"{} images\" src=\"{url}\">",
-                    xml_escape(&record.task)
-                ));
-            }
-        }
-        let gradescope = serde_json::json!({
-            "score": score, "tests": tests, "execution_time": seconds.round() as u64, "output": html,
-            "output_format": "html", "visibility": "visible", "stdout_visibility": "hidden",
-            "extra_data": { "submission": name, "grader_version": env!("CARGO_PKG_VERSION") },
-        });
         atomic_write(
             &out.join("gradescope").join(id).join("results.json"),
             serde_json::to_string_pretty(&gradescope)

@@ -481,18 +481,16 @@ fn parse_accepted(
         None => SourceFile::new(file.name.clone(), text),
     };
     match parse_shader(text, stage, limits) {
-        Ok(parsed) if duplicate_block(&parsed).is_some() => {
-            let diagnostic = duplicate_block(&parsed).expect("checked");
-            Err(invalid(&parsed.file, vec![diagnostic]))
-        }
-        Ok(parsed) if fall_through(&parsed).is_some() => {
-            let diagnostic = fall_through(&parsed).expect("checked");
-            Err(FrontendError::Unsupported(Diagnostics {
-                file: parsed.file.clone(),
-                items: vec![diagnostic],
-            }))
-        }
         Ok(mut parsed) => {
+            if let Some(diagnostic) = duplicate_block(&parsed) {
+                return Err(invalid(&parsed.file, vec![diagnostic]));
+            }
+            if let Some(diagnostic) = fall_through(&parsed) {
+                return Err(FrontendError::Unsupported(Diagnostics {
+                    file: parsed.file.clone(),
+                    items: vec![diagnostic],
+                }));
+            }
             parsed.accepted_by_gl = true;
             Ok(parsed)
         }
@@ -514,29 +512,16 @@ fn parse_accepted(
 /// valid GLSL, but the SPIR-V the grader hands lavapipe for it loses the device, so it is
 /// refused as the grader's limitation on every backend alike.
 fn fall_through(parsed: &ParsedShader) -> Option<Diagnostic> {
-    use glsl_lang::ast::StatementData as S;
     use glsl_lang::visitor::{Host, Visit, Visitor};
     struct Finder(Option<std::ops::Range<usize>>);
     impl Visitor for Finder {
         fn visit_switch_statement(&mut self, switch: &glsl_lang::ast::SwitchStatement) -> Visit {
             // A run-on into `default: break;` the rewrite turns into a `break;`.
-            let trivial = rewrite::runs_into_trivial_default(&switch.body);
-            let mut open: Option<std::ops::Range<usize>> = None;
-            for statement in &switch.body {
-                match &statement.content {
-                    S::CaseLabel(label) => {
-                        let default = matches!(label.content, glsl_lang::ast::CaseLabelData::Def);
-                        let at = declarations::span_of(&label.span);
-                        if let (Some(_), None, true) = (&open, &self.0, default) {
-                            if !trivial.contains(&at.start) {
-                                self.0 = Some(at);
-                            }
-                        }
-                        open = None;
-                    }
-                    _ if rewrite::ends_in_jump(statement) => open = None,
-                    _ => open = Some(declarations::span_of(&statement.span)),
-                }
+            if self.0.is_none() {
+                self.0 = rewrite::run_ons_into_default(&switch.body)
+                    .into_iter()
+                    .find(|run_on| !run_on.trivial)
+                    .map(|run_on| run_on.label);
             }
             Visit::Children
         }

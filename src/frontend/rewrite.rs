@@ -1106,23 +1106,33 @@ impl BodyWalker<'_, '_, '_> {
     }
 }
 
-/// Where a `break;` goes before a `default:` that a non-empty case runs on into, when
-/// that default does nothing but `break;` (or ends the switch).
-pub(crate) fn runs_into_trivial_default(body: &[ast::Statement]) -> Vec<usize> {
+/// A non-empty case of a switch that runs on into its `default:` label.
+pub(crate) struct RunOn {
+    /// The byte range of the `default:` label.
+    pub label: Range<usize>,
+    /// Whether that default does nothing but `break;` (or ends the switch): then the run-on
+    /// is a break, and the rewrite writes one.
+    pub trivial: bool,
+}
+
+/// The run-ons into `default:` of a switch's body.
+pub(crate) fn run_ons_into_default(body: &[ast::Statement]) -> Vec<RunOn> {
     use ast::{JumpStatementData as J, StatementData as S};
-    let mut places = Vec::new();
+    let mut run_ons = Vec::new();
     let mut open = false;
     for (i, statement) in body.iter().enumerate() {
         match &statement.content {
             S::CaseLabel(label) => {
-                let default = matches!(label.content, ast::CaseLabelData::Def);
-                let trivial = match body.get(i + 1).map(|s| &s.content) {
-                    None => true,
-                    Some(S::Jump(jump)) => matches!(jump.content, J::Break),
-                    Some(_) => false,
-                };
-                if open && default && trivial {
-                    places.push(span_of(&statement.span).start);
+                if open && matches!(label.content, ast::CaseLabelData::Def) {
+                    let trivial = match body.get(i + 1).map(|s| &s.content) {
+                        None => true,
+                        Some(S::Jump(jump)) => matches!(jump.content, J::Break),
+                        Some(_) => false,
+                    };
+                    run_ons.push(RunOn {
+                        label: span_of(&statement.span),
+                        trivial,
+                    });
                 }
                 open = false;
             }
@@ -1130,7 +1140,7 @@ pub(crate) fn runs_into_trivial_default(body: &[ast::Statement]) -> Vec<usize> {
             _ => open = true,
         }
     }
-    places
+    run_ons
 }
 
 /// Whether control cannot run on past this statement: a jump, or a block ending in one.
@@ -1173,8 +1183,11 @@ impl Visitor for BodyWalker<'_, '_, '_> {
     fn visit_switch_statement(&mut self, switch: &ast::SwitchStatement) -> Visit {
         // A case that runs on into `default: break;` breaks: said so, since lavapipe loses
         // the device on the SPIR-V of a run-on after grouped labels.
-        for at in runs_into_trivial_default(&switch.body) {
-            self.splicer.insert(at, "break; ", Origin::Synthetic);
+        for run_on in run_ons_into_default(&switch.body) {
+            if run_on.trivial {
+                self.splicer
+                    .insert(run_on.label.start, "break; ", Origin::Synthetic);
+            }
         }
         Visit::Children
     }
