@@ -123,3 +123,47 @@ fn layered_tasks_on_vulkan() {
 fn layered_tasks_on_gl() {
     grade_backend(BackendChoice::Gl);
 }
+
+/// A primitive whose vertices write different layers is undefined in OpenGL (Mesa reports
+/// `GL_LAYER_PROVOKING_VERTEX = GL_UNDEFINED_VERTEX`): it fails by name, pointing at the
+/// student's `gl_Layer` assignment, and earns nothing.
+#[test]
+fn a_primitive_with_mixed_layers_fails_on_the_students_line() {
+    use shadergrade::grading::outcome::ProblemKind;
+    let data = GraderData::locate(Some(&root().join("grader"))).unwrap();
+    let grader = Grader::new(BackendChoice::Vulkan, data).unwrap();
+    let task = grader.data.task("task2").unwrap();
+    let case = root().join("tests/fidelity/task2/bug_layer_from_vertex_index");
+    let result = grader.grade(
+        &task,
+        &case,
+        &Expected::Reference(root().join("reference_shaders")),
+    );
+    assert_eq!(result.status, Status::Failed, "{}", result.summary);
+    assert_eq!(result.points, 0.0);
+    let problem = result
+        .problems
+        .iter()
+        .find(|p| p.kind == ProblemKind::Undefined)
+        .unwrap_or_else(|| panic!("no undefined-layer problem: {:?}", result.problems));
+    assert!(
+        problem.message.contains("different values to gl_Layer"),
+        "{}",
+        problem.message
+    );
+    let rendered = problem.rendered.as_deref().unwrap_or_default();
+    assert!(
+        rendered.contains("texture_to_cube_geometry.glsl:35:13"),
+        "{rendered}"
+    );
+    // The reference itself never mixes layers.
+    let reference = grader.grade(
+        &task,
+        &root().join("reference_shaders"),
+        &Expected::Reference(root().join("reference_shaders")),
+    );
+    assert!(reference
+        .problems
+        .iter()
+        .all(|p| p.kind != ProblemKind::Undefined));
+}

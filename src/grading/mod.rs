@@ -5,6 +5,7 @@ pub mod data;
 pub mod golden;
 pub mod outcome;
 pub mod run;
+pub mod sets;
 pub mod study;
 pub mod task;
 

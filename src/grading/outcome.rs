@@ -21,6 +21,9 @@ pub enum ProblemKind {
     Compile,
     Link,
     Binding,
+    /// What the student's shaders emit is undefined in OpenGL (a primitive whose vertices
+    /// disagree on `gl_Layer`): a driver may draw anything.
+    Undefined,
     Device,
     Internal,
     NoExpectedImages,
@@ -36,6 +39,7 @@ impl ProblemKind {
                 | ProblemKind::Compile
                 | ProblemKind::Link
                 | ProblemKind::Binding
+                | ProblemKind::Undefined
         )
     }
 }
@@ -96,6 +100,8 @@ pub fn file_stem(name: &str) -> String {
 /// One compared image.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct ImageResult {
+    /// The set it belongs to: a scene, or a scene and a varying (`probe position_ws`).
+    pub set: String,
     pub name: String,
     pub kind: ImageKind,
     pub stats: FaceStats,

@@ -22,6 +22,7 @@ use crate::render::{
 use super::data::GraderData;
 use super::golden;
 use super::outcome::*;
+use super::sets::ImageSet;
 use super::task::{DrawSet, Method, ProgramSpec, ShaderRef, TaskSpec};
 
 /// Where the expected images come from.
@@ -39,6 +40,8 @@ pub enum Expected {
 /// A rendered image of a task, before comparison.
 #[derive(Clone, Debug)]
 pub struct Rendered {
+    /// The set it belongs to (see [`ImageSet`]), by its label.
+    pub set: String,
     pub name: String,
     pub kind: ImageKind,
     pub image: FloatImage,
@@ -57,7 +60,14 @@ pub struct Rendering {
 /// A program under test, built for its task's method.
 pub enum Built {
     Direct(Program),
-    Emulated(Box<EmulatedProgram>),
+    Emulated(Box<Layered>),
+}
+
+/// A layered program under test: the task's program, and one program per varying check,
+/// the same stages with the check's fragment shader.
+pub struct Layered {
+    pub program: EmulatedProgram,
+    pub varyings: Vec<(String, EmulatedProgram)>,
 }
 
 /// Work shared by every grading of the same scene and settings: the scene on the GPU, the
@@ -251,45 +261,84 @@ impl Grader {
                 task.render.samples,
             )?)),
             Method::Layered => {
-                let settings = task.layered.as_ref().ok_or_else(|| {
-                    internal(format!(
-                        "task {} is layered but has no [layered] table",
-                        task.name
-                    ))
-                })?;
-                let parsed = self.parse_program(&task.program, student_dir)?;
-                let (vertex, geometry, fragment) = match parsed.as_slice() {
-                    [vertex, geometry, fragment] => (vertex, Some(geometry), fragment),
-                    [vertex, fragment] => (vertex, None, fragment),
-                    _ => return Err(internal("a layered program has a vertex, an optional geometry and a fragment shader")),
-                };
-                EmulatedProgram::new(
-                    &self.gpu,
-                    label,
-                    vertex,
-                    geometry,
-                    fragment,
-                    settings.instances,
-                    task.render.samples,
-                    self.tuning,
-                )
-                .map(|p| Built::Emulated(Box::new(p)))
-                .map_err(|e| program_problem(e, None))
+                let program = self.emulated(task, &task.program, label, student_dir)?;
+                let mut varyings = Vec::new();
+                for check in &task.varyings {
+                    // The same stages with a framework fragment shader of the same interface:
+                    // where the task's program builds, this one does, or the grader is wrong.
+                    let spec = task.varying_program(check);
+                    let built = self
+                        .emulated(task, &spec, &format!("{label} {}", check.name), student_dir)
+                        .map_err(|mut p| {
+                            p.kind = ProblemKind::Internal;
+                            p.message = format!(
+                                "the check of `{}` does not build: {}",
+                                check.name, p.message
+                            );
+                            p
+                        })?;
+                    varyings.push((check.name.clone(), built));
+                }
+                Ok(Built::Emulated(Box::new(Layered { program, varyings })))
             }
         }
     }
 
-    fn prepared(&self, task: &TaskSpec) -> Result<Rc<Prepared>, Problem> {
+    /// One program through the emulated stages.
+    fn emulated(
+        &self,
+        task: &TaskSpec,
+        spec: &ProgramSpec,
+        label: &str,
+        student_dir: &Path,
+    ) -> Result<EmulatedProgram, Problem> {
+        let settings = task.layered.as_ref().ok_or_else(|| {
+            internal(format!(
+                "task {} is layered but has no [layered] table",
+                task.name
+            ))
+        })?;
+        let parsed = self.parse_program(spec, student_dir)?;
+        let (vertex, geometry, fragment) =
+            match parsed.as_slice() {
+                [vertex, geometry, fragment] => (vertex, Some(geometry), fragment),
+                [vertex, fragment] => (vertex, None, fragment),
+                _ => return Err(internal(
+                    "a layered program has a vertex, an optional geometry and a fragment shader",
+                )),
+            };
+        EmulatedProgram::new(
+            &self.gpu,
+            label,
+            vertex,
+            geometry,
+            fragment,
+            settings.instances,
+            task.render.samples,
+            self.tuning,
+        )
+        .map_err(|e| program_problem(e, None))
+    }
+
+    /// The prepared work of each of the task's scenes, in the task's order.
+    fn prepared(&self, task: &TaskSpec) -> Result<Vec<Rc<Prepared>>, Problem> {
+        task.scenes
+            .iter()
+            .map(|scene| self.prepared_scene(task, scene))
+            .collect()
+    }
+
+    fn prepared_scene(&self, task: &TaskSpec, scene_name: &str) -> Result<Rc<Prepared>, Problem> {
         let key = format!(
             "{}|{}|{}|{:?}|{:?}",
-            task.scene, task.render.cube_size, task.render.samples, task.surroundings, task.layered
+            scene_name, task.render.cube_size, task.render.samples, task.surroundings, task.layered
         );
         if let Some(prepared) = self.prepared.borrow().get(&key) {
             return Ok(prepared.clone());
         }
         let spec = self
             .data
-            .scene(&task.scene)
+            .scene(scene_name)
             .map_err(|e| internal(e.to_string()))?;
         let scene = GpuScene::new(&self.gpu, &spec);
         let framework = self.data.root.join("shaders");
@@ -392,7 +441,7 @@ impl Grader {
     /// The six faces of the six-pass update of a layered task's draw set (the baseline every
     /// layered method must agree with).
     pub fn six_pass_faces(&self, task: &TaskSpec) -> Result<Vec<FloatImage>, Problem> {
-        let prepared = self.prepared(task)?;
+        let prepared = self.prepared_scene(task, &task.scenes[0])?;
         let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
         let target = Target::multisampled(
             &self.gpu,
@@ -407,126 +456,180 @@ impl Grader {
         Ok(target.read(&self.gpu))
     }
 
-    /// Renders the task's images with the program under test.
+    /// Renders the task's images with the program under test: every set of
+    /// [`ImageSet::of`], in its order.
     fn render(
         &self,
         task: &TaskSpec,
-        prepared: &Prepared,
+        prepared: &[Rc<Prepared>],
         built: &Built,
         timings: &mut Timings,
     ) -> Result<Rendering, BindError> {
-        let scene = &prepared.scene;
-        match built {
-            Built::Direct(program) => {
-                let environment = prepared.environment.as_ref();
-                let size = task.render.view_size;
-                let mut targets = Vec::new();
-                let started = Instant::now();
-                let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-                for camera in &scene.spec.cameras {
-                    let values = camera.values(1.0);
-                    let mut draws =
-                        surroundings(scene, &prepared.surroundings, &values, environment);
-                    if let Some(central) = &scene.central {
-                        draws.push(Draw {
-                            program,
-                            mesh: &central.mesh,
-                            values: values.merged(&central.values),
-                            textures: scene_textures(scene, Some(central), environment),
-                            instances: 1,
-                        });
+        let mut rendering = Rendering {
+            images: Vec::new(),
+            emission: None,
+            method_ms: None,
+        };
+        for set in ImageSet::of(task) {
+            let index = task.scenes.iter().position(|s| *s == set.scene);
+            let prepared = &prepared[index.expect("a set's scene is one of the task's")];
+            let images = match (built, &set.varying) {
+                (Built::Direct(program), None) => {
+                    self.render_views(task, prepared, program, timings)?
+                }
+                (Built::Emulated(layered), None) => {
+                    let (images, emission, method_ms) =
+                        self.render_faces(task, prepared, &layered.program, true, timings)?;
+                    if let Some(emission) = emission {
+                        match &mut rendering.emission {
+                            Some(all) => all.add(&emission),
+                            None => rendering.emission = Some(emission),
+                        }
                     }
-                    let target = Target::multisampled(
-                        &self.gpu,
-                        &camera.name,
-                        size,
-                        size,
-                        1,
-                        task.render.samples,
-                    );
-                    encode_layer(&self.gpu, &mut encoder, &target, 0, &draws)?;
-                    targets.push((camera.name.clone(), target));
+                    rendering.method_ms.get_or_insert(method_ms);
+                    images
                 }
-                self.gpu.queue.submit([encoder.finish()]);
-                self.gpu.wait();
-                timings.render_ms += ms(started);
-                let started = Instant::now();
-                let images = targets
-                    .into_iter()
-                    .map(|(name, target)| Rendered {
-                        name,
-                        kind: ImageKind::View,
-                        image: target.read(&self.gpu).remove(0),
-                    })
-                    .collect();
-                timings.readback_ms += ms(started);
-                Ok(Rendering {
-                    images,
-                    emission: None,
-                    method_ms: None,
-                })
-            }
-            Built::Emulated(program) => {
-                let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
-                let cube = cube_values(scene.cube_center());
-                let draws: Vec<EmulatedDraw> = match draw_set {
-                    DrawSet::Objects => scene
-                        .objects
+                (Built::Emulated(layered), Some(varying)) => {
+                    let program = layered
+                        .varyings
                         .iter()
-                        .map(|o| EmulatedDraw {
-                            mesh: &o.mesh,
-                            values: cube.merged(&o.values),
-                            textures: scene_textures(scene, Some(o), None),
-                        })
-                        .collect(),
-                    DrawSet::Skybox => vec![EmulatedDraw {
-                        mesh: &scene.skybox_mesh,
-                        values: cube.clone(),
-                        textures: scene_textures(scene, None, None),
-                    }],
-                };
-                let size = task.render.cube_size;
-                let target =
-                    Target::multisampled(&self.gpu, "layered", size, size, 6, task.render.samples);
-                // Timed without inspection, as the six-pass baseline is: the first run warms
-                // the driver up, the second is timed.
-                let mut method_ms = f64::INFINITY;
-                for _ in 0..2 {
-                    let started = Instant::now();
-                    program.encode(&self.gpu, &target, &draws, false)?;
-                    self.gpu.wait();
-                    method_ms = method_ms.min(ms(started));
+                        .find(|(name, _)| name == varying)
+                        .map(|(_, program)| program)
+                        .expect("a program for every varying check");
+                    self.render_faces(task, prepared, program, false, timings)?
+                        .0
                 }
-                let started = Instant::now();
-                let emission = program.encode(&self.gpu, &target, &draws, true)?;
-                self.gpu.wait();
-                timings.render_ms += ms(started);
-                let started = Instant::now();
-                let images = target
-                    .read(&self.gpu)
-                    .into_iter()
-                    .enumerate()
-                    .map(|(face, image)| Rendered {
-                        name: compare::FACE_NAMES[face].to_owned(),
-                        kind: ImageKind::Face(face as u32),
-                        image,
-                    })
-                    .collect();
-                timings.readback_ms += ms(started);
-                Ok(Rendering {
-                    images,
-                    emission,
-                    method_ms: Some(method_ms),
-                })
-            }
+                (Built::Direct(_), Some(_)) => Vec::new(),
+            };
+            rendering
+                .images
+                .extend(images.into_iter().map(|(name, kind, image)| Rendered {
+                    set: set.label(),
+                    name: set.image_name(&name),
+                    kind,
+                    image,
+                }));
         }
+        Ok(rendering)
+    }
+
+    /// The main views of a scene, the program under test drawing its central object.
+    fn render_views(
+        &self,
+        task: &TaskSpec,
+        prepared: &Prepared,
+        program: &Program,
+        timings: &mut Timings,
+    ) -> Result<Vec<(String, ImageKind, FloatImage)>, BindError> {
+        let scene = &prepared.scene;
+        let environment = prepared.environment.as_ref();
+        let size = task.render.view_size;
+        let mut targets = Vec::new();
+        let started = Instant::now();
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        for camera in &scene.spec.cameras {
+            let values = camera.values(1.0);
+            let mut draws = surroundings(scene, &prepared.surroundings, &values, environment);
+            if let Some(central) = &scene.central {
+                draws.push(Draw {
+                    program,
+                    mesh: &central.mesh,
+                    values: values.merged(&central.values),
+                    textures: scene_textures(scene, Some(central), environment),
+                    instances: 1,
+                });
+            }
+            let target =
+                Target::multisampled(&self.gpu, &camera.name, size, size, 1, task.render.samples);
+            encode_layer(&self.gpu, &mut encoder, &target, 0, &draws)?;
+            targets.push((camera.name.clone(), target));
+        }
+        self.gpu.queue.submit([encoder.finish()]);
+        self.gpu.wait();
+        timings.render_ms += ms(started);
+        let started = Instant::now();
+        let images = targets
+            .into_iter()
+            .map(|(name, target)| (name, ImageKind::View, target.read(&self.gpu).remove(0)))
+            .collect();
+        timings.readback_ms += ms(started);
+        Ok(images)
+    }
+
+    /// The six faces of one layered draw of a scene's draw set. The task's own program
+    /// (`main`) is also timed without inspection, as the six-pass baseline is, and then
+    /// drawn inspected, for the emission report; a varying check is drawn once.
+    #[allow(clippy::type_complexity)]
+    fn render_faces(
+        &self,
+        task: &TaskSpec,
+        prepared: &Prepared,
+        program: &EmulatedProgram,
+        main: bool,
+        timings: &mut Timings,
+    ) -> Result<
+        (
+            Vec<(String, ImageKind, FloatImage)>,
+            Option<EmissionReport>,
+            f64,
+        ),
+        BindError,
+    > {
+        let scene = &prepared.scene;
+        let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
+        let cube = cube_values(scene.cube_center());
+        let draws: Vec<EmulatedDraw> = match draw_set {
+            DrawSet::Objects => scene
+                .objects
+                .iter()
+                .map(|o| EmulatedDraw {
+                    mesh: &o.mesh,
+                    values: cube.merged(&o.values),
+                    textures: scene_textures(scene, Some(o), None),
+                })
+                .collect(),
+            DrawSet::Skybox => vec![EmulatedDraw {
+                mesh: &scene.skybox_mesh,
+                values: cube.clone(),
+                textures: scene_textures(scene, None, None),
+            }],
+        };
+        let size = task.render.cube_size;
+        let target = Target::multisampled(&self.gpu, "layered", size, size, 6, task.render.samples);
+        // The first run warms the driver up, the second is timed.
+        let mut method_ms = f64::INFINITY;
+        for _ in 0..if main { 2 } else { 0 } {
+            let started = Instant::now();
+            program.encode(&self.gpu, &target, &draws, false)?;
+            self.gpu.wait();
+            method_ms = method_ms.min(ms(started));
+        }
+        let started = Instant::now();
+        let emission = program.encode(&self.gpu, &target, &draws, main)?;
+        self.gpu.wait();
+        timings.render_ms += ms(started);
+        let started = Instant::now();
+        let images = target
+            .read(&self.gpu)
+            .into_iter()
+            .enumerate()
+            .map(|(face, image)| {
+                (
+                    compare::FACE_NAMES[face].to_owned(),
+                    ImageKind::Face(face as u32),
+                    image,
+                )
+            })
+            .collect();
+        timings.readback_ms += ms(started);
+        Ok((images, emission, method_ms))
     }
 
     /// Renders the expected images from the teacher's solutions, once per session.
     fn expected_from_reference(
         &self,
         task: &TaskSpec,
-        prepared: &Prepared,
+        prepared: &[Rc<Prepared>],
         dir: &Path,
     ) -> Result<Rc<Rendering>, Problem> {
         // The same task at another size (as `grade study` grades it) is another rendering.
@@ -556,26 +659,35 @@ impl Grader {
         Ok(rendering)
     }
 
-    /// The names of the images a task produces, in order (for goldens).
-    pub fn image_names(&self, task: &TaskSpec) -> Result<Vec<(String, ImageKind)>, Problem> {
-        match task.method {
-            Method::Reflection => {
-                let scene = self
+    /// The sets, names and kinds of the images a task produces, in order (for goldens).
+    pub fn image_names(
+        &self,
+        task: &TaskSpec,
+    ) -> Result<Vec<(String, String, ImageKind)>, Problem> {
+        let mut names = Vec::new();
+        for set in ImageSet::of(task) {
+            let images: Vec<(String, ImageKind)> = match task.method {
+                Method::Reflection => self
                     .data
-                    .scene(&task.scene)
-                    .map_err(|e| internal(e.to_string()))?;
-                Ok(scene
+                    .scene(&set.scene)
+                    .map_err(|e| internal(e.to_string()))?
                     .cameras
                     .iter()
                     .map(|c| (c.name.clone(), ImageKind::View))
-                    .collect())
-            }
-            Method::Layered => Ok(compare::FACE_NAMES
-                .iter()
-                .enumerate()
-                .map(|(face, name)| (name.to_string(), ImageKind::Face(face as u32)))
-                .collect()),
+                    .collect(),
+                Method::Layered => compare::FACE_NAMES
+                    .iter()
+                    .enumerate()
+                    .map(|(face, name)| (name.to_string(), ImageKind::Face(face as u32)))
+                    .collect(),
+            };
+            names.extend(
+                images
+                    .into_iter()
+                    .map(|(name, kind)| (set.label(), set.image_name(&name), kind)),
+            );
         }
+        Ok(names)
     }
 
     fn golden_path(&self, root: &Path, task: &TaskSpec, name: &str) -> PathBuf {
@@ -598,7 +710,7 @@ impl Grader {
         task: &TaskSpec,
     ) -> Result<Vec<Rendered>, Problem> {
         let mut images = Vec::new();
-        for (name, kind) in self.image_names(task)? {
+        for (set, name, kind) in self.image_names(task)? {
             let path = self.golden_path(root, task, &name);
             let image = golden::load(&path).map_err(|e| {
                 Problem::new(
@@ -607,7 +719,12 @@ impl Grader {
                     format!("{e}; run `grade bless` with reference_shaders/ to render the goldens"),
                 )
             })?;
-            images.push(Rendered { name, kind, image });
+            images.push(Rendered {
+                set,
+                name,
+                kind,
+                image,
+            });
         }
         Ok(images)
     }
@@ -667,7 +784,11 @@ impl Grader {
         let preparing = Instant::now();
         let prepared = self.prepared(task);
         timings.prepare_ms = ms(preparing);
-        timings.six_pass_ms = prepared.as_ref().ok().and_then(|p| p.six_pass_ms);
+        timings.six_pass_ms = prepared
+            .as_ref()
+            .ok()
+            .and_then(|p| p.first())
+            .and_then(|p| p.six_pass_ms);
         let pipelines = Instant::now();
         let built = match &prepared {
             Ok(_) => self
@@ -741,7 +862,7 @@ impl Grader {
         };
         timings.method_ms = actual.as_ref().and_then(|a| a.method_ms);
         let emission = actual.as_ref().and_then(|a| a.emission.clone());
-        let notes = match (&emission, &built) {
+        let mut notes = match (&emission, &built) {
             (Some(emission), Some(built)) => emission_notes(
                 task,
                 emission,
@@ -751,20 +872,27 @@ impl Grader {
             ),
             _ => Vec::new(),
         };
+        if let Some(problem) = emission
+            .as_ref()
+            .and_then(|emission| mixed_layer_problem(task, emission, student_dir))
+        {
+            problems.push(problem);
+        }
         let actual = actual.map(|a| a.images);
 
         let compare_started = Instant::now();
         let mut images = Vec::new();
         let mut pictures = Vec::new();
         if let Some(expected) = &expected_images {
-            let faces = |set: &[Rendered]| -> Vec<FloatImage> {
-                set.iter()
-                    .filter(|e| matches!(e.kind, ImageKind::Face(_)))
+            // A face is diagnosed among the faces of its own set.
+            let faces = |images: &[Rendered], set: &str| -> Vec<FloatImage> {
+                images
+                    .iter()
+                    .filter(|e| matches!(e.kind, ImageKind::Face(_)) && e.set == set)
                     .map(|e| e.image.clone())
                     .collect()
             };
-            let expected_faces = faces(expected);
-            let actual_faces = actual.as_deref().map(faces).unwrap_or_default();
+            let (all_expected, all_actual) = (expected.as_slice(), actual.as_deref());
             for (index, expected) in expected.iter().enumerate() {
                 let actual = actual
                     .as_ref()
@@ -775,19 +903,24 @@ impl Grader {
                         let comparison =
                             compare::compare(&actual.image, &expected.image, &task.thresholds);
                         let diagnosis = match (comparison.verdict.passed, expected.kind) {
-                            (false, ImageKind::Face(layer))
-                                if actual_faces.len() == expected_faces.len() =>
-                            {
-                                Some(compare::diagnose_face(
-                                    &actual_faces,
-                                    &expected_faces,
-                                    layer as usize,
-                                    &task.thresholds,
-                                ))
+                            (false, ImageKind::Face(layer)) => {
+                                let expected_faces = faces(all_expected, &expected.set);
+                                let actual_faces = all_actual
+                                    .map(|a| faces(a, &expected.set))
+                                    .unwrap_or_default();
+                                (actual_faces.len() == expected_faces.len()).then(|| {
+                                    compare::diagnose_face(
+                                        &actual_faces,
+                                        &expected_faces,
+                                        layer as usize,
+                                        &task.thresholds,
+                                    )
+                                })
                             }
                             _ => None,
                         };
                         images.push(ImageResult {
+                            set: expected.set.clone(),
                             name: expected.name.clone(),
                             kind: expected.kind,
                             stats: comparison.stats,
@@ -810,6 +943,7 @@ impl Grader {
             }
         }
         timings.compare_ms = ms(compare_started);
+        notes.extend(varying_notes(task, &images, student_dir));
         timings.total_ms = ms(started) + self.device_ms;
 
         let students_problem = problems.iter().any(|p| p.kind.is_students());
@@ -848,16 +982,15 @@ impl Grader {
                 format!("failed: {}", problem.message)
             }
             Status::Failed => {
-                let failed: Vec<&str> = images
-                    .iter()
-                    .filter(|i| !i.verdict.passed)
-                    .map(|i| i.name.as_str())
-                    .collect();
+                let failed = images.iter().filter(|i| !i.verdict.passed).count();
                 format!(
-                    "failed: {} of {} images differ ({})",
-                    failed.len(),
+                    "failed: {failed} of {} images differ: {}",
                     images.len(),
-                    failed.join(", ")
+                    failed_in_words(task, &images)
+                        .iter()
+                        .map(|(_, words)| words.as_str())
+                        .collect::<Vec<_>>()
+                        .join("; ")
                 )
             }
         };
@@ -910,6 +1043,135 @@ fn line_of(student_dir: &Path, file: &str, name: &str) -> Option<usize> {
         .map(|(i, _)| i + 1)
 }
 
+/// The failed images of each set in words, in the sets' order: `(set, words)`, the words
+/// such as "+X, -Y differ", "position_ws differs on +X" or "in the probe scene, +Z differs".
+fn failed_in_words(task: &TaskSpec, images: &[ImageResult]) -> Vec<(ImageSet, String)> {
+    let mut out = Vec::new();
+    for set in ImageSet::of(task) {
+        let label = set.label();
+        let prefix = set.image_name("");
+        let failed: Vec<&str> = images
+            .iter()
+            .filter(|i| i.set == label && !i.verdict.passed)
+            .map(|i| i.name.strip_prefix(prefix.as_str()).unwrap_or(&i.name))
+            .collect();
+        if failed.is_empty() {
+            continue;
+        }
+        let list = failed.join(", ");
+        let scene = if set.first_scene {
+            String::new()
+        } else {
+            format!(" in the {} scene", set.scene)
+        };
+        let words = match &set.varying {
+            Some(varying) => format!("{varying} differs on {list}{scene}"),
+            None if failed.len() == 1 => format!("{list} differs{scene}"),
+            None => format!("{list} differ{scene}"),
+        };
+        out.push((set, words));
+    }
+    out
+}
+
+/// A varying that differs, said once per varying with its hint, on the line of the
+/// student's file that writes it.
+fn varying_notes(task: &TaskSpec, images: &[ImageResult], student_dir: &Path) -> Vec<Note> {
+    let failed = failed_in_words(task, images);
+    let mut notes = Vec::new();
+    for check in &task.varyings {
+        let places: Vec<&str> = failed
+            .iter()
+            .filter(|(set, _)| set.varying.as_ref() == Some(&check.name))
+            .map(|(_, words)| words.as_str())
+            .collect();
+        if places.is_empty() {
+            continue;
+        }
+        let file = layer_file(task).map(str::to_owned);
+        let line = file
+            .as_deref()
+            .and_then(|file| line_of(student_dir, file, &check.name));
+        let hint = if check.hint.is_empty() {
+            String::new()
+        } else {
+            format!(": it should be {}", check.hint)
+        };
+        notes.push(Note {
+            message: format!(
+                "the {} your shaders pass on is not the reference's ({}){hint}",
+                check.name,
+                places.join("; ")
+            ),
+            file,
+            line,
+        });
+    }
+    notes
+}
+
+/// The student's file that sets the layer: the geometry shader, else the vertex shader.
+fn layer_file(task: &TaskSpec) -> Option<&str> {
+    match task
+        .program
+        .geometry
+        .as_ref()
+        .unwrap_or(&task.program.vertex)
+    {
+        ShaderRef::Student(file) => Some(file),
+        ShaderRef::Framework(_) => None,
+    }
+}
+
+/// A primitive whose vertices carry different layers is undefined in OpenGL: the layer's
+/// provoking vertex is the implementation's choice (`LAYER_PROVOKING_VERTEX`, which Mesa
+/// reports as `UNDEFINED_VERTEX`), so such a shader is wrong even where one driver happens to
+/// draw what was meant. It fails, pointing at the student's `gl_Layer` assignments.
+fn mixed_layer_problem(
+    task: &TaskSpec,
+    emission: &EmissionReport,
+    student_dir: &Path,
+) -> Option<Problem> {
+    let count = emission.mixed_layer_primitives;
+    if count == 0 {
+        return None;
+    }
+    let file = layer_file(task)?;
+    let message = format!(
+        "{count} primitives have vertices that write different values to gl_Layer: OpenGL leaves the layer of such a primitive undefined"
+    );
+    let mut problem = Problem::new(ProblemKind::Undefined, Some(file), message.clone());
+    let Ok(text) = std::fs::read_to_string(student_dir.join(file)) else {
+        return Some(problem);
+    };
+    let tokens = crate::frontend::lexer::tokens(&text);
+    let is = |i: usize, word: &str| {
+        tokens
+            .get(i)
+            .is_some_and(|t| &text[t.range.clone()] == word)
+    };
+    let assignments: Vec<_> = (0..tokens.len())
+        .filter(|&i| is(i, "gl_Layer") && is(i + 1, "=") && !is(i + 2, "="))
+        .map(|i| tokens[i].range.clone())
+        .collect();
+    let Some(first) = assignments.first() else {
+        return Some(problem);
+    };
+    let mut diagnostic = crate::frontend::Diagnostic::error(message)
+        .with_primary(first.clone(), "the layer is set per vertex here")
+        .with_note("every vertex of a primitive (between EndPrimitive() calls, or of one triangle) must write the same gl_Layer");
+    for range in &assignments[1..] {
+        diagnostic = diagnostic.with_secondary(range.clone(), "and here");
+    }
+    let diagnostics = crate::frontend::Diagnostics {
+        file: crate::frontend::SourceFile::new(file, text),
+        items: vec![diagnostic],
+    };
+    problem.rendered = Some(diagnostics.render(false));
+    problem.diagnostics = Some(Box::new(diagnostics));
+    Some(problem)
+}
+
 /// What the emulated stages saw, said to the student, on the student's own line where one
 /// applies.
 fn emission_notes(
@@ -922,16 +1184,7 @@ fn emission_notes(
     let Built::Emulated(_) = built else {
         return Vec::new();
     };
-    // The student's file that sets the layer: the geometry shader, else the vertex shader.
-    let layer_file = task
-        .program
-        .geometry
-        .as_ref()
-        .or(Some(&task.program.vertex))
-        .and_then(|r| match r {
-            ShaderRef::Student(f) => Some(f.clone()),
-            ShaderRef::Framework(_) => None,
-        });
+    let layer_file = layer_file(task).map(str::to_owned);
     let at = |needle: &str| -> (Option<String>, Option<usize>) {
         match &layer_file {
             Some(file) => (Some(file.clone()), line_of(student_dir, file, needle)),
@@ -969,15 +1222,6 @@ fn emission_notes(
                     emission.silent_invocations, emission.invocations
                 ),
                 at("EmitVertex"),
-            );
-        }
-        if emission.mixed_layer_primitives > expected.mixed_layer_primitives {
-            note(
-                format!(
-                    "{} primitives have vertices with different layers; GL takes the layer of the last (provoking) vertex",
-                    emission.mixed_layer_primitives
-                ),
-                at("gl_Layer"),
             );
         }
     }

@@ -138,7 +138,9 @@ pub struct TaskSpec {
     pub description: String,
     #[serde(default = "default_points")]
     pub points: f32,
-    pub scene: String,
+    /// The scenes the task is graded in (`grader/scenes/NAME.toml`); it passes when it
+    /// passes in every one. The first names the images a student knows (no prefix).
+    pub scenes: Vec<String>,
     pub method: Method,
     pub program: ProgramSpec,
     pub surroundings: SurroundingsSpec,
@@ -147,6 +149,24 @@ pub struct TaskSpec {
     /// For `method = "layered"`.
     #[serde(default)]
     pub layered: Option<LayeredSettings>,
+    /// The student's outputs graded directly (layered tasks): each is drawn, in every scene,
+    /// through a framework fragment shader that writes it as a colour.
+    #[serde(default)]
+    pub varyings: Vec<VaryingCheck>,
+}
+
+/// One output of the student's stages graded on its own: the framework fragment shader
+/// `fragment` reads it (with the task's fragment shader's interface) and writes it as a
+/// colour, so a wrong value shows even where the lit picture hides it.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct VaryingCheck {
+    /// The output's name, as the lab writes it (`position_ws`).
+    pub name: String,
+    pub fragment: ShaderRef,
+    /// Said to a student whose value differs: what the value should be.
+    #[serde(default)]
+    pub hint: String,
 }
 
 fn default_points() -> f32 {
@@ -174,7 +194,31 @@ impl TaskSpec {
                 task.render.samples
             )));
         }
+        if task.scenes.is_empty() {
+            return Err(error("scenes = []: name at least one scene".into()));
+        }
+        if !task.varyings.is_empty() && task.method != Method::Layered {
+            return Err(error(
+                "[[varyings]] are graded through the emulated stages: only for method = \"layered\"".into(),
+            ));
+        }
+        for check in &task.varyings {
+            if !matches!(check.fragment, ShaderRef::Framework(_)) {
+                return Err(error(format!(
+                    "varying `{}`: its fragment shader is the framework's (`framework:FILE`)",
+                    check.name
+                )));
+            }
+        }
         Ok(task)
+    }
+
+    /// The program that draws `check`'s output instead of the task's colour.
+    pub fn varying_program(&self, check: &VaryingCheck) -> ProgramSpec {
+        ProgramSpec {
+            fragment: check.fragment.clone(),
+            ..self.program.clone()
+        }
     }
 
     /// The files a student writes for this task.

@@ -6,7 +6,7 @@ use crate::grading::TaskResult;
 pub fn render(
     template: &str,
     result: &TaskResult,
-    crosses: &[(String, String)],
+    crosses: &[(String, Vec<(String, String)>)],
 ) -> Result<String, minijinja::Error> {
     let mut environment = minijinja::Environment::new();
     environment.add_template("report.html", template)?;

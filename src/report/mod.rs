@@ -33,7 +33,8 @@ pub fn write_task_report(
     let pictures_dir = dir.join("images");
     std::fs::create_dir_all(&pictures_dir).map_err(|e| write_error(&pictures_dir, e))?;
     let task = result.task.clone();
-    let mut faces = Vec::new();
+    // The faces of each set, in the sets' order: one cube cross per set.
+    let mut faces: Vec<(String, Vec<usize>)> = Vec::new();
     for (index, pictures) in result.pictures.iter().enumerate() {
         let name = result
             .images
@@ -58,34 +59,40 @@ pub fn write_task_report(
         }
         if let Some(image) = result.images.get_mut(index) {
             if matches!(image.kind, crate::grading::outcome::ImageKind::Face(_)) {
-                faces.push(index);
+                match faces.iter_mut().find(|(set, _)| *set == image.set) {
+                    Some((_, indices)) => indices.push(index),
+                    None => faces.push((image.set.clone(), vec![index])),
+                }
             }
             image.files = files;
         }
     }
     let mut crosses = Vec::new();
-    if faces.len() == 6 {
+    for (set, indices) in faces.iter().filter(|(_, indices)| indices.len() == 6) {
         let pick = |f: &dyn Fn(
             &crate::grading::outcome::Pictures,
         ) -> Option<&crate::compare::FloatImage>|
          -> Option<Vec<crate::compare::FloatImage>> {
-            faces
+            indices
                 .iter()
                 .map(|&i| f(&result.pictures[i]).cloned())
                 .collect()
         };
-        for (label, set) in [
+        let mut row = Vec::new();
+        for (label, pictures) in [
             ("expected", pick(&|p| Some(&p.expected))),
             ("actual", pick(&|p| p.actual.as_ref())),
             ("difference", pick(&|p| p.difference.as_ref())),
         ] {
-            if let Some(set) = set {
-                let file = format!("images/{task}-cube-{label}.png");
-                images::save_png(&dir.join(&file), &images::cube_cross(&set))
+            if let Some(pictures) = pictures {
+                let stem = crate::grading::outcome::file_stem(set);
+                let file = format!("images/{task}-{stem}-cube-{label}.png");
+                images::save_png(&dir.join(&file), &images::cube_cross(&pictures))
                     .map_err(|e| write_error(&dir.join(&file), e))?;
-                crosses.push((label.to_owned(), file));
+                row.push((label.to_owned(), file));
             }
         }
+        crosses.push((set.clone(), row));
     }
     let json = serde_json::to_string_pretty(result).map_err(|e| write_error(dir, e))?;
     std::fs::write(dir.join("report.json"), json)

@@ -25,9 +25,10 @@ pub fn summary(result: &TaskResult, report: Option<&std::path::Path>, color: boo
     ));
     for problem in &result.problems {
         match (&problem.diagnostics, problem.kind) {
-            (Some(diagnostics), ProblemKind::Compile | ProblemKind::Link) => {
-                out.push_str(&diagnostics.render(color))
-            }
+            (
+                Some(diagnostics),
+                ProblemKind::Compile | ProblemKind::Link | ProblemKind::Undefined,
+            ) => out.push_str(&diagnostics.render(color)),
             _ => out.push_str(&format!("  {}\n", problem.message)),
         }
     }

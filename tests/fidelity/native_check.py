@@ -1,19 +1,27 @@
 """Cross-check of the fidelity corpus on native OpenGL (Mesa llvmpipe through EGL), without the grader.
 
-It rebuilds the lab scene (grader/scenes/lab.toml: meshes, checker textures, procedural skybox, cube
-cameras), links each case's student files with the framework shaders as grader/tasks/T.toml says, and
-renders what the grader renders (task1: the three main views, with the six-pass cube map as
-environment_map; the layered tasks: the six faces of one layered draw set), with REAL geometry shaders
-and gl_Layer. Every image is compared with the reference solution's, rendered the same way, with the
-grader's criteria except FLIP (max RGB error > pixel_error with a +-1 px search both ways, bad share,
-largest 8-connected bad cluster, mean error, NaN/Inf). A case passes when every image passes.
+It rebuilds each scene a task names (scenes = [...] in grader/tasks/T.toml; grader/scenes/NAME.toml:
+meshes, checker textures, procedural skybox, cube cameras at the scene's cube_center), links each case's
+student files with the framework shaders as the task says, and renders what the grader renders, in every
+scene: task1: the scene's main views, with the scene's six-pass cube map as environment_map; the layered
+tasks: the six faces of one layered draw set, then, for each [[varyings]] entry, the six faces of the same
+layered draw with the fragment shader replaced by the framework file that writes that varying as a colour.
+All with REAL geometry shaders and gl_Layer. Images are named as the grader names them: the first scene's
+colour images plainly ("front", "+X"), the others prefixed by the scene (unless first) and the varying
+("position_ws +X", "probe +X", "probe position_ws +X"). Every image is compared with the reference
+solution's image of the same name, rendered the same way, with the grader's criteria except FLIP (max RGB
+error > pixel_error with a +-1 px search both ways, bad share, largest 8-connected bad cluster, mean error,
+NaN/Inf). A case passes when every image of every scene passes.
 
 GL conventions stand in for wgpu's (no y flip in cube_projection, GL's -1..1 depth); both sides of a
 comparison use the same ones, so the verdicts carry over wherever the bug does not depend on them.
 
-  /tmp/native-gl-venv/bin/python tests/fidelity/native_check.py [TASK...]   (from the repository root;
-  the virtual environment is the one ../shared/tools/native-gl creates: moderngl and numpy)
-Prints one line per case: the expectation, the verdict, and the worst face's numbers.
+  $HOME/.cache/native-gl-venv/bin/python tests/fidelity/native_check.py [TASK...]   (from the repository
+  root, once `../shared/tools/native-gl gl_compile_check.py reference_shaders/reflection_fragment.glsl`
+  has created the virtual environment, moderngl and numpy, at ${XDG_CACHE_HOME:-$HOME/.cache}/native-gl-venv;
+  any .glsl file does: gl_compile_check.py takes the stage from the name, so /dev/null stops it with a
+  StopIteration, after the environment is made)
+Prints one line per case: the expectation, the verdict, the failing images and the worst one's numbers.
 """
 import ctypes
 import math
@@ -203,16 +211,9 @@ def vec3_bytes(v):
     return np.array(list(v) + [0.0], "f4").tobytes()
 
 
-# ---------------------------------------------------------------- scene
+# ---------------------------------------------------------------- scenes
 
-SCENE = tomllib.loads((ROOT / "grader/scenes/lab.toml").read_text())
-CENTRE = np.array(SCENE.get("cube_center", [0, 0, 0]), float)
-FACE_VIEWS = [look_at(CENTRE, CENTRE + np.array(f), u) for f, u in FACE_CAMERAS]
 CUBE_PROJ = perspective(math.pi / 2, 1.0)
-CUBE_UBO = ctx.buffer(mat_bytes(CUBE_PROJ, *FACE_VIEWS) + vec3_bytes(CENTRE))
-
-SKY = skybox_faces(SCENE["skybox"]["size"])
-SKY_TEX = ctx.texture_cube((SCENE["skybox"]["size"],) * 2, 4, b"".join(f.tobytes() for f in SKY), dtype="f4")
 BLANK_TEX = ctx.texture((1, 1), 4, np.ones(4, "f4").tobytes(), dtype="f4")
 
 
@@ -222,7 +223,6 @@ def setup_sampler(tex):
     tex.repeat_y = False
 
 
-setup_sampler(SKY_TEX)
 setup_sampler(BLANK_TEX)
 
 
@@ -250,9 +250,43 @@ class Obj:
         self.use_texture = tex is not None
 
 
-OBJECTS = [Obj(o) for o in SCENE["objects"]]
-CENTRAL = Obj(SCENE["central"])
 SKY_MESH = Mesh(*cube(flip_normals=True))
+_sky_textures = {}
+
+
+def sky_texture(size):
+    """The procedural skybox: the same in every scene but for skybox.size."""
+    if size not in _sky_textures:
+        tex = ctx.texture_cube((size, size), 4, b"".join(f.tobytes() for f in skybox_faces(size)), dtype="f4")
+        setup_sampler(tex)
+        _sky_textures[size] = tex
+    return _sky_textures[size]
+
+
+class Scene:
+    """grader/scenes/NAME.toml, built: objects, central object, cameras, cube-map cameras and UBO."""
+
+    def __init__(self, name):
+        self.name = name
+        self.spec = tomllib.loads((ROOT / "grader/scenes" / f"{name}.toml").read_text())
+        self.centre = np.array(self.spec.get("cube_center", [0, 0, 0]), float)
+        self.face_views = [look_at(self.centre, self.centre + np.array(f), u) for f, u in FACE_CAMERAS]
+        self.cube_ubo = ctx.buffer(mat_bytes(CUBE_PROJ, *self.face_views) + vec3_bytes(self.centre))
+        self.sky_tex = sky_texture(self.spec["skybox"]["size"])
+        self.objects = [Obj(o) for o in self.spec["objects"]]
+        self.central = Obj(self.spec["central"])
+        self.cameras = self.spec["cameras"]
+        self.env = {}  # cube size -> the six-pass cube map (task 1's environment_map)
+
+
+_scenes = {}
+
+
+def scene(name):
+    if name not in _scenes:
+        _scenes[name] = Scene(name)
+    return _scenes[name]
+
 
 # ---------------------------------------------------------------- programs
 
@@ -270,7 +304,7 @@ def program(files):
     return _programs[key]
 
 
-def draw(prog, mesh, camera_ubo=None, obj=None, instances=1, env_tex=None):
+def draw(sc, prog, mesh, camera_ubo=None, obj=None, instances=1, env_tex=None):
     # Bound by name, as the grader does.
     for name, binding in (("CameraData", 0), ("ModelData", 1), ("CubeMapData", 2)):
         if name in prog:
@@ -279,12 +313,12 @@ def draw(prog, mesh, camera_ubo=None, obj=None, instances=1, env_tex=None):
         camera_ubo.bind_to_uniform_block(0)
     if obj is not None:
         obj.model_ubo.bind_to_uniform_block(1)
-    CUBE_UBO.bind_to_uniform_block(2)
+    sc.cube_ubo.bind_to_uniform_block(2)
     for name, unit in (("environment_map", 0), ("object_texture", 1), ("skybox_texture", 2)):
         if name in prog:
             prog[name].value = unit
     (obj.texture if obj else BLANK_TEX).use(1)
-    SKY_TEX.use(2)
+    sc.sky_tex.use(2)
     if env_tex is not None:
         env_tex.use(0)
     if obj is not None:
@@ -312,10 +346,17 @@ SKYBOX_PROG = dict(vertex=FRAMEWORK / "skybox_vertex.glsl", fragment=FRAMEWORK /
 OBJECT_PROG = dict(vertex=FRAMEWORK / "object_vertex.glsl", fragment=FRAMEWORK / "object_fragment.glsl")
 
 
+FACE_NAMES = ["+X", "-X", "+Y", "-Y", "+Z", "-Z"]
+_single_targets = {}
+
+
 def single_target(size):
-    color = ctx.texture((size, size), 4, dtype="f4")
-    depth = ctx.depth_texture((size, size))
-    return color, ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
+    # One per size, reused: every pass clears it, and read() copies.
+    if size not in _single_targets:
+        color = ctx.texture((size, size), 4, dtype="f4")
+        depth = ctx.depth_texture((size, size))
+        _single_targets[size] = color, ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
+    return _single_targets[size]
 
 
 def begin(fbo, size):
@@ -331,28 +372,36 @@ def read(color, size, layers=1):
     return np.frombuffer(color.read(), "f4").reshape(layers, size, size, 4).copy()
 
 
-_env = {}
+def surroundings_pass(sc, size, face):
+    """One face of the six-pass update: skybox + objects seen from the scene's cube centre."""
+    color, fbo = single_target(size)
+    begin(fbo, size)
+    cam = camera_ubo(CUBE_PROJ, sc.face_views[face], sc.centre)
+    return color, fbo, cam
 
 
-def environment(size):
-    """The six-pass update of skybox + objects (the cube map task 1 samples)."""
-    if size not in _env:
-        color, fbo = single_target(size)
+def environment(sc, size):
+    """The scene's six-pass update of skybox + objects (the cube map task 1 samples)."""
+    if size not in sc.env:
         faces = []
         for f in range(6):
-            begin(fbo, size)
-            cam = camera_ubo(CUBE_PROJ, FACE_VIEWS[f], CENTRE)
-            draw(program(SKYBOX_PROG), SKY_MESH, cam)
-            for o in OBJECTS:
-                draw(program(OBJECT_PROG), o.mesh, cam, o)
+            color, _, cam = surroundings_pass(sc, size, f)
+            draw(sc, program(SKYBOX_PROG), SKY_MESH, cam)
+            for o in sc.objects:
+                draw(sc, program(OBJECT_PROG), o.mesh, cam, o)
             faces.append(read(color, size)[0])
         tex = ctx.texture_cube((size, size), 4, b"".join(f.tobytes() for f in faces), dtype="f4")
         setup_sampler(tex)
-        _env[size] = tex
-    return _env[size]
+        sc.env[size] = tex
+    return sc.env[size]
+
+
+_layered_targets = {}
 
 
 def layered_target(size):
+    if size in _layered_targets:
+        return _layered_targets[size]
     color = ctx.texture_array((size, size, 6), 4, dtype="f4")
     depth = c_uint()
     glGenTextures(1, ctypes.byref(depth))
@@ -364,65 +413,85 @@ def layered_target(size):
     glFramebufferTexture(0x8D40, 0x8CE0, color.glo, 0)
     glFramebufferTexture(0x8D40, 0x8D00, depth.value, 0)
     assert glCheckFramebufferStatus(0x8D40) == 0x8CD5, "incomplete layered framebuffer"
-    return color, ctx.detect_framebuffer(fbo_id.value)
+    _layered_targets[size] = color, ctx.detect_framebuffer(fbo_id.value)
+    return _layered_targets[size]
+
+
+def resolve(where, folder):
+    kind, name = where.split(":", 1)
+    if kind == "framework":
+        return FRAMEWORK / name
+    # A case folder holds only the files it changes; the rest are the reference's.
+    return folder / name if (folder / name).exists() else ROOT / "reference_shaders" / name
 
 
 def task_files(task, folder):
-    files = {}
-    for stage, where in task["program"].items():
-        kind, name = where.split(":", 1)
-        if kind == "framework":
-            files[stage] = FRAMEWORK / name
-        else:
-            # A case folder holds only the files it changes; the rest are the reference's.
-            files[stage] = folder / name if (folder / name).exists() else ROOT / "reference_shaders" / name
-    return files
+    return {stage: resolve(where, folder) for stage, where in task["program"].items()}
 
 
-def render(task, folder):
-    files = task_files(task, folder)
-    prog = program(files)
-    if task["method"] == "reflection":
-        size = task["render"]["view_size"]
-        env = environment(task["render"]["cube_size"])
-        color, fbo = single_target(size)
-        images = []
-        for cam in SCENE["cameras"]:
-            view = look_at(cam["eye"], cam["target"], cam.get("up", [0, 1, 0]))
-            ubo = camera_ubo(perspective(math.radians(cam.get("fov_degrees", 50.0)), 1.0), view, cam["eye"])
-            begin(fbo, size)
-            draw(program(SKYBOX_PROG), SKY_MESH, ubo, env_tex=env)
-            for o in OBJECTS:
-                draw(program(OBJECT_PROG), o.mesh, ubo, o, env_tex=env)
-            draw(prog, CENTRAL.mesh, ubo, CENTRAL, env_tex=env)
-            images.append(read(color, size)[0])
-        return images
+def image_name(task, scene_index, varying, name):
+    parts = ([task["scenes"][scene_index]] if scene_index else []) + ([varying] if varying else []) + [name]
+    return " ".join(parts)
+
+
+def reflection_views(task, sc, prog):
+    size = task["render"]["view_size"]
+    env = environment(sc, task["render"]["cube_size"])
+    color, fbo = single_target(size)
+    images = []
+    for cam in sc.cameras:
+        view = look_at(cam["eye"], cam["target"], cam.get("up", [0, 1, 0]))
+        ubo = camera_ubo(perspective(math.radians(cam.get("fov_degrees", 50.0)), 1.0), view, cam["eye"])
+        begin(fbo, size)
+        draw(sc, program(SKYBOX_PROG), SKY_MESH, ubo, env_tex=env)
+        for o in sc.objects:
+            draw(sc, program(OBJECT_PROG), o.mesh, ubo, o, env_tex=env)
+        draw(sc, prog, sc.central.mesh, ubo, sc.central, env_tex=env)
+        images.append((cam["name"], read(color, size)[0]))
+    return images
+
+
+def layered_faces(task, sc, prog):
     size = task["render"]["cube_size"]
     color, fbo = layered_target(size)
     begin(fbo, size)
     instances = task["layered"]["instances"]
     if task["layered"]["draw"] == "skybox":
-        draw(prog, SKY_MESH, instances=instances)
+        draw(sc, prog, SKY_MESH, instances=instances)
     else:
-        for o in OBJECTS:
-            draw(prog, o.mesh, obj=o, instances=instances)
+        for o in sc.objects:
+            draw(sc, prog, o.mesh, obj=o, instances=instances)
     faces = read(color, size, 6)
-    return [faces[f] for f in range(6)]
+    return [(FACE_NAMES[f], faces[f]) for f in range(6)]
 
 
-def six_pass(task):
-    """The baseline of a layered task: the framework shaders, six passes."""
+def render(task, folder):
+    """[(image name, image)] over every scene of the task (and, layered, every varying), in the grader's order."""
+    files = task_files(task, folder)
+    images = []
+    for index, scene_name in enumerate(task["scenes"]):
+        sc = scene(scene_name)
+        if task["method"] == "reflection":
+            images += [(image_name(task, index, None, n), im) for n, im in reflection_views(task, sc, program(files))]
+            continue
+        images += [(image_name(task, index, None, n), im) for n, im in layered_faces(task, sc, program(files))]
+        for check in task.get("varyings", []):
+            prog = program(dict(files, fragment=resolve(check["fragment"], folder)))
+            images += [(image_name(task, index, check["name"], n), im) for n, im in layered_faces(task, sc, prog)]
+    return images
+
+
+def six_pass(task, sc):
+    """The baseline of a layered task in scene sc: the framework shaders, six passes."""
     size = task["render"]["cube_size"]
-    color, fbo = single_target(size)
     faces = []
     for f in range(6):
-        begin(fbo, size)
-        cam = camera_ubo(CUBE_PROJ, FACE_VIEWS[f], CENTRE)
+        color, _, cam = surroundings_pass(sc, size, f)
         if task["layered"]["draw"] == "skybox":
-            draw(program(SKYBOX_PROG), SKY_MESH, cam)
+            draw(sc, program(SKYBOX_PROG), SKY_MESH, cam)
         else:
-            for o in OBJECTS:
-                draw(program(OBJECT_PROG), o.mesh, cam, o)
+            for o in sc.objects:
+                draw(sc, program(OBJECT_PROG), o.mesh, cam, o)
         faces.append(read(color, size)[0])
     return faces
 
@@ -484,12 +553,14 @@ def compare(actual, expected, th):
 def check_task(name):
     task = tomllib.loads((ROOT / "grader/tasks" / f"{name}.toml").read_text())
     th = task["thresholds"]
-    reference = render(task, ROOT / "reference_shaders")
+    reference = dict(render(task, ROOT / "reference_shaders"))
     if task["method"] == "layered":
-        for f, (r, s) in enumerate(zip(reference, six_pass(task))):
-            ok, why = compare(r, s, th)
-            if not ok:
-                print(f"{name}: WARNING reference face {f} differs from the six passes: {why}")
+        for index, scene_name in enumerate(task["scenes"]):
+            for f, s in enumerate(six_pass(task, scene(scene_name))):
+                face = image_name(task, index, None, FACE_NAMES[f])
+                ok, why = compare(reference[face], s, th)
+                if not ok:
+                    print(f"{name}: WARNING reference face {face} differs from the six passes: {why}")
     cases_file = FIDELITY / name / "cases.toml"
     if not cases_file.exists():
         print(f"{name}: no cases.toml")
@@ -498,16 +569,17 @@ def check_task(name):
     for case in tomllib.loads(cases_file.read_text())["case"]:
         try:
             images = render(task, FIDELITY / name / case["name"])
-            results = [compare(a, e, th) for a, e in zip(images, reference)]
-            passed = all(ok for ok, _ in results)
-            worst = next((why for ok, why in results if not ok), results[0][1])
-            failed_faces = [i for i, (ok, _) in enumerate(results) if not ok]
+            assert [n for n, _ in images] == list(reference), "the case's images are not the reference's"
+            results = [(n, *compare(a, reference[n], th)) for n, a in images]
+            passed = all(ok for _, ok, _ in results)
+            worst = next((f"{n}: {why}" for n, ok, why in results if not ok), results[0][2])
+            failed = [n for n, ok, _ in results if not ok]
         except Exception as exc:  # a link error fails the case, as it would in the grader
-            passed, worst, failed_faces = False, f"error: {str(exc).splitlines()[0][:120]}", []
+            passed, worst, failed = False, f"error: {str(exc).splitlines()[0][:120]}", []
         verdict = "pass" if passed else "fail"
         mark = "ok " if verdict == case["expect"] else "BAD"
         wrong += verdict != case["expect"]
-        print(f"{mark} {name}/{case['name']}: expect {case['expect']}, got {verdict} (failing images {failed_faces}; {worst})")
+        print(f"{mark} {name}/{case['name']}: expect {case['expect']}, got {verdict} (failing images {failed}; {worst})", flush=True)
     return wrong
 
 

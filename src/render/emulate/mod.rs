@@ -289,7 +289,7 @@ pub struct EmittedTriangle {
 }
 
 impl EmissionReport {
-    fn add(&mut self, other: &EmissionReport) {
+    pub fn add(&mut self, other: &EmissionReport) {
         for (a, b) in self
             .triangles_per_layer
             .iter_mut()
