@@ -102,13 +102,14 @@ fn grade_backend(backend: BackendChoice) {
             assert_eq!(note.line, Some(35), "the student's `gl_Layer =` line");
         }
         if case == "bug_missing_end_primitive" {
+            // The joining triangles of one long strip span two faces: undefined in GL.
             assert!(
                 result
-                    .notes
+                    .problems
                     .iter()
-                    .any(|n| n.message.contains("different layers")),
+                    .any(|p| p.message.contains("different values to gl_Layer")),
                 "{:?}",
-                result.notes
+                result.problems
             );
         }
     }

@@ -50,7 +50,8 @@ fn four_samples(backend: BackendChoice) {
         );
         let six_four = grader.six_pass_faces(&four).unwrap();
         let six_one = grader.six_pass_faces(&one).unwrap();
-        for (face, picture) in result.pictures.iter().enumerate() {
+        // The lab scene's six colour faces come first; the six passes draw that scene.
+        for (face, picture) in result.pictures.iter().take(6).enumerate() {
             let layered = picture.actual.as_ref().expect("a rendered face");
             let check = compare::compare(&six_four[face], layered, &four.thresholds);
             assert!(

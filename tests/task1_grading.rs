@@ -41,7 +41,8 @@ fn grade_everything(backend: BackendChoice) {
         "{adapter}: {}",
         result.summary
     );
-    assert_eq!(result.golden_check.len(), 3);
+    // The lab scene's three views and the probe scene's two.
+    assert_eq!(result.golden_check.len(), 5);
     for check in &result.golden_check {
         assert!(
             check.passed,

@@ -542,6 +542,9 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
             .collect::<Result<_, _>>()?
     };
     let rubric = load_rubric(args.rubric.as_deref())?;
+    if let Some(warning) = shadergrade::batch::submission::class_warning(&args.submissions) {
+        eprintln!("warning: {warning}");
+    }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
     let out = args

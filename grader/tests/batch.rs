@@ -191,7 +191,8 @@ fn a_hostile_class_is_graded_to_the_end() {
         &std::fs::read_to_string(out.join("gradescope/honest/results.json")).unwrap(),
     )
     .unwrap();
-    assert_eq!(gradescope["tests"].as_array().unwrap().len(), 3);
+    // One test per graded image: task 1's three lab views and the probe scene's two.
+    assert_eq!(gradescope["tests"].as_array().unwrap().len(), 5);
     let prairielearn =
         std::fs::read_to_string(out.join("prairielearn/honest/results.json")).unwrap();
     assert!(prairielearn.len() < 1_000_000);
@@ -515,4 +516,30 @@ fn a_second_batch_on_the_same_output_is_refused() {
         !out.join(".lock").exists(),
         "a finished batch leaves no lock"
     );
+}
+
+/// An empty class, and a class folder that is one student's folder, are graded as given
+/// (nothing, or nothing but its subfolders) with a warning that says what it looks like.
+#[test]
+fn an_empty_class_or_one_submission_given_as_the_class_is_warned_about() {
+    let base = scratch("class-warnings");
+    let empty = base.join("empty-class");
+    std::fs::create_dir_all(&empty).unwrap();
+    let output = batch(&empty, &base.join("out-empty"), &[]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("holds no submission folders"), "{stderr}");
+    let one = base.join("one-student");
+    copy_shaders(&root().join("reference_shaders"), &one);
+    let output = batch(&one, &base.join("out-one"), &[]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("it looks like one submission")
+            && stderr.contains("reflection_fragment.glsl"),
+        "{stderr}"
+    );
+    let class = base.join("class");
+    copy_shaders(&root().join("reference_shaders"), &class.join("alice"));
+    let output = batch(&class, &base.join("out-class"), &[]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!stderr.contains("warning:"), "{stderr}");
 }

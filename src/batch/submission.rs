@@ -82,6 +82,47 @@ pub fn safe_id(name: &str) -> String {
     }
 }
 
+/// A warning about a class folder that may not be what the teacher meant: one with no
+/// submission folders, or one with shader files at its top level (one student's folder
+/// given as the class). None when it looks like a class, or cannot be read (the batch
+/// then says so itself).
+pub fn class_warning(class: &Path) -> Option<String> {
+    let entries: Vec<_> = std::fs::read_dir(class)
+        .ok()?
+        .filter_map(Result::ok)
+        .collect();
+    let mut shaders: Vec<String> = entries
+        .iter()
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|name| name.ends_with(".glsl"))
+        .collect();
+    shaders.sort();
+    let folders = entries
+        .iter()
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_dir() || t.is_symlink()))
+        .count();
+    if !shaders.is_empty() {
+        let shown = shaders
+            .iter()
+            .take(3)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join(", ");
+        let more = if shaders.len() > 3 { ", ..." } else { "" };
+        return Some(format!(
+            "the class folder {} has shader files at its top level ({shown}{more}): it looks like one submission; `grade batch` grades each subfolder as a submission (grade one student's folder with `grade TASK --shaders DIR`)",
+            class.display()
+        ));
+    }
+    (folders == 0).then(|| {
+        format!(
+            "the class folder {} holds no submission folders: nothing to grade",
+            class.display()
+        )
+    })
+}
+
 /// Lists the submissions of `class` (sorted by name) and stages their files under
 /// `staging`. Nothing outside a submission's own folder is ever opened.
 /// `skip` is a folder inside the class not to take for a submission (the batch's own

@@ -1058,16 +1058,24 @@ fn failed_in_words(task: &TaskSpec, images: &[ImageResult]) -> Vec<(ImageSet, St
         if failed.is_empty() {
             continue;
         }
-        let list = failed.join(", ");
+        let every_face = failed.len() == compare::FACE_NAMES.len()
+            && images
+                .iter()
+                .any(|i| i.set == label && matches!(i.kind, ImageKind::Face(_)));
+        let list = if every_face {
+            "every face".to_owned()
+        } else {
+            failed.join(", ")
+        };
         let scene = if set.first_scene {
             String::new()
         } else {
-            format!(" in the {} scene", set.scene)
+            format!("in the {} scene, ", set.scene)
         };
         let words = match &set.varying {
-            Some(varying) => format!("{varying} differs on {list}{scene}"),
-            None if failed.len() == 1 => format!("{list} differs{scene}"),
-            None => format!("{list} differ{scene}"),
+            Some(varying) => format!("{scene}{varying} differs on {list}"),
+            None if failed.len() == 1 && !every_face => format!("{scene}{list} differs"),
+            None => format!("{scene}{list} differ"),
         };
         out.push((set, words));
     }
@@ -1088,23 +1096,45 @@ fn varying_notes(task: &TaskSpec, images: &[ImageResult], student_dir: &Path) ->
         if places.is_empty() {
             continue;
         }
-        let file = layer_file(task).map(str::to_owned);
-        let line = file
-            .as_deref()
-            .and_then(|file| line_of(student_dir, file, &check.name));
+        // Where the student's stages write it: the first computes it, a later one may
+        // pass it on; the note points at the first and names the others.
+        let written: Vec<(String, usize)> =
+            [Some(&task.program.vertex), task.program.geometry.as_ref()]
+                .into_iter()
+                .flatten()
+                .filter_map(|r| match r {
+                    ShaderRef::Student(file) => Some(file),
+                    ShaderRef::Framework(_) => None,
+                })
+                .filter_map(|file| {
+                    line_of(student_dir, file, &format!(".{}", check.name))
+                        .or_else(|| line_of(student_dir, file, &check.name))
+                        .map(|line| (file.clone(), line))
+                })
+                .collect();
         let hint = if check.hint.is_empty() {
             String::new()
         } else {
             format!(": it should be {}", check.hint)
         };
+        let passed_on: Vec<String> = written
+            .iter()
+            .skip(1)
+            .map(|(file, line)| format!("{file}:{line}"))
+            .collect();
+        let passed_on = if passed_on.is_empty() {
+            String::new()
+        } else {
+            format!(" (then passed on at {})", passed_on.join(", "))
+        };
         notes.push(Note {
             message: format!(
-                "the {} your shaders pass on is not the reference's ({}){hint}",
+                "the {} your shaders pass on is not the reference's ({}){hint}{passed_on}",
                 check.name,
                 places.join("; ")
             ),
-            file,
-            line,
+            file: written.first().map(|(file, _)| file.clone()),
+            line: written.first().map(|(_, line)| *line),
         });
     }
     notes
