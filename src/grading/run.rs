@@ -63,6 +63,17 @@ pub enum Built {
     Emulated(Box<Layered>),
 }
 
+/// One set's images as a method renders them: the camera or face name, its kind, the image.
+type Images = Vec<(String, ImageKind, FloatImage)>;
+
+/// How a layered draw is made: the task's own program inspected (for the emission report)
+/// and, in the first scene, timed; a varying check's program drawn once.
+#[derive(Clone, Copy)]
+enum Drawn {
+    Inspected { timed: bool },
+    Once,
+}
+
 /// A layered program under test: the task's program, and one program per varying check,
 /// the same stages with the check's fragment shader.
 pub struct Layered {
@@ -320,17 +331,24 @@ impl Grader {
         .map_err(|e| program_problem(e, None))
     }
 
-    /// The prepared work of each of the task's scenes, in the task's order.
+    /// The prepared work of each of the task's scenes, in the task's order. Only the first
+    /// scene times the six-pass baseline: the report compares the method in that scene.
     fn prepared(&self, task: &TaskSpec) -> Result<Vec<Rc<Prepared>>, Problem> {
         task.scenes
             .iter()
-            .map(|scene| self.prepared_scene(task, scene))
+            .enumerate()
+            .map(|(index, scene)| self.prepared_scene(task, scene, index == 0))
             .collect()
     }
 
-    fn prepared_scene(&self, task: &TaskSpec, scene_name: &str) -> Result<Rc<Prepared>, Problem> {
+    fn prepared_scene(
+        &self,
+        task: &TaskSpec,
+        scene_name: &str,
+        timed: bool,
+    ) -> Result<Rc<Prepared>, Problem> {
         let key = format!(
-            "{}|{}|{}|{:?}|{:?}",
+            "{}|{}|{}|{:?}|{:?}|{timed}",
             scene_name, task.render.cube_size, task.render.samples, task.surroundings, task.layered
         );
         if let Some(prepared) = self.prepared.borrow().get(&key) {
@@ -373,7 +391,7 @@ impl Grader {
                 .map_err(|e| internal(e.to_string()))?;
                 prepared.environment = Some(target.cube_view(&self.gpu));
             }
-            Method::Layered => {
+            Method::Layered if timed => {
                 let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
                 // The baseline the layered methods are compared with: the same draws, six
                 // cameras, six passes. The first run warms the driver; the second is timed.
@@ -395,6 +413,7 @@ impl Grader {
                 }
                 prepared.six_pass_ms = Some(best);
             }
+            Method::Layered => {}
         }
         let prepared = Rc::new(prepared);
         self.prepared.borrow_mut().insert(key, prepared.clone());
@@ -441,7 +460,7 @@ impl Grader {
     /// The six faces of the six-pass update of a layered task's draw set (the baseline every
     /// layered method must agree with).
     pub fn six_pass_faces(&self, task: &TaskSpec) -> Result<Vec<FloatImage>, Problem> {
-        let prepared = self.prepared_scene(task, &task.scenes[0])?;
+        let prepared = self.prepared_scene(task, &task.scenes[0], true)?;
         let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
         let target = Target::multisampled(
             &self.gpu,
@@ -478,15 +497,23 @@ impl Grader {
                     self.render_views(task, prepared, program, timings)?
                 }
                 (Built::Emulated(layered), None) => {
-                    let (images, emission, method_ms) =
-                        self.render_faces(task, prepared, &layered.program, true, timings)?;
+                    let timed = set.first_scene;
+                    let (images, emission, method_ms) = self.render_faces(
+                        task,
+                        prepared,
+                        &layered.program,
+                        Drawn::Inspected { timed },
+                        timings,
+                    )?;
                     if let Some(emission) = emission {
                         match &mut rendering.emission {
                             Some(all) => all.add(&emission),
                             None => rendering.emission = Some(emission),
                         }
                     }
-                    rendering.method_ms.get_or_insert(method_ms);
+                    if timed {
+                        rendering.method_ms = Some(method_ms);
+                    }
                     images
                 }
                 (Built::Emulated(layered), Some(varying)) => {
@@ -496,7 +523,7 @@ impl Grader {
                         .find(|(name, _)| name == varying)
                         .map(|(_, program)| program)
                         .expect("a program for every varying check");
-                    self.render_faces(task, prepared, program, false, timings)?
+                    self.render_faces(task, prepared, program, Drawn::Once, timings)?
                         .0
                 }
                 (Built::Direct(_), Some(_)) => Vec::new(),
@@ -520,7 +547,7 @@ impl Grader {
         prepared: &Prepared,
         program: &Program,
         timings: &mut Timings,
-    ) -> Result<Vec<(String, ImageKind, FloatImage)>, BindError> {
+    ) -> Result<Images, BindError> {
         let scene = &prepared.scene;
         let environment = prepared.environment.as_ref();
         let size = task.render.view_size;
@@ -556,25 +583,15 @@ impl Grader {
         Ok(images)
     }
 
-    /// The six faces of one layered draw of a scene's draw set. The task's own program
-    /// (`main`) is also timed without inspection, as the six-pass baseline is, and then
-    /// drawn inspected, for the emission report; a varying check is drawn once.
-    #[allow(clippy::type_complexity)]
+    /// The six faces of one layered draw of a scene's draw set, drawn as `drawn` says.
     fn render_faces(
         &self,
         task: &TaskSpec,
         prepared: &Prepared,
         program: &EmulatedProgram,
-        main: bool,
+        drawn: Drawn,
         timings: &mut Timings,
-    ) -> Result<
-        (
-            Vec<(String, ImageKind, FloatImage)>,
-            Option<EmissionReport>,
-            f64,
-        ),
-        BindError,
-    > {
+    ) -> Result<(Images, Option<EmissionReport>, f64), BindError> {
         let scene = &prepared.scene;
         let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
         let cube = cube_values(scene.cube_center());
@@ -596,16 +613,22 @@ impl Grader {
         };
         let size = task.render.cube_size;
         let target = Target::multisampled(&self.gpu, "layered", size, size, 6, task.render.samples);
-        // The first run warms the driver up, the second is timed.
+        // Timed without inspection, as the six-pass baseline is: the first run warms the
+        // driver up, the second is timed.
         let mut method_ms = f64::INFINITY;
-        for _ in 0..if main { 2 } else { 0 } {
+        let timed_runs = match drawn {
+            Drawn::Inspected { timed: true } => 2,
+            _ => 0,
+        };
+        for _ in 0..timed_runs {
             let started = Instant::now();
             program.encode(&self.gpu, &target, &draws, false)?;
             self.gpu.wait();
             method_ms = method_ms.min(ms(started));
         }
         let started = Instant::now();
-        let emission = program.encode(&self.gpu, &target, &draws, main)?;
+        let inspect = matches!(drawn, Drawn::Inspected { .. });
+        let emission = program.encode(&self.gpu, &target, &draws, inspect)?;
         self.gpu.wait();
         timings.render_ms += ms(started);
         let started = Instant::now();
@@ -761,12 +784,9 @@ impl Grader {
     }
 
     /// Grades one task for the shaders in `student_dir`.
-    pub fn grade(&self, task: &TaskSpec, student_dir: &Path, expected: &Expected) -> TaskResult {
-        let started = Instant::now();
-        let mut timings = Timings {
-            device_ms: self.device_ms,
-            ..Default::default()
-        };
+    /// A student file left as the lab's skeleton is a problem of its own: it says what to
+    /// do rather than what differs.
+    fn skeleton_problems(&self, task: &TaskSpec, student_dir: &Path) -> Vec<Problem> {
         let mut problems = Vec::new();
         for file in task.student_files() {
             let student = std::fs::read_to_string(student_dir.join(file));
@@ -781,6 +801,73 @@ impl Grader {
                 }
             }
         }
+        problems
+    }
+
+    /// The expected images of `task`: rendered from the reference (checked against the
+    /// goldens where both exist) or read from goldens. A failure is added to `problems`.
+    fn expected_images(
+        &self,
+        task: &TaskSpec,
+        prepared: &[Rc<Prepared>],
+        expected: &Expected,
+        problems: &mut Vec<Problem>,
+    ) -> ExpectedImages {
+        match expected {
+            Expected::Reference(dir) => match self.expected_from_reference(task, prepared, dir) {
+                Ok(rendering) => {
+                    let mut golden_check = Vec::new();
+                    if let Ok(goldens) = self.load_goldens(task) {
+                        for (image, golden) in rendering.images.iter().zip(&goldens) {
+                            let check =
+                                compare::compare(&image.image, &golden.image, &task.thresholds);
+                            golden_check.push(GoldenCheck {
+                                name: image.name.clone(),
+                                max_abs_error: check.stats.max_abs_error,
+                                passed: check.verdict.passed,
+                            });
+                        }
+                    }
+                    ExpectedImages {
+                        images: Some(rendering.images.clone()),
+                        from: format!("reference solution in {}", dir.display()),
+                        golden_check,
+                        emission: rendering.emission.clone(),
+                    }
+                }
+                Err(problem) => {
+                    problems.push(problem);
+                    ExpectedImages::none()
+                }
+            },
+            Expected::Goldens | Expected::GoldensIn(_) => {
+                let root = match expected {
+                    Expected::GoldensIn(root) => root.clone(),
+                    _ => self.goldens_root(),
+                };
+                match self.load_goldens_from(&root, task) {
+                    Ok(images) => ExpectedImages {
+                        images: Some(images),
+                        from: format!("goldens in {}", root.join(&task.name).display()),
+                        golden_check: Vec::new(),
+                        emission: None,
+                    },
+                    Err(problem) => {
+                        problems.push(problem);
+                        ExpectedImages::none()
+                    }
+                }
+            }
+        }
+    }
+
+    pub fn grade(&self, task: &TaskSpec, student_dir: &Path, expected: &Expected) -> TaskResult {
+        let started = Instant::now();
+        let mut timings = Timings {
+            device_ms: self.device_ms,
+            ..Default::default()
+        };
+        let mut problems = self.skeleton_problems(task, student_dir);
         let preparing = Instant::now();
         let prepared = self.prepared(task);
         timings.prepare_ms = ms(preparing);
@@ -802,52 +889,14 @@ impl Grader {
         };
         timings.pipelines_ms = ms(pipelines);
         let expecting = Instant::now();
-        let mut golden_check = Vec::new();
-        let mut expected_emission = None;
-        let (expected_images, expected_from) = match (&prepared, expected) {
-            (Err(_), _) => (None, "none".to_owned()),
-            (Ok(prepared), Expected::Reference(dir)) => {
-                match self.expected_from_reference(task, prepared, dir) {
-                    Ok(rendering) => {
-                        if let Ok(goldens) = self.load_goldens(task) {
-                            for (image, golden) in rendering.images.iter().zip(&goldens) {
-                                let check =
-                                    compare::compare(&image.image, &golden.image, &task.thresholds);
-                                golden_check.push(GoldenCheck {
-                                    name: image.name.clone(),
-                                    max_abs_error: check.stats.max_abs_error,
-                                    passed: check.verdict.passed,
-                                });
-                            }
-                        }
-                        expected_emission = rendering.emission.clone();
-                        (
-                            Some(rendering.images.clone()),
-                            format!("reference solution in {}", dir.display()),
-                        )
-                    }
-                    Err(problem) => {
-                        problems.push(problem);
-                        (None, "none".to_owned())
-                    }
-                }
-            }
-            (Ok(_), Expected::Goldens | Expected::GoldensIn(_)) => {
-                let root = match expected {
-                    Expected::GoldensIn(root) => root.clone(),
-                    _ => self.goldens_root(),
-                };
-                match self.load_goldens_from(&root, task) {
-                    Ok(images) => (
-                        Some(images),
-                        format!("goldens in {}", root.join(&task.name).display()),
-                    ),
-                    Err(problem) => {
-                        problems.push(problem);
-                        (None, "none".to_owned())
-                    }
-                }
-            }
+        let ExpectedImages {
+            images: expected_images,
+            from: expected_from,
+            golden_check,
+            emission: expected_emission,
+        } = match &prepared {
+            Ok(prepared) => self.expected_images(task, prepared, expected, &mut problems),
+            Err(_) => ExpectedImages::none(),
         };
         timings.expected_ms = ms(expecting);
         let actual = match (&prepared, &built) {
@@ -881,119 +930,15 @@ impl Grader {
         let actual = actual.map(|a| a.images);
 
         let compare_started = Instant::now();
-        let mut images = Vec::new();
-        let mut pictures = Vec::new();
-        if let Some(expected) = &expected_images {
-            // A face is diagnosed among the faces of its own set.
-            let faces = |images: &[Rendered], set: &str| -> Vec<FloatImage> {
-                images
-                    .iter()
-                    .filter(|e| matches!(e.kind, ImageKind::Face(_)) && e.set == set)
-                    .map(|e| e.image.clone())
-                    .collect()
-            };
-            let (all_expected, all_actual) = (expected.as_slice(), actual.as_deref());
-            for (index, expected) in expected.iter().enumerate() {
-                let actual = actual
-                    .as_ref()
-                    .and_then(|a| a.get(index))
-                    .filter(|a| a.name == expected.name);
-                match actual {
-                    Some(actual) => {
-                        let comparison =
-                            compare::compare(&actual.image, &expected.image, &task.thresholds);
-                        let diagnosis = match (comparison.verdict.passed, expected.kind) {
-                            (false, ImageKind::Face(layer)) => {
-                                let expected_faces = faces(all_expected, &expected.set);
-                                let actual_faces = all_actual
-                                    .map(|a| faces(a, &expected.set))
-                                    .unwrap_or_default();
-                                (actual_faces.len() == expected_faces.len()).then(|| {
-                                    compare::diagnose_face(
-                                        &actual_faces,
-                                        &expected_faces,
-                                        layer as usize,
-                                        &task.thresholds,
-                                    )
-                                })
-                            }
-                            _ => None,
-                        };
-                        images.push(ImageResult {
-                            set: expected.set.clone(),
-                            name: expected.name.clone(),
-                            kind: expected.kind,
-                            stats: comparison.stats,
-                            verdict: comparison.verdict,
-                            diagnosis,
-                            files: ImageFiles::default(),
-                        });
-                        pictures.push(Pictures {
-                            expected: expected.image.clone(),
-                            actual: Some(actual.image.clone()),
-                            difference: Some(comparison.difference),
-                        });
-                    }
-                    None => pictures.push(Pictures {
-                        expected: expected.image.clone(),
-                        actual: None,
-                        difference: None,
-                    }),
-                }
-            }
-        }
+        let (images, pictures) = match &expected_images {
+            Some(expected) => compare_images(task, expected, actual.as_deref()),
+            None => (Vec::new(), Vec::new()),
+        };
         timings.compare_ms = ms(compare_started);
         notes.extend(varying_notes(task, &images, student_dir));
         timings.total_ms = ms(started) + self.device_ms;
 
-        let students_problem = problems.iter().any(|p| p.kind.is_students());
-        let graders_problem = problems.iter().any(|p| !p.kind.is_students());
-        let passed_images = images.iter().filter(|i| i.verdict.passed).count();
-        let all_passed = !images.is_empty() && passed_images == images.len();
-        let status = if graders_problem {
-            Status::Error
-        } else if students_problem || !all_passed {
-            Status::Failed
-        } else {
-            Status::Passed
-        };
-        // Partial credit by default: the share of images that pass, unless the student's
-        // code has a problem of its own (then nothing it drew is credited).
-        let points = if status == Status::Error || students_problem || images.is_empty() {
-            0.0
-        } else {
-            task.points * passed_images as f32 / images.len() as f32
-        };
-        let summary = match status {
-            Status::Passed => format!("passed: all {} images match", images.len()),
-            Status::Error => format!(
-                "could not grade: {}",
-                problems
-                    .iter()
-                    .find(|p| !p.kind.is_students())
-                    .map(|p| p.message.clone())
-                    .unwrap_or_default()
-            ),
-            Status::Failed if students_problem => {
-                let problem = problems
-                    .iter()
-                    .find(|p| p.kind.is_students())
-                    .expect("a student's problem");
-                format!("failed: {}", problem.message)
-            }
-            Status::Failed => {
-                let failed = images.iter().filter(|i| !i.verdict.passed).count();
-                format!(
-                    "failed: {failed} of {} images differ: {}",
-                    images.len(),
-                    failed_in_words(task, &images)
-                        .iter()
-                        .map(|(_, words)| words.as_str())
-                        .collect::<Vec<_>>()
-                        .join("; ")
-                )
-            }
-        };
+        let (status, points, summary) = verdict(task, &problems, &images);
         TaskResult {
             task: task.name.clone(),
             title: task.title.clone(),
@@ -1014,6 +959,147 @@ impl Grader {
             pictures,
         }
     }
+}
+
+/// What a grading compares against, and where it came from.
+struct ExpectedImages {
+    images: Option<Vec<Rendered>>,
+    from: String,
+    golden_check: Vec<GoldenCheck>,
+    emission: Option<EmissionReport>,
+}
+
+impl ExpectedImages {
+    fn none() -> ExpectedImages {
+        ExpectedImages {
+            images: None,
+            from: "none".to_owned(),
+            golden_check: Vec::new(),
+            emission: None,
+        }
+    }
+}
+
+/// Compares each expected image with the rendered one of the same place and name; a failed
+/// face is diagnosed among the faces of its own set.
+fn compare_images(
+    task: &TaskSpec,
+    expected: &[Rendered],
+    actual: Option<&[Rendered]>,
+) -> (Vec<ImageResult>, Vec<Pictures>) {
+    let mut images = Vec::new();
+    let mut pictures = Vec::new();
+    // A face is diagnosed among the faces of its own set.
+    let faces = |images: &[Rendered], set: &str| -> Vec<FloatImage> {
+        images
+            .iter()
+            .filter(|e| matches!(e.kind, ImageKind::Face(_)) && e.set == set)
+            .map(|e| e.image.clone())
+            .collect()
+    };
+    let (all_expected, all_actual) = (expected, actual);
+    for (index, expected) in expected.iter().enumerate() {
+        let actual = actual
+            .and_then(|a| a.get(index))
+            .filter(|a| a.name == expected.name);
+        match actual {
+            Some(actual) => {
+                let comparison = compare::compare(&actual.image, &expected.image, &task.thresholds);
+                let diagnosis = match (comparison.verdict.passed, expected.kind) {
+                    (false, ImageKind::Face(layer)) => {
+                        let expected_faces = faces(all_expected, &expected.set);
+                        let actual_faces = all_actual
+                            .map(|a| faces(a, &expected.set))
+                            .unwrap_or_default();
+                        (actual_faces.len() == expected_faces.len()).then(|| {
+                            compare::diagnose_face(
+                                &actual_faces,
+                                &expected_faces,
+                                layer as usize,
+                                &task.thresholds,
+                            )
+                        })
+                    }
+                    _ => None,
+                };
+                images.push(ImageResult {
+                    set: expected.set.clone(),
+                    name: expected.name.clone(),
+                    kind: expected.kind,
+                    stats: comparison.stats,
+                    verdict: comparison.verdict,
+                    diagnosis,
+                    files: ImageFiles::default(),
+                });
+                pictures.push(Pictures {
+                    expected: expected.image.clone(),
+                    actual: Some(actual.image.clone()),
+                    difference: Some(comparison.difference),
+                });
+            }
+            None => pictures.push(Pictures {
+                expected: expected.image.clone(),
+                actual: None,
+                difference: None,
+            }),
+        }
+    }
+    (images, pictures)
+}
+
+/// The verdict, the points and the summary of a grading. A problem of the grader's makes it
+/// ungradable; a problem of the student's fails it with nothing credited; otherwise each
+/// passing image earns its share of the points.
+fn verdict(task: &TaskSpec, problems: &[Problem], images: &[ImageResult]) -> (Status, f32, String) {
+    let students_problem = problems.iter().any(|p| p.kind.is_students());
+    let graders_problem = problems.iter().any(|p| !p.kind.is_students());
+    let passed_images = images.iter().filter(|i| i.verdict.passed).count();
+    let all_passed = !images.is_empty() && passed_images == images.len();
+    let status = if graders_problem {
+        Status::Error
+    } else if students_problem || !all_passed {
+        Status::Failed
+    } else {
+        Status::Passed
+    };
+    // Partial credit by default: the share of images that pass, unless the student's
+    // code has a problem of its own (then nothing it drew is credited).
+    let points = if status == Status::Error || students_problem || images.is_empty() {
+        0.0
+    } else {
+        task.points * passed_images as f32 / images.len() as f32
+    };
+    let summary = match status {
+        Status::Passed => format!("passed: all {} images match", images.len()),
+        Status::Error => format!(
+            "could not grade: {}",
+            problems
+                .iter()
+                .find(|p| !p.kind.is_students())
+                .map(|p| p.message.clone())
+                .unwrap_or_default()
+        ),
+        Status::Failed if students_problem => {
+            let problem = problems
+                .iter()
+                .find(|p| p.kind.is_students())
+                .expect("a student's problem");
+            format!("failed: {}", problem.message)
+        }
+        Status::Failed => {
+            let failed = images.iter().filter(|i| !i.verdict.passed).count();
+            format!(
+                "failed: {failed} of {} images differ: {}",
+                images.len(),
+                failed_in_words(task, images)
+                    .iter()
+                    .map(|(_, words)| words.as_str())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            )
+        }
+    };
+    (status, points, summary)
 }
 
 /// The 1-based line where a student's file first assigns to `name` (or, for a name that is
@@ -1050,18 +1136,19 @@ fn failed_in_words(task: &TaskSpec, images: &[ImageResult]) -> Vec<(ImageSet, St
     for set in ImageSet::of(task) {
         let label = set.label();
         let prefix = set.image_name("");
-        let failed: Vec<&str> = images
+        let failed: Vec<&ImageResult> = images
             .iter()
             .filter(|i| i.set == label && !i.verdict.passed)
-            .map(|i| i.name.strip_prefix(prefix.as_str()).unwrap_or(&i.name))
             .collect();
         if failed.is_empty() {
             continue;
         }
         let every_face = failed.len() == compare::FACE_NAMES.len()
-            && images
-                .iter()
-                .any(|i| i.set == label && matches!(i.kind, ImageKind::Face(_)));
+            && failed.iter().all(|i| matches!(i.kind, ImageKind::Face(_)));
+        let failed: Vec<&str> = failed
+            .iter()
+            .map(|i| i.name.strip_prefix(prefix.as_str()).unwrap_or(&i.name))
+            .collect();
         let list = if every_face {
             "every face".to_owned()
         } else {
@@ -1098,20 +1185,15 @@ fn varying_notes(task: &TaskSpec, images: &[ImageResult], student_dir: &Path) ->
         }
         // Where the student's stages write it: the first computes it, a later one may
         // pass it on; the note points at the first and names the others.
-        let written: Vec<(String, usize)> =
-            [Some(&task.program.vertex), task.program.geometry.as_ref()]
-                .into_iter()
-                .flatten()
-                .filter_map(|r| match r {
-                    ShaderRef::Student(file) => Some(file),
-                    ShaderRef::Framework(_) => None,
-                })
-                .filter_map(|file| {
-                    line_of(student_dir, file, &format!(".{}", check.name))
-                        .or_else(|| line_of(student_dir, file, &check.name))
-                        .map(|line| (file.clone(), line))
-                })
-                .collect();
+        let written: Vec<(&str, usize)> = task
+            .student_files()
+            .into_iter()
+            .filter_map(|file| {
+                line_of(student_dir, file, &format!(".{}", check.name))
+                    .or_else(|| line_of(student_dir, file, &check.name))
+                    .map(|line| (file, line))
+            })
+            .collect();
         let hint = if check.hint.is_empty() {
             String::new()
         } else {
@@ -1133,7 +1215,7 @@ fn varying_notes(task: &TaskSpec, images: &[ImageResult], student_dir: &Path) ->
                 check.name,
                 places.join("; ")
             ),
-            file: written.first().map(|(file, _)| file.clone()),
+            file: written.first().map(|(file, _)| file.to_string()),
             line: written.first().map(|(_, line)| *line),
         });
     }
