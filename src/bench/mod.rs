@@ -302,7 +302,7 @@ fn encode_update<'a>(
                 values: cube_values(Vec3::ZERO).merged(object),
                 textures,
             };
-            program.encode_into(gpu, encoder, target, &[draw], false, clock)?;
+            program.encode_into(gpu, encoder, &[target], &[draw], false, clock)?;
         }
     }
     Ok(())

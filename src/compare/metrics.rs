@@ -55,6 +55,15 @@ impl Thresholds {
         }
         Ok(())
     }
+
+    /// The thresholds for an image of values (a varying drawn as a colour): FLIP models
+    /// how a person sees a picture, so it is not measured; every other criterion holds.
+    pub fn for_values(&self) -> Thresholds {
+        Thresholds {
+            max_flip_mean: f32::INFINITY,
+            ..self.clone()
+        }
+    }
 }
 
 /// The criteria a face is judged by, in the order in which they are checked.
@@ -315,7 +324,8 @@ pub(crate) fn evaluate(
     }
 
     let earlier_pass = judge_before_flip(&stats, thresholds).is_none();
-    if mode == Mode::Full || earlier_pass {
+    let perceptual = thresholds.max_flip_mean.is_finite();
+    if perceptual && (mode == Mode::Full || earlier_pass) {
         if let Some(mean) = flip_mean(&a, &e, &finite, actual.width, actual.height) {
             stats.flip_mean = mean;
             stats.flip_evaluated = true;

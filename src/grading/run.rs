@@ -66,19 +66,12 @@ pub enum Built {
 /// One set's images as a method renders them: the camera or face name, its kind, the image.
 type Images = Vec<(String, ImageKind, FloatImage)>;
 
-/// How a layered draw is made: the task's own program inspected (for the emission report)
-/// and, in the first scene, timed; a varying check's program drawn once.
-#[derive(Clone, Copy)]
-enum Drawn {
-    Inspected { timed: bool },
-    Once,
-}
-
-/// A layered program under test: the task's program, and one program per varying check,
-/// the same stages with the check's fragment shader.
+/// A layered program under test: the task's program, with one more fragment shader per
+/// varying check (in the task's order) drawing the same emitted triangles in the same
+/// update.
 pub struct Layered {
     pub program: EmulatedProgram,
-    pub varyings: Vec<(String, EmulatedProgram)>,
+    pub varyings: Vec<String>,
 }
 
 /// Work shared by every grading of the same scene and settings: the scene on the GPU, the
@@ -271,45 +264,19 @@ impl Grader {
                 student_dir,
                 task.render.samples,
             )?)),
-            Method::Layered => {
-                let program = self.emulated(task, &task.program, label, student_dir)?;
-                let mut varyings = Vec::new();
-                for check in &task.varyings {
-                    // The same stages with a framework fragment shader of the same interface:
-                    // where the task's program builds, this one does, or the grader is wrong.
-                    let spec = task.varying_program(check);
-                    let built = self
-                        .emulated(task, &spec, &format!("{label} {}", check.name), student_dir)
-                        .map_err(|mut p| {
-                            p.kind = ProblemKind::Internal;
-                            p.message = format!(
-                                "the check of `{}` does not build: {}",
-                                check.name, p.message
-                            );
-                            p
-                        })?;
-                    varyings.push((check.name.clone(), built));
-                }
-                Ok(Built::Emulated(Box::new(Layered { program, varyings })))
-            }
+            Method::Layered => self.layered(task, label, student_dir),
         }
     }
 
-    /// One program through the emulated stages.
-    fn emulated(
-        &self,
-        task: &TaskSpec,
-        spec: &ProgramSpec,
-        label: &str,
-        student_dir: &Path,
-    ) -> Result<EmulatedProgram, Problem> {
+    /// The task's program through the emulated stages, with its varying checks.
+    fn layered(&self, task: &TaskSpec, label: &str, student_dir: &Path) -> Result<Built, Problem> {
         let settings = task.layered.as_ref().ok_or_else(|| {
             internal(format!(
                 "task {} is layered but has no [layered] table",
                 task.name
             ))
         })?;
-        let parsed = self.parse_program(spec, student_dir)?;
+        let parsed = self.parse_program(&task.program, student_dir)?;
         let (vertex, geometry, fragment) =
             match parsed.as_slice() {
                 [vertex, geometry, fragment] => (vertex, Some(geometry), fragment),
@@ -318,17 +285,47 @@ impl Grader {
                     "a layered program has a vertex, an optional geometry and a fragment shader",
                 )),
             };
-        EmulatedProgram::new(
-            &self.gpu,
-            label,
-            vertex,
-            geometry,
-            fragment,
-            settings.instances,
-            task.render.samples,
-            self.tuning,
-        )
-        .map_err(|e| program_problem(e, None))
+        // Each check is a framework fragment shader of the same interface, judged with the
+        // student's stages as GL would link them: where the task's program builds, the
+        // checks do, or the grader is wrong.
+        let check_failed = |name: &str, mut problem: Problem| {
+            problem.kind = ProblemKind::Internal;
+            problem.message = format!("the check of `{name}` does not build: {}", problem.message);
+            problem
+        };
+        let mut checks = Vec::new();
+        for check in &task.varyings {
+            let mut parsed = self
+                .parse_program(&task.varying_program(check), student_dir)
+                .map_err(|p| check_failed(&check.name, p))?;
+            checks.push(parsed.pop().expect("a program has a fragment shader"));
+        }
+        let checks: Vec<&ParsedShader> = checks.iter().collect();
+        let build = |checks: &[&ParsedShader]| {
+            EmulatedProgram::with_checks(
+                &self.gpu,
+                label,
+                vertex,
+                geometry,
+                fragment,
+                checks,
+                settings.instances,
+                task.render.samples,
+                self.tuning,
+            )
+            .map_err(|e| program_problem(e, None))
+        };
+        let program = match build(&checks) {
+            Ok(program) => program,
+            // Said as the student's problem when the program fails without the checks too.
+            Err(problem) if checks.is_empty() => return Err(problem),
+            Err(problem) => {
+                build(&[])?;
+                return Err(check_failed("the varyings", problem));
+            }
+        };
+        let varyings = task.varyings.iter().map(|c| c.name.clone()).collect();
+        Ok(Built::Emulated(Box::new(Layered { program, varyings })))
     }
 
     /// The prepared work of each of the task's scenes, in the task's order. Only the first
@@ -476,7 +473,8 @@ impl Grader {
     }
 
     /// Renders the task's images with the program under test: every set of
-    /// [`ImageSet::of`], in its order.
+    /// [`ImageSet::of`], in its order. A layered program draws a scene's colour images and
+    /// its varying checks in one update.
     fn render(
         &self,
         task: &TaskSpec,
@@ -489,53 +487,40 @@ impl Grader {
             emission: None,
             method_ms: None,
         };
-        for set in ImageSet::of(task) {
-            let index = task.scenes.iter().position(|s| *s == set.scene);
-            let prepared = &prepared[index.expect("a set's scene is one of the task's")];
-            let images = match (built, &set.varying) {
-                (Built::Direct(program), None) => {
-                    self.render_views(task, prepared, program, timings)?
+        let sets = ImageSet::of(task);
+        for (index, prepared) in prepared.iter().enumerate() {
+            let scene = &task.scenes[index];
+            let scene_sets: Vec<&ImageSet> = sets.iter().filter(|s| s.scene == *scene).collect();
+            let images: Vec<Images> = match built {
+                Built::Direct(program) => {
+                    vec![self.render_views(task, prepared, program, timings)?]
                 }
-                (Built::Emulated(layered), None) => {
-                    let timed = set.first_scene;
-                    let (images, emission, method_ms) = self.render_faces(
-                        task,
-                        prepared,
-                        &layered.program,
-                        Drawn::Inspected { timed },
-                        timings,
-                    )?;
-                    if let Some(emission) = emission {
-                        match &mut rendering.emission {
-                            Some(all) => all.add(&emission),
-                            None => rendering.emission = Some(emission),
-                        }
+                Built::Emulated(layered) => {
+                    let timed = index == 0;
+                    let (images, emission, method_ms) =
+                        self.render_faces(task, prepared, layered, timed, timings)?;
+                    match &mut rendering.emission {
+                        Some(all) => all.add(&emission),
+                        None => rendering.emission = Some(emission),
                     }
                     if timed {
                         rendering.method_ms = Some(method_ms);
                     }
                     images
                 }
-                (Built::Emulated(layered), Some(varying)) => {
-                    let program = layered
-                        .varyings
-                        .iter()
-                        .find(|(name, _)| name == varying)
-                        .map(|(_, program)| program)
-                        .expect("a program for every varying check");
-                    self.render_faces(task, prepared, program, Drawn::Once, timings)?
-                        .0
-                }
-                (Built::Direct(_), Some(_)) => Vec::new(),
             };
-            rendering
-                .images
-                .extend(images.into_iter().map(|(name, kind, image)| Rendered {
-                    set: set.label(),
-                    name: set.image_name(&name),
-                    kind,
-                    image,
-                }));
+            // The sets of a scene come in the order the targets are drawn: the colour
+            // images, then each varying check's.
+            for (set, images) in scene_sets.into_iter().zip(images) {
+                rendering
+                    .images
+                    .extend(images.into_iter().map(|(name, kind, image)| Rendered {
+                        set: set.label(),
+                        name: set.image_name(&name),
+                        kind,
+                        image,
+                    }));
+            }
         }
         Ok(rendering)
     }
@@ -583,15 +568,17 @@ impl Grader {
         Ok(images)
     }
 
-    /// The six faces of one layered draw of a scene's draw set, drawn as `drawn` says.
+    /// The six faces of one layered draw of a scene's draw set: the program's colour images,
+    /// then each varying check's, drawn in one inspected update (and, when `timed`, timed
+    /// first without inspection and without the checks).
     fn render_faces(
         &self,
         task: &TaskSpec,
         prepared: &Prepared,
-        program: &EmulatedProgram,
-        drawn: Drawn,
+        layered: &Layered,
+        timed: bool,
         timings: &mut Timings,
-    ) -> Result<(Images, Option<EmissionReport>, f64), BindError> {
+    ) -> Result<(Vec<Images>, EmissionReport, f64), BindError> {
         let scene = &prepared.scene;
         let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
         let cube = cube_values(scene.cube_center());
@@ -612,36 +599,43 @@ impl Grader {
             }],
         };
         let size = task.render.cube_size;
-        let target = Target::multisampled(&self.gpu, "layered", size, size, 6, task.render.samples);
+        let samples = task.render.samples;
+        let targets: Vec<Target> = (0..=layered.varyings.len())
+            .map(|_| Target::multisampled(&self.gpu, "layered", size, size, 6, samples))
+            .collect();
+        let targets: Vec<&Target> = targets.iter().collect();
+        let program = &layered.program;
         // Timed without inspection, as the six-pass baseline is: the first run warms the
         // driver up, the second is timed.
         let mut method_ms = f64::INFINITY;
-        let timed_runs = match drawn {
-            Drawn::Inspected { timed: true } => 2,
-            _ => 0,
-        };
-        for _ in 0..timed_runs {
+        for _ in 0..if timed { 2 } else { 0 } {
             let started = Instant::now();
-            program.encode(&self.gpu, &target, &draws, false)?;
+            program.encode(&self.gpu, targets[0], &draws, false)?;
             self.gpu.wait();
             method_ms = method_ms.min(ms(started));
         }
         let started = Instant::now();
-        let inspect = matches!(drawn, Drawn::Inspected { .. });
-        let emission = program.encode(&self.gpu, &target, &draws, inspect)?;
+        let emission = program
+            .encode_checked(&self.gpu, &targets, &draws, true)?
+            .expect("an inspected update reports what was emitted");
         self.gpu.wait();
         timings.render_ms += ms(started);
         let started = Instant::now();
-        let images = target
-            .read(&self.gpu)
-            .into_iter()
-            .enumerate()
-            .map(|(face, image)| {
-                (
-                    compare::FACE_NAMES[face].to_owned(),
-                    ImageKind::Face(face as u32),
-                    image,
-                )
+        let images = targets
+            .iter()
+            .map(|target| {
+                target
+                    .read(&self.gpu)
+                    .into_iter()
+                    .enumerate()
+                    .map(|(face, image)| {
+                        (
+                            compare::FACE_NAMES[face].to_owned(),
+                            ImageKind::Face(face as u32),
+                            image,
+                        )
+                    })
+                    .collect()
             })
             .collect();
         timings.readback_ms += ms(started);
@@ -998,13 +992,24 @@ fn compare_images(
             .collect()
     };
     let (all_expected, all_actual) = (expected, actual);
+    let values = task.thresholds.for_values();
+    let value_sets: Vec<String> = ImageSet::of(task)
+        .into_iter()
+        .filter(|set| set.varying.is_some())
+        .map(|set| set.label())
+        .collect();
     for (index, expected) in expected.iter().enumerate() {
         let actual = actual
             .and_then(|a| a.get(index))
             .filter(|a| a.name == expected.name);
+        let thresholds = if value_sets.contains(&expected.set) {
+            &values
+        } else {
+            &task.thresholds
+        };
         match actual {
             Some(actual) => {
-                let comparison = compare::compare(&actual.image, &expected.image, &task.thresholds);
+                let comparison = compare::compare(&actual.image, &expected.image, thresholds);
                 let diagnosis = match (comparison.verdict.passed, expected.kind) {
                     (false, ImageKind::Face(layer)) => {
                         let expected_faces = faces(all_expected, &expected.set);
@@ -1016,7 +1021,7 @@ fn compare_images(
                                 &actual_faces,
                                 &expected_faces,
                                 layer as usize,
-                                &task.thresholds,
+                                thresholds,
                             )
                         })
                     }

@@ -314,6 +314,59 @@ pub struct EmulatedDraw<'a> {
     pub textures: HashMap<&'static str, BoundTexture<'a>>,
 }
 
+/// One fragment shader behind the pass-through rasteriser that draws the records.
+struct Raster {
+    pipeline: wgpu::RenderPipeline,
+    layout0: wgpu::BindGroupLayout,
+    slots0: BTreeMap<u32, Slot>,
+}
+
+impl Raster {
+    /// The rasteriser of `fragment`, reading `record`s (bound in group 1 by `layout1`).
+    fn build(
+        gpu: &Gpu,
+        label: &str,
+        fragment: &ParsedShader,
+        plan: &crate::frontend::LinkPlan,
+        record: &Record,
+        layout1: &wgpu::BindGroupLayout,
+        samples: u32,
+    ) -> Result<(Raster, CompiledShader), ProgramError> {
+        let compiled = fragment.compile(plan, &StageForm::Native)?;
+        let text = generate::raster_shader(record, &compiled.reflection.inputs)
+            .map_err(|message| unsupported(&fragment.file, message))?;
+        let module = generated_module(naga::ShaderStage::Vertex, &text, "rasteriser")?;
+        let (slots0, stages) =
+            collect_slots(&[(&compiled.reflection, wgpu::ShaderStages::FRAGMENT)]);
+        let layout0 = layout_for(gpu, label, &slots0, &stages);
+        let pipeline_layout = gpu
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(&layout0), Some(layout1)],
+                immediate_size: 0,
+            });
+        let vertex = shader_module(gpu, &format!("{label} rasteriser"), &module)?;
+        let pipeline = render_pipeline(
+            gpu,
+            label,
+            &pipeline_layout,
+            &vertex,
+            &[],
+            &compiled,
+            samples,
+        )?;
+        Ok((
+            Raster {
+                pipeline,
+                layout0,
+                slots0,
+            },
+            compiled,
+        ))
+    }
+}
+
 /// A layered program: vertex (as compute), an optional geometry shader (as compute), and
 /// the fragment shader behind a pass-through rasteriser.
 pub struct EmulatedProgram {
@@ -335,9 +388,9 @@ pub struct EmulatedProgram {
     /// The compaction's passes: count, scan, scatter, and the count of a plain update,
     /// which reads the groups' packed per-layer counts instead of their triangles.
     compaction: [ComputeStage; 4],
-    raster: wgpu::RenderPipeline,
-    raster_layout0: wgpu::BindGroupLayout,
-    raster_slots0: BTreeMap<u32, Slot>,
+    /// The program's fragment shader first, then each check's (see
+    /// [`EmulatedProgram::with_checks`]), all reading the same records.
+    rasters: Vec<Raster>,
     raster_layout1: wgpu::BindGroupLayout,
     /// Words per vertex of the records the rasteriser reads.
     raster_stride: u32,
@@ -384,8 +437,40 @@ impl EmulatedProgram {
         samples: u32,
         tuning: Tuning,
     ) -> Result<EmulatedProgram, ProgramError> {
+        Self::with_checks(
+            gpu,
+            label,
+            vertex,
+            geometry,
+            fragment,
+            &[],
+            instances,
+            samples,
+            tuning,
+        )
+    }
+
+    /// [`EmulatedProgram::new`], with more fragment shaders (`checks`) that draw the same
+    /// emitted triangles into targets of their own in the same update
+    /// ([`EmulatedProgram::encode_checked`]): the records carry what any of them reads, and
+    /// the vertex and geometry stages run once for all.
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_checks(
+        gpu: &Gpu,
+        label: &str,
+        vertex: &ParsedShader,
+        geometry: Option<&ParsedShader>,
+        fragment: &ParsedShader,
+        checks: &[&ParsedShader],
+        instances: u32,
+        samples: u32,
+        tuning: Tuning,
+    ) -> Result<EmulatedProgram, ProgramError> {
+        let fragments: Vec<&ParsedShader> = std::iter::once(fragment)
+            .chain(checks.iter().copied())
+            .collect();
         let mut program = Self::build(
-            gpu, label, vertex, geometry, fragment, instances, samples, tuning, None,
+            gpu, label, vertex, geometry, &fragments, instances, samples, tuning, None,
         )?;
         let layer_from = geometry
             .filter(|_| tuning.leave_out_pass_through)
@@ -405,7 +490,7 @@ impl EmulatedProgram {
                 &format!("{label} (assembled)"),
                 vertex,
                 None,
-                fragment,
+                &[fragment],
                 instances,
                 samples,
                 tuning,
@@ -438,12 +523,13 @@ impl EmulatedProgram {
         label: &str,
         vertex: &ParsedShader,
         geometry: Option<&ParsedShader>,
-        fragment: &ParsedShader,
+        fragments: &[&ParsedShader],
         instances: u32,
         samples: u32,
         tuning: Tuning,
         layer_from: Option<&str>,
     ) -> Result<EmulatedProgram, ProgramError> {
+        let fragment = fragments[0];
         let form = |prelude: String, epilogue: String| StageForm::Emulated {
             prelude,
             epilogue,
@@ -454,6 +540,12 @@ impl EmulatedProgram {
             .chain(std::iter::once(fragment))
             .collect();
         let plans = link(&chain)?;
+        // A check links with the same stages as the program's own fragment shader does.
+        for check in &fragments[1..] {
+            let mut chain = chain.clone();
+            *chain.last_mut().expect("a fragment stage") = check;
+            link(&chain)?;
+        }
         // Each record carries only what the next stage reads.
         let reads = |shader: &ParsedShader| -> Vec<String> {
             shader
@@ -462,7 +554,7 @@ impl EmulatedProgram {
                 .map(|input| input.key.clone())
                 .collect()
         };
-        let fragment_reads = reads(fragment);
+        let fragment_reads: Vec<String> = fragments.iter().flat_map(|f| reads(f)).collect();
         let vertex_readers = reads(geometry.unwrap_or(fragment));
         let vertex_record = Record::of_read(&vertex.declarations, Direction::Out, |key| {
             vertex_readers.iter().any(|k| k == key)
@@ -583,36 +675,29 @@ impl EmulatedProgram {
                 (None, Some(Variants::build(variant)?), vertex_record.clone())
             }
         };
-        let fragment_compiled =
-            fragment.compile(plans.last().expect("a fragment plan"), &StageForm::Native)?;
-        let raster_text =
-            generate::raster_shader(&raster_record, &fragment_compiled.reflection.inputs)
-                .map_err(|message| unsupported(&fragment.file, message))?;
-        let raster_module =
-            generated_module(naga::ShaderStage::Vertex, &raster_text, "rasteriser")?;
-        let (raster_slots0, stages) =
-            collect_slots(&[(&fragment_compiled.reflection, wgpu::ShaderStages::FRAGMENT)]);
-        let raster_layout0 = layout_for(gpu, label, &raster_slots0, &stages);
         let raster_layout1 =
             generated_layout(gpu, label, &[Binding::ReadOnly], wgpu::ShaderStages::VERTEX);
-        let pipeline_layout = gpu
-            .device
-            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: &[Some(&raster_layout0), Some(&raster_layout1)],
-                immediate_size: 0,
-            });
-        let raster_vertex = shader_module(gpu, &format!("{label} rasteriser"), &raster_module)?;
-        let raster = render_pipeline(
-            gpu,
-            label,
-            &pipeline_layout,
-            &raster_vertex,
-            &[],
-            &fragment_compiled,
-            samples,
-        )?;
-        shaders.push(fragment_compiled);
+        let mut rasters = Vec::new();
+        for (index, fragment) in fragments.iter().enumerate() {
+            let plan = if index == 0 {
+                plans.last().expect("a fragment plan").clone()
+            } else {
+                let mut chain = chain.clone();
+                *chain.last_mut().expect("a fragment stage") = fragment;
+                link(&chain)?.pop().expect("a fragment plan")
+            };
+            let (raster, compiled) = Raster::build(
+                gpu,
+                label,
+                fragment,
+                &plan,
+                &raster_record,
+                &raster_layout1,
+                samples,
+            )?;
+            rasters.push(raster);
+            shaders.push(compiled);
+        }
         let compaction_stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
             let module = generated_module(
                 naga::ShaderStage::Compute,
@@ -647,9 +732,7 @@ impl EmulatedProgram {
             vertex_fused: fused,
             assembly,
             compaction,
-            raster,
-            raster_layout0,
-            raster_slots0,
+            rasters,
             raster_layout1,
             chunk_limit: None,
             assembled: None,
@@ -810,8 +893,20 @@ impl EmulatedProgram {
         draws: &[EmulatedDraw<'_>],
         inspect: bool,
     ) -> Result<Option<EmissionReport>, BindError> {
+        self.encode_checked(gpu, &[target], draws, inspect)
+    }
+
+    /// [`EmulatedProgram::encode`] into one target per fragment shader: the program's own
+    /// into the first, then the checks' in their order (as many as `targets` has).
+    pub fn encode_checked(
+        &self,
+        gpu: &Gpu,
+        targets: &[&Target],
+        draws: &[EmulatedDraw<'_>],
+        inspect: bool,
+    ) -> Result<Option<EmissionReport>, BindError> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        let readbacks = self.encode_into(gpu, &mut encoder, target, draws, inspect, None)?;
+        let readbacks = self.encode_into(gpu, &mut encoder, targets, draws, inspect, None)?;
         gpu.queue.submit([encoder.finish()]);
         if !inspect {
             return Ok(None);
@@ -819,13 +914,14 @@ impl EmulatedProgram {
         Ok(Some(Readback::report(gpu, &readbacks)))
     }
 
-    /// Records the whole layered update into `encoder` (for timing around it); a `clock`
-    /// hears where each stage ends.
+    /// Records the whole layered update into `encoder` (for timing around it), drawing
+    /// into `targets` as [`EmulatedProgram::encode_checked`] does; a `clock` hears where
+    /// each stage ends.
     pub fn encode_into(
         &self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,
-        target: &Target,
+        targets: &[&Target],
         draws: &[EmulatedDraw<'_>],
         inspect: bool,
         mut clock: Option<&mut StageClock>,
@@ -835,10 +931,15 @@ impl EmulatedProgram {
                 clock.mark(gpu, encoder, stage);
             }
         };
-        if let (false, Some(assembled)) = (inspect, &self.assembled) {
-            return assembled.encode_into(gpu, encoder, target, draws, false, clock);
+        assert!(
+            !targets.is_empty() && targets.len() <= self.rasters.len(),
+            "one target for the program's fragment shader and at most one per check"
+        );
+        // The program without its pass-through geometry shader has no checks.
+        if let (false, Some(assembled), 1) = (inspect, &self.assembled, targets.len()) {
+            return assembled.encode_into(gpu, encoder, targets, draws, false, clock);
         }
-        if target.samples != self.samples {
+        if let Some(target) = targets.iter().find(|t| t.samples != self.samples) {
             return Err(BindError::SampleCount {
                 program: self.label.clone(),
                 program_samples: self.samples,
@@ -847,7 +948,7 @@ impl EmulatedProgram {
         }
         // Each layer is cleared by the first pass that draws into it, not by a pass of its
         // own: six clearing passes took 1.4-1.8 ms of an update on lavapipe at 256x256.
-        let mut cleared = [false; 6];
+        let mut cleared = vec![[false; 6]; targets.len()];
 
         let max_threads =
             u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
@@ -942,14 +1043,21 @@ impl EmulatedProgram {
                 // 2. The geometry stage (or primitive assembly), compaction and 3. rasterisation,
                 // in chunks of primitives small enough for the device's buffers. The chunk's
                 // buffers are allocated once and reused, so memory stays bounded by one chunk.
-                let raster_group0 = bind_group(
-                    gpu,
-                    &self.label,
-                    &self.raster_layout0,
-                    &self.raster_slots0,
-                    &draw.values,
-                    &draw.textures,
-                )?;
+                let raster_groups = self
+                    .rasters
+                    .iter()
+                    .take(targets.len())
+                    .map(|raster| {
+                        bind_group(
+                            gpu,
+                            &self.label,
+                            &raster.layout0,
+                            &raster.slots0,
+                            &draw.values,
+                            &draw.textures,
+                        )
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
                 let total_primitives = primitives * u64::from(instances);
                 // A chunk's threads fit one dispatch: one per GS invocation (or per primitive,
                 // fused), or one per range of primitives in primitive assembly.
@@ -1226,17 +1334,20 @@ impl EmulatedProgram {
                     }
                     mark(encoder, "compaction");
                     let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
-                    for layer in 0..6u32 {
-                        let load = std::mem::replace(&mut cleared[layer as usize], true);
-                        let mut pass =
-                            target.begin_layer_pass(encoder, layer, load, "emulated layer");
-                        pass.set_pipeline(&self.raster);
-                        pass.set_bind_group(0, &raster_group0, &[]);
-                        pass.set_bind_group(1, &group1, &[]);
-                        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-                        pass.draw_indexed_indirect(&arguments, u64::from(layer) * 20);
-                        drop(pass);
-                        target.end_layer_pass(encoder, layer);
+                    let drawn = self.rasters.iter().zip(&raster_groups).zip(targets);
+                    for (((raster, group0), target), cleared) in drawn.zip(&mut cleared) {
+                        for layer in 0..6u32 {
+                            let load = std::mem::replace(&mut cleared[layer as usize], true);
+                            let mut pass =
+                                target.begin_layer_pass(encoder, layer, load, "emulated layer");
+                            pass.set_pipeline(&raster.pipeline);
+                            pass.set_bind_group(0, group0, &[]);
+                            pass.set_bind_group(1, &group1, &[]);
+                            pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                            pass.draw_indexed_indirect(&arguments, u64::from(layer) * 20);
+                            drop(pass);
+                            target.end_layer_pass(encoder, layer);
+                        }
                     }
                     mark(encoder, "raster");
                     first_primitive += count;
@@ -1244,9 +1355,11 @@ impl EmulatedProgram {
             }
         }
         // Layers no pass drew into (no draws, or empty meshes) are still cleared.
-        for layer in (0..6u32).filter(|&layer| !cleared[layer as usize]) {
-            super::passes::encode_layer(gpu, encoder, target, layer, &[])?;
-            mark(encoder, "clear");
+        for (target, cleared) in targets.iter().zip(&cleared) {
+            for layer in (0..6u32).filter(|&layer| !cleared[layer as usize]) {
+                super::passes::encode_layer(gpu, encoder, target, layer, &[])?;
+                mark(encoder, "clear");
+            }
         }
         Ok(readbacks)
     }
