@@ -4,25 +4,14 @@
 
 use std::path::{Path, PathBuf};
 
+use shadergrade::grading::corpus::{self, Case};
 use shadergrade::grading::task::Method;
-use shadergrade::grading::{study, Expected, Grader, GraderData, Status, TaskSpec};
+use shadergrade::grading::{Expected, Grader, GraderData, Status, TaskSpec};
 use shadergrade::render::emulate::Tuning;
 use shadergrade::render::BackendChoice;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-#[derive(serde::Deserialize)]
-struct Cases {
-    case: Vec<Case>,
-}
-
-#[derive(serde::Deserialize)]
-struct Case {
-    name: String,
-    expect: String,
-    description: String,
 }
 
 /// A case's files over the reference solution, staged in a folder of its own (`tag` keeps
@@ -32,7 +21,7 @@ fn staged(task: &TaskSpec, folder: &Path, case: &Case, tag: &str) -> PathBuf {
         .join(format!("shadergrade-{tag}-{}", std::process::id()))
         .join(&task.name)
         .join(&case.name);
-    study::stage_case(
+    corpus::stage_case(
         task,
         &folder.join(&case.name),
         &root().join("reference_shaders"),
@@ -49,30 +38,42 @@ fn corpus(backend: BackendChoice) {
     let mut counted = 0;
     for task in grader.data.tasks().unwrap() {
         let folder = root().join("tests/fidelity").join(&task.name);
-        let Ok(text) = std::fs::read_to_string(folder.join("cases.toml")) else {
+        let Some(cases) = corpus::cases(&folder).unwrap() else {
             continue;
         };
-        let cases: Cases = toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", task.name));
-        let bugs = cases.case.iter().filter(|c| c.expect == "fail").count();
-        let correct = cases.case.iter().filter(|c| c.expect == "pass").count();
+        let bugs = cases.iter().filter(|c| c.is_bug()).count();
+        let correct = cases.iter().filter(|c| !c.is_bug()).count();
         assert!(
             bugs >= 8 && correct >= 3,
             "{}: {bugs} bugs and {correct} correct solutions",
             task.name
         );
-        for case in &cases.case {
+        for case in &cases {
             counted += 1;
             let dir = staged(&task, &folder, case, &format!("fidelity-{backend:?}"));
             let result = grader.grade(&task, &dir, &reference);
-            let expected = if case.expect == "pass" {
-                Status::Passed
-            } else {
+            let expected = if case.is_bug() {
                 Status::Failed
+            } else {
+                Status::Passed
             };
             if result.status != expected {
                 wrong.push(format!(
                     "{}/{} ({}): expected {:?}, got {:?}: {}",
                     task.name, case.name, case.description, expected, result.status, result.summary
+                ));
+            }
+            // A seeded bug with a hint is a known mistake, and its own pictures name it (or
+            // a case of the same files), with any that draw the same: this also holds the
+            // known mistakes to the corpus.
+            let named: Vec<&str> = result.mistakes.iter().map(|m| m.name.as_str()).collect();
+            let own = named
+                .iter()
+                .any(|name| *name == case.name || same_files(&folder, name, &case.name));
+            if case.hint.is_some() != own {
+                wrong.push(format!(
+                    "{}/{}: named as the known mistakes {named:?}",
+                    task.name, case.name
                 ));
             }
         }
@@ -85,6 +86,25 @@ fn corpus(backend: BackendChoice) {
         grader.gpu.adapter,
         wrong.join("\n")
     );
+}
+
+/// Whether two case folders hold the same files, byte for byte.
+fn same_files(folder: &Path, one: &str, other: &str) -> bool {
+    let files = |name: &str| -> Vec<(std::ffi::OsString, Vec<u8>)> {
+        let mut files: Vec<_> = std::fs::read_dir(folder.join(name))
+            .unwrap()
+            .map(|e| {
+                let path = e.unwrap().path();
+                (
+                    path.file_name().unwrap().to_owned(),
+                    std::fs::read(&path).unwrap(),
+                )
+            })
+            .collect();
+        files.sort();
+        files
+    };
+    files(one) == files(other)
 }
 
 #[test]
@@ -111,14 +131,13 @@ fn unrolling_changes_no_picture_in_the_corpus() {
     let mut compared = 0;
     for task in graded.data.tasks().unwrap() {
         let folder = root().join("tests/fidelity").join(&task.name);
-        let Ok(text) = std::fs::read_to_string(folder.join("cases.toml")) else {
+        let Some(cases) = corpus::cases(&folder).unwrap() else {
             continue;
         };
         if task.method != Method::Layered {
             continue;
         }
-        let cases: Cases = toml::from_str(&text).unwrap();
-        for case in &cases.case {
+        for case in &cases {
             let dir = staged(&task, &folder, case, "unrolled");
             let one = graded.grade(&task, &dir, &reference);
             let other = unrolled.grade(&task, &dir, &reference);

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use shadergrade::grading::outcome::ProblemKind;
-use shadergrade::grading::{study, Expected, Grader, GraderData, Status, TaskResult, TaskSpec};
+use shadergrade::grading::{corpus, Expected, Grader, GraderData, Status, TaskResult, TaskSpec};
 use shadergrade::render::BackendChoice;
 
 fn root() -> PathBuf {
@@ -72,7 +72,7 @@ fn grade_case(grader: &Grader, task: &TaskSpec, folder: &Path, tag: &str) -> Tas
         .join(format!("shadergrade-{tag}-{}", std::process::id()))
         .join(&task.name)
         .join(name);
-    let dir = study::stage_case(task, folder, &root().join("reference_shaders"), &staged).unwrap();
+    let dir = corpus::stage_case(task, folder, &root().join("reference_shaders"), &staged).unwrap();
     grader.grade(
         task,
         &dir,

@@ -50,6 +50,11 @@ enum Command {
         /// The reference solutions.
         #[arg(long, default_value = "reference_shaders")]
         reference: PathBuf,
+        /// The fidelity corpus (TASK/cases.toml): its seeded bugs with a hint are rendered
+        /// beside the goldens as the task's known mistakes (default: tests/fidelity/ next to
+        /// the grader's data).
+        #[arg(long)]
+        corpus: Option<PathBuf>,
     },
     /// Time the five cube-map update methods (a benchmark, not a test).
     Bench(BenchArgs),
@@ -305,7 +310,8 @@ fn run(cli: Cli) -> Result<Outcome> {
             common,
             tasks,
             reference,
-        } => bless(&common, &tasks, &reference),
+            corpus,
+        } => bless(&common, &tasks, &reference, corpus.as_deref()),
         Command::Bench(args) => bench(&args),
         Command::Batch(args) => batch(&args),
         Command::Worker(args) => worker(&args),
@@ -410,7 +416,12 @@ fn grade_tasks(data: &GraderData, tasks: &[TaskSpec], args: &GradeArgs) -> Resul
     Ok(outcome)
 }
 
-fn bless(common: &CommonArgs, names: &[String], reference: &Path) -> Result<Outcome> {
+fn bless(
+    common: &CommonArgs,
+    names: &[String],
+    reference: &Path,
+    corpus: Option<&Path>,
+) -> Result<Outcome> {
     let data = GraderData::locate(common.data.data.as_deref())?;
     let tasks: Vec<TaskSpec> = if names.is_empty() {
         data.tasks()?
@@ -448,6 +459,31 @@ fn bless(common: &CommonArgs, names: &[String], reference: &Path) -> Result<Outc
             Err(problem) => {
                 println!("{:<14} could not render: {}", task.name, problem.message);
                 outcome = Outcome::CouldNotGrade;
+                continue;
+            }
+        }
+        let Some(corpus) = corpus
+            .map(Path::to_path_buf)
+            .or_else(|| grader.data.default_corpus_dir())
+        else {
+            continue;
+        };
+        let blessed = shadergrade::grading::mistakes::bless(
+            &grader,
+            task,
+            reference,
+            &corpus.join(&task.name),
+            &grader.goldens_root(),
+            true,
+        )
+        .with_context(|| format!("cannot write the known mistakes of {}", task.name))?;
+        for mistake in blessed {
+            match mistake.outcome {
+                Ok(images) => println!(
+                    "{:<14} mistake {} changes {images} images",
+                    task.name, mistake.name
+                ),
+                Err(why) => println!("{:<14} mistake {} left out: {why}", task.name, mistake.name),
             }
         }
     }
@@ -677,6 +713,7 @@ fn kit(
     use shadergrade::batch::kit;
     let data = GraderData::locate(data.data.as_deref())?;
     let binary = std::env::current_exe()?;
+    known_mistakes_for_kit(&data)?;
     if let Some(out) = out {
         kit::students(&data, out)?;
         println!("students' kit written to {} (skeletons, framework shaders, goldens; no reference solutions)", out.display());
@@ -693,6 +730,41 @@ fn kit(
         );
     }
     Ok(Outcome::Passed)
+}
+
+/// The known mistakes a kit carries beside its goldens: rendered where they are missing or
+/// stale (with the reference solutions and the corpus at hand), and only the goldens' own.
+fn known_mistakes_for_kit(data: &GraderData) -> Result<()> {
+    use shadergrade::grading::mistakes;
+    let (Some(reference), Some(corpus)) = (data.default_reference_dir(), data.default_corpus_dir())
+    else {
+        eprintln!("warning: no reference solutions or fidelity corpus beside {}: the kit carries the known mistakes already rendered, if any", data.root.display());
+        return Ok(());
+    };
+    let grader =
+        Grader::new(Default::default(), data.clone()).context("cannot open a GPU device")?;
+    let root = grader.goldens_root();
+    for task in data.tasks()? {
+        let goldens = grader
+            .load_goldens(&task)
+            .map_err(|p| anyhow::anyhow!("{}: {}", task.name, p.message))?;
+        let fingerprint = mistakes::fingerprint(&goldens);
+        if mistakes::load(&root, &task.name, &fingerprint)?.is_none() {
+            mistakes::bless(
+                &grader,
+                &task,
+                &reference,
+                &corpus.join(&task.name),
+                &root,
+                false,
+            )?;
+        }
+        if mistakes::load(&root, &task.name, &fingerprint)?.is_none() {
+            eprintln!("warning: {}: the goldens are not the reference's rendering here; run `grade bless {}`: the kit names no mistake for it", task.name, task.name);
+        }
+        mistakes::keep_only(&root, &task.name, &fingerprint)?;
+    }
+    Ok(())
 }
 
 fn study(args: &StudyArgs) -> Result<Outcome> {
@@ -730,8 +802,10 @@ fn study(args: &StudyArgs) -> Result<Outcome> {
     } else {
         Vec::new()
     };
-    let grader =
+    let mut grader =
         Grader::new(args.common.backend, data.clone()).context("cannot open a GPU device")?;
+    // The study measures verdicts at other settings, whose known mistakes no one reads.
+    grader.name_mistakes = false;
     eprintln!("study on {}", grader.gpu.adapter);
     if let Some(parent) = args.out.parent() {
         std::fs::create_dir_all(parent)?;

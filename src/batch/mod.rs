@@ -222,12 +222,30 @@ pub fn record_from_result(
         status,
         points: images.iter().map(|i| i.points).fold(0.0, |a, b| a + b),
         max_points: rubric.task_points(task),
-        reason: result.summary.clone(),
+        reason: reason_with_hints(result),
         images,
         adapter: result.adapter.to_string(),
         grader_version: result.grader_version.clone(),
         report,
         seconds,
+    }
+}
+
+/// A grading's summary, with the hints of the known mistakes its pictures are (what a
+/// student reads on Gradescope or PrairieLearn).
+fn reason_with_hints(result: &TaskResult) -> String {
+    match crate::report::distinct_hints(result).as_slice() {
+        [] => result.summary.clone(),
+        [one] => format!(
+            "{}. Your pictures are exactly those of a known mistake: {one}",
+            result.summary
+        ),
+        several => format!(
+            "{}. Your pictures are exactly those of {} known mistakes, which draw the same; one of them is yours: {}",
+            result.summary,
+            several.len(),
+            several.join("; or ")
+        ),
     }
 }
 

@@ -176,6 +176,49 @@ pub fn compare(actual: &FloatImage, expected: &FloatImage, thresholds: &Threshol
     }
 }
 
+/// Whether `actual` passes against `expected`, decided as cheaply as [`compare`] would
+/// decide it (no difference image; FLIP only when every earlier criterion passed).
+pub fn matches(actual: &FloatImage, expected: &FloatImage, thresholds: &Thresholds) -> bool {
+    let run = evaluate(actual, expected, thresholds, Mode::VerdictOnly);
+    judge(&run.stats, actual, expected, thresholds).passed
+}
+
+/// Whether two images of values (drawn over transparent black) cover different pixels: a
+/// pixel drawn in one (alpha over one half) and not drawn anywhere within
+/// ±`position_tolerance_px` in the other counts against `max_bad_share`.
+pub fn coverage_differs(
+    actual: &FloatImage,
+    expected: &FloatImage,
+    thresholds: &Thresholds,
+) -> bool {
+    if size_mismatch(actual, expected) {
+        return true;
+    }
+    let (w, h) = (actual.width as i64, actual.height as i64);
+    let r = i64::from(thresholds.position_tolerance_px);
+    let drawn = |image: &FloatImage, x: i64, y: i64| image.pixels[(y * w + x) as usize][3] > 0.5;
+    let covered_near = |image: &FloatImage, x: i64, y: i64, wanted: bool| {
+        (y - r..=y + r).any(|ny| {
+            (x - r..=x + r).any(|nx| {
+                (0..w).contains(&nx) && (0..h).contains(&ny) && drawn(image, nx, ny) == wanted
+            })
+        })
+    };
+    let mut differing = 0u64;
+    for y in 0..h {
+        for x in 0..w {
+            let (a, e) = (drawn(actual, x, y), drawn(expected, x, y));
+            if a != e && (!covered_near(expected, x, y, a) || !covered_near(actual, x, y, e)) {
+                differing += 1;
+            }
+        }
+    }
+    exceeds(
+        share(differing, (w * h) as u64) as f64,
+        thresholds.max_bad_share as f64,
+    )
+}
+
 /// How much work [`evaluate`] does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Mode {

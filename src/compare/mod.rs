@@ -76,6 +76,6 @@ mod metrics;
 pub use diagnose::{diagnose_face, FaceDiagnosis, Symmetry, FACE_NAMES};
 pub use image::{FloatImage, INF_RGBA8, NAN_RGBA8};
 pub use metrics::{
-    compare, Comparison, Criterion, FaceStats, Thresholds, Verdict, DIFFERENCE_GAIN, FLIP_MIN_SIZE,
-    FLIP_PIXELS_PER_DEGREE,
+    compare, coverage_differs, matches, Comparison, Criterion, FaceStats, Thresholds, Verdict,
+    DIFFERENCE_GAIN, FLIP_MIN_SIZE, FLIP_PIXELS_PER_DEGREE,
 };

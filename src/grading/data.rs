@@ -114,6 +114,13 @@ impl GraderData {
         self.root.join("templates").join(name)
     }
 
+    /// The fidelity corpus (`tests/fidelity/` beside the data folder: a folder per task),
+    /// if this checkout has it.
+    pub fn default_corpus_dir(&self) -> Option<PathBuf> {
+        let dir = self.root.parent()?.join("tests").join("fidelity");
+        dir.is_dir().then_some(dir)
+    }
+
     /// The teacher's reference solutions, if this checkout has them (`reference_shaders/`
     /// beside the data folder).
     pub fn default_reference_dir(&self) -> Option<PathBuf> {

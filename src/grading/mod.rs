@@ -1,8 +1,10 @@
 //! Grading: tasks as data, run on a device, judged by the comparison. Nothing here prints;
 //! the CLI turns results into output and exit codes.
 
+pub mod corpus;
 pub mod data;
 pub mod golden;
+pub mod mistakes;
 pub mod outcome;
 pub mod run;
 pub mod sets;

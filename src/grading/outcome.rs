@@ -145,6 +145,8 @@ pub struct Timings {
     pub render_ms: f64,
     pub readback_ms: f64,
     pub compare_ms: f64,
+    /// Failed gradings: the pictures matched against the task's known mistakes.
+    pub mistakes_ms: f64,
     pub total_ms: f64,
 }
 
@@ -161,6 +163,9 @@ pub struct TaskResult {
     pub problems: Vec<Problem>,
     /// What the emulated stages saw, said to the student (layered tasks).
     pub notes: Vec<Note>,
+    /// The known mistakes (seeded bugs of the task's corpus) whose pictures these are: one,
+    /// or several that draw the same pictures.
+    pub mistakes: Vec<super::mistakes::NamedMistake>,
     pub emission: Option<crate::render::emulate::EmissionReport>,
     pub expected_emission: Option<crate::render::emulate::EmissionReport>,
     pub images: Vec<ImageResult>,

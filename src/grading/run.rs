@@ -21,8 +21,9 @@ use crate::render::{
 
 use super::data::GraderData;
 use super::golden;
+use super::mistakes::{self, Mistake, NamedMistake};
 use super::outcome::*;
-use super::sets::ImageSet;
+use super::sets::{self, ImageSet};
 use super::task::{DrawSet, Method, ProgramSpec, ShaderRef, TaskSpec};
 
 /// Where the expected images come from.
@@ -84,6 +85,9 @@ struct Prepared {
     six_pass_ms: Option<f64>,
 }
 
+/// Known mistakes by goldens folder and by task and fingerprint of the expected images.
+type KnownMistakes = HashMap<(PathBuf, String), Rc<Vec<Mistake>>>;
+
 /// A grading session on one device. Work that is the same for all students (scenes,
 /// framework programs, reference renders) is done once per session.
 pub struct Grader {
@@ -94,8 +98,12 @@ pub struct Grader {
     /// How the emulated programs under test are built: to compile fast by default, since
     /// a grading compiles a program and runs it a few times on a small scene.
     pub tuning: Tuning,
+    /// Whether a failed grading looks for the known mistake it is (on by default; the
+    /// study, which grades the task at other settings, turns it off).
+    pub name_mistakes: bool,
     prepared: RefCell<HashMap<String, Rc<Prepared>>>,
     expected: RefCell<HashMap<(String, String), Rc<Rendering>>>,
+    mistakes: RefCell<KnownMistakes>,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -179,8 +187,10 @@ impl Grader {
             device_ms: ms(started),
             limits: InputLimits::default(),
             tuning: Tuning::default(),
+            name_mistakes: true,
             prepared: RefCell::new(HashMap::new()),
             expected: RefCell::new(HashMap::new()),
+            mistakes: RefCell::new(HashMap::new()),
         })
     }
 
@@ -600,8 +610,16 @@ impl Grader {
         };
         let size = task.render.cube_size;
         let samples = task.render.samples;
+        // A check's image is of values: transparent where nothing is drawn, so that a note
+        // can tell a wrong value from a wrong coverage.
         let targets: Vec<Target> = (0..=layered.varyings.len())
-            .map(|_| Target::multisampled(&self.gpu, "layered", size, size, 6, samples))
+            .map(|index| {
+                let mut target = Target::multisampled(&self.gpu, "layered", size, size, 6, samples);
+                if index > 0 {
+                    target.clear = wgpu::Color::TRANSPARENT;
+                }
+                target
+            })
             .collect();
         let targets: Vec<&Target> = targets.iter().collect();
         let program = &layered.program;
@@ -640,6 +658,63 @@ impl Grader {
             .collect();
         timings.readback_ms += ms(started);
         Ok((images, emission, method_ms))
+    }
+
+    /// Renders the shaders in `dir` for `task` as a grading does, untimed.
+    pub fn render_dir(&self, task: &TaskSpec, dir: &Path) -> Result<Rendering, Problem> {
+        let prepared = self.prepared(task)?;
+        let built = self.build(task, &format!("{} {}", task.name, dir.display()), dir)?;
+        self.render(task, &prepared, &built, &mut Timings::default())
+            .map_err(|e| Problem::new(ProblemKind::Binding, None, e.to_string()))
+    }
+
+    /// The reference's rendering of `task` (rendered once per session).
+    pub fn reference_rendering(
+        &self,
+        task: &TaskSpec,
+        dir: &Path,
+    ) -> Result<Rc<Rendering>, Problem> {
+        let prepared = self.prepared(task)?;
+        self.expected_from_reference(task, &prepared, dir)
+    }
+
+    /// The task's known mistakes for these expected images, read once per session. Where
+    /// they are missing or stale and the reference solutions and the corpus are at hand,
+    /// they are rendered first (see [`mistakes`]); else there are none, and a grading names
+    /// no mistake.
+    fn known_mistakes(
+        &self,
+        task: &TaskSpec,
+        expected: &Expected,
+        expected_images: &[Rendered],
+    ) -> Rc<Vec<Mistake>> {
+        let root = match expected {
+            Expected::GoldensIn(root) => root.clone(),
+            _ => self.goldens_root(),
+        };
+        let fingerprint = mistakes::fingerprint(expected_images);
+        let key = (root.clone(), format!("{} {fingerprint}", task.name));
+        if let Some(known) = self.mistakes.borrow().get(&key) {
+            return known.clone();
+        }
+        let load = || {
+            mistakes::load(&root, &task.name, &fingerprint)
+                .ok()
+                .flatten()
+        };
+        let known = load()
+            .or_else(|| {
+                let Expected::Reference(reference) = expected else {
+                    return None;
+                };
+                let corpus = self.data.default_corpus_dir()?.join(&task.name);
+                mistakes::bless(self, task, reference, &corpus, &root, false).ok()?;
+                load()
+            })
+            .unwrap_or_default();
+        let known = Rc::new(known);
+        self.mistakes.borrow_mut().insert(key, known.clone());
+        known
     }
 
     /// Renders the expected images from the teacher's solutions, once per session.
@@ -929,7 +1004,29 @@ impl Grader {
             None => (Vec::new(), Vec::new()),
         };
         timings.compare_ms = ms(compare_started);
-        notes.extend(varying_notes(task, &images, student_dir));
+        notes.extend(varying_notes(task, &images, &pictures, student_dir));
+        let naming = Instant::now();
+        let mistakes = match (&expected_images, &actual) {
+            (Some(expected_images), Some(actual))
+                if self.name_mistakes && images.iter().any(|i| !i.verdict.passed) =>
+            {
+                let known = self.known_mistakes(task, expected, expected_images);
+                let passed: Vec<bool> = expected_images
+                    .iter()
+                    .map(|e| images.iter().any(|i| i.name == e.name && i.verdict.passed))
+                    .collect();
+                mistakes::recognise(task, &known, expected_images, actual, &passed)
+                    .into_iter()
+                    .map(|m| NamedMistake {
+                        name: m.entry.name.clone(),
+                        description: m.entry.description.clone(),
+                        hint: m.entry.hint.clone(),
+                    })
+                    .collect()
+            }
+            _ => Vec::new(),
+        };
+        timings.mistakes_ms = ms(naming);
         timings.total_ms = ms(started) + self.device_ms;
 
         let (status, points, summary) = verdict(task, &problems, &images);
@@ -944,6 +1041,7 @@ impl Grader {
             expected_from,
             problems,
             notes,
+            mistakes,
             emission,
             expected_emission,
             images,
@@ -992,21 +1090,14 @@ fn compare_images(
             .collect()
     };
     let (all_expected, all_actual) = (expected, actual);
-    let values = task.thresholds.for_values();
-    let value_sets: Vec<String> = ImageSet::of(task)
-        .into_iter()
-        .filter(|set| set.varying.is_some())
-        .map(|set| set.label())
-        .collect();
+    let mut thresholds_of: HashMap<String, compare::Thresholds> = HashMap::new();
     for (index, expected) in expected.iter().enumerate() {
         let actual = actual
             .and_then(|a| a.get(index))
             .filter(|a| a.name == expected.name);
-        let thresholds = if value_sets.contains(&expected.set) {
-            &values
-        } else {
-            &task.thresholds
-        };
+        let thresholds = thresholds_of
+            .entry(expected.set.clone())
+            .or_insert_with(|| sets::thresholds(task, &expected.set));
         match actual {
             Some(actual) => {
                 let comparison = compare::compare(&actual.image, &expected.image, thresholds);
@@ -1175,9 +1266,37 @@ fn failed_in_words(task: &TaskSpec, images: &[ImageResult]) -> Vec<(ImageSet, St
 }
 
 /// A varying that differs, said once per varying with its hint, on the line of the
-/// student's file that writes it.
-fn varying_notes(task: &TaskSpec, images: &[ImageResult], student_dir: &Path) -> Vec<Note> {
-    let failed = failed_in_words(task, images);
+/// student's stage that writes it. Only where it is drawn where the reference draws it: a
+/// face drawn elsewhere (or not at all) is wrong in its geometry, which the colour images
+/// and the triangle counts say, not in the value passed on.
+fn varying_notes(
+    task: &TaskSpec,
+    images: &[ImageResult],
+    pictures: &[Pictures],
+    student_dir: &Path,
+) -> Vec<Note> {
+    let varying_sets: Vec<String> = ImageSet::of(task)
+        .into_iter()
+        .filter(|set| set.varying.is_some())
+        .map(|set| set.label())
+        .collect();
+    // Each image has its pictures where every expected image was rendered.
+    let pictures_of = |index: usize| (images.len() == pictures.len()).then(|| &pictures[index]);
+    let same_coverage: Vec<ImageResult> = images
+        .iter()
+        .enumerate()
+        .filter(|(index, image)| {
+            image.verdict.passed
+                || !varying_sets.contains(&image.set)
+                || pictures_of(*index)
+                    .and_then(|p| Some((p.actual.as_ref()?, &p.expected)))
+                    .is_none_or(|(actual, expected)| {
+                        !compare::coverage_differs(actual, expected, &task.thresholds)
+                    })
+        })
+        .map(|(_, image)| image.clone())
+        .collect();
+    let failed = failed_in_words(task, &same_coverage);
     let mut notes = Vec::new();
     for check in &task.varyings {
         let places: Vec<&str> = failed

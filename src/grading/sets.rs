@@ -3,6 +3,7 @@
 //! when every image of every set passes.
 
 use super::task::TaskSpec;
+use crate::compare::Thresholds;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ImageSet {
@@ -53,5 +54,18 @@ impl ImageSet {
             .chain(std::iter::once(name))
             .collect::<Vec<_>>()
             .join(" ")
+    }
+}
+
+/// The thresholds the images of the set labelled `label` are judged by: a varying check's
+/// images are values ([`Thresholds::for_values`]), the others pictures.
+pub fn thresholds(task: &TaskSpec, label: &str) -> Thresholds {
+    let values = ImageSet::of(task)
+        .iter()
+        .any(|set| set.varying.is_some() && set.label() == label);
+    if values {
+        task.thresholds.for_values()
+    } else {
+        task.thresholds.clone()
     }
 }

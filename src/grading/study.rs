@@ -6,33 +6,13 @@
 //! failures. The cheapest setting that catches every bug with no false failure is the one
 //! a task's defaults should use.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
+use super::corpus;
 use super::run::{Expected, Grader};
 use super::task::{Method, TaskSpec};
 use super::Status;
-
-/// A corpus case's submission: the files the case folder holds, and the reference's for the
-/// task files it does not change (a case keeps only what it changes). Staged into `into`.
-pub fn stage_case(
-    task: &TaskSpec,
-    case: &Path,
-    reference: &Path,
-    into: &Path,
-) -> std::io::Result<PathBuf> {
-    std::fs::create_dir_all(into)?;
-    for file in task.student_files() {
-        let own = case.join(file);
-        let source = if own.is_file() {
-            own
-        } else {
-            reference.join(file)
-        };
-        std::fs::copy(source, into.join(file))?;
-    }
-    Ok(into.to_path_buf())
-}
 
 /// The settings a study tries: every combination of a cube size, a sample count and a
 /// tolerance preset.
@@ -60,17 +40,6 @@ pub struct StudyRow {
     /// The bugs that passed (misses) and the correct solutions that failed.
     pub misses: Vec<String>,
     pub false_failure_cases: Vec<String>,
-}
-
-#[derive(serde::Deserialize)]
-struct Cases {
-    case: Vec<Case>,
-}
-
-#[derive(serde::Deserialize)]
-struct Case {
-    name: String,
-    expect: String,
 }
 
 /// The task at another size, sample count and preset.
@@ -110,10 +79,7 @@ pub fn run(
     let mut rows = done;
     for task in tasks {
         let folder = corpus.join(&task.name);
-        let Some(cases) = std::fs::read_to_string(folder.join("cases.toml"))
-            .ok()
-            .and_then(|t| toml::from_str::<Cases>(&t).ok())
-        else {
+        let Ok(Some(cases)) = corpus::cases(&folder) else {
             continue;
         };
         let grid = sizes.iter().flat_map(|&size| {
@@ -158,8 +124,8 @@ pub fn run(
             let staging =
                 std::env::temp_dir().join(format!("shadergrade-study-{}", std::process::id()));
             let started = Instant::now();
-            for case in &cases.case {
-                let Ok(dir) = stage_case(
+            for case in &cases {
+                let Ok(dir) = corpus::stage_case(
                     task,
                     &folder.join(&case.name),
                     reference,
@@ -168,7 +134,7 @@ pub fn run(
                     continue;
                 };
                 let result = grader.grade(&graded, &dir, &expected);
-                if case.expect == "fail" {
+                if case.is_bug() {
                     row.bugs += 1;
                     if result.status == Status::Failed {
                         row.bugs_caught += 1;
@@ -184,7 +150,7 @@ pub fn run(
                 }
             }
             row.ms_per_grading =
-                started.elapsed().as_secs_f64() * 1000.0 / cases.case.len().max(1) as f64;
+                started.elapsed().as_secs_f64() * 1000.0 / cases.len().max(1) as f64;
             progress(&row);
             rows.push(row);
         }

@@ -43,6 +43,9 @@ pub struct Target {
     pub height: u32,
     pub layers: u32,
     pub samples: u32,
+    /// What a pass that does not load clears the colour to: black, or transparent black
+    /// for images of values, whose alpha then says where something was drawn.
+    pub clear: wgpu::Color,
     /// Per layer, the multisampled colour and depth textures (empty with one sample).
     multisampled: Vec<Multisampled>,
 }
@@ -133,11 +136,12 @@ impl Target {
             height,
             layers,
             samples,
+            clear: wgpu::Color::BLACK,
             multisampled,
         }
     }
 
-    /// Begins a render pass into one layer, cleared to black and far depth or `load`ed as
+    /// Begins a render pass into one layer, cleared to [`Target::clear`] and far depth or `load`ed as
     /// earlier passes left it. With several samples it draws into the layer's multisampled
     /// textures; call [`Target::end_layer_pass`] once the pass is dropped.
     pub fn begin_layer_pass<'encoder>(
@@ -162,10 +166,7 @@ impl Target {
         let (color_load, depth_load) = if load {
             (wgpu::LoadOp::Load, wgpu::LoadOp::Load)
         } else {
-            (
-                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                wgpu::LoadOp::Clear(1.0),
-            )
+            (wgpu::LoadOp::Clear(self.clear), wgpu::LoadOp::Clear(1.0))
         };
         encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(label),

@@ -15,5 +15,6 @@ pub fn render(
         .render(minijinja::context! {
             result => minijinja::Value::from(minijinja::value::Serde(result)),
             crosses => minijinja::Value::from(minijinja::value::Serde(crosses)),
+            hints => super::distinct_hints(result).into_iter().map(str::to_owned).collect::<Vec<_>>(),
         })
 }

@@ -23,6 +23,18 @@ fn write_error(path: &Path, error: impl std::fmt::Display) -> ReportError {
     }
 }
 
+/// The hints of the known mistakes a result's pictures are, each once (two seeded bugs can
+/// be the same mistake written twice).
+pub fn distinct_hints(result: &TaskResult) -> Vec<&str> {
+    let mut hints: Vec<&str> = Vec::new();
+    for mistake in &result.mistakes {
+        if !hints.contains(&mistake.hint.as_str()) {
+            hints.push(&mistake.hint);
+        }
+    }
+    hints
+}
+
 /// Writes the pictures, `report.json` and `index.html` of one task into `dir`; returns the
 /// page's path. `template` is the page's minijinja template.
 pub fn write_task_report(

@@ -32,20 +32,41 @@ pub fn summary(result: &TaskResult, report: Option<&std::path::Path>, color: boo
             _ => out.push_str(&format!("  {}\n", problem.message)),
         }
     }
+    let hint = paint("hint:", "1;36", color);
+    match super::distinct_hints(result).as_slice() {
+        [] => {}
+        [one] => out.push_str(&format!(
+            "  {hint} your pictures are exactly those of a known mistake: {one}\n"
+        )),
+        several => {
+            out.push_str(&format!(
+                "  {hint} your pictures are exactly those of {} known mistakes, which draw the same; one of them is yours:\n",
+                several.len()
+            ));
+            for one in several {
+                out.push_str(&format!("    - {one}\n"));
+            }
+        }
+    }
     for image in &result.images {
         let mark = if image.verdict.passed {
             paint("ok  ", "32", color)
         } else {
             paint("FAIL", "31", color)
         };
+        // An image of values is judged without FLIP (`Thresholds::for_values`).
+        let flip = if image.stats.flip_evaluated {
+            format!("{:.4}", image.stats.flip_mean)
+        } else {
+            "-".to_owned()
+        };
         out.push_str(&format!(
-            "  {mark} {:<10} max {:.4} mean {:.5} bad {:.2}% cluster {} flip {:.4}",
+            "  {mark} {:<10} max {:.4} mean {:.5} bad {:.2}% cluster {} flip {flip}",
             image.name,
             image.stats.max_abs_error,
             image.stats.mean_abs_error,
             image.stats.bad_share * 100.0,
             image.stats.largest_bad_cluster,
-            image.stats.flip_mean
         ));
         if !image.verdict.passed {
             out.push_str(&format!(": {}", image.verdict.reason));
