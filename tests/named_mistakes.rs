@@ -62,7 +62,12 @@ fn mistakes_written_in_another_style_are_named_by_their_pictures() {
                 case.task, case.name, result.status, result.summary
             ));
         }
-        let said = shadergrade::report::terminal::summary(&result, None, false);
+        let said = shadergrade::report::terminal::summary(
+            &result,
+            None,
+            false,
+            shadergrade::report::terminal::Detail::Short,
+        );
         for mistake in &result.mistakes {
             assert!(said.contains(&mistake.hint), "{said}");
         }

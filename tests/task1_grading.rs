@@ -186,8 +186,20 @@ fn the_report_is_written_and_pinned() {
     pinned["expected_from"] = serde_json::Value::Null;
     pinned["golden_check"] = serde_json::Value::Null;
     insta::assert_json_snapshot!("task1_report_mix_reversed", pinned);
-    let summary = shadergrade::report::terminal::summary(&result, None, false);
-    assert!(summary.starts_with("FAILED task1"), "{summary}");
+    use shadergrade::report::terminal::{summary, Detail};
+    // Short: the verdict and the known mistake, in words; no per-image numbers.
+    let short = summary(&result, None, false, Detail::Short);
+    assert!(short.starts_with("FAILED task1"), "{short}");
+    assert!(short.contains("mix(x, y, a) returns x"), "{short}");
+    assert!(!short.contains("max 0."), "{short}");
+    assert!(short.lines().count() <= 3, "{short}");
+    // Verbose: every image, with its numbers.
+    let verbose = summary(&result, None, false, Detail::Verbose);
+    assert!(verbose.contains("FAIL front"), "{verbose}");
+    assert!(
+        !verbose.contains("{\""),
+        "no JSON in the terminal: {verbose}"
+    );
 }
 
 fn tempdir(name: &str) -> PathBuf {

@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use shadergrade::frontend::{self, FrontendError, InputLimits};
+use shadergrade::grading::outcome::ProblemKind;
 use shadergrade::grading::{Expected, Grader, GraderData, Status, TaskResult, TaskSpec};
 use shadergrade::render::BackendChoice;
 use shadergrade::report;
@@ -242,6 +243,9 @@ struct GradeArgs {
     /// Print the report as JSON instead of the summary.
     #[arg(long)]
     json: bool,
+    /// Also print every image's numbers, every note and the timings.
+    #[arg(short, long)]
+    verbose: bool,
 }
 
 #[derive(Parser)]
@@ -278,8 +282,21 @@ fn keep_freed_memory() {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 fn keep_freed_memory() {}
 
+/// Mesa's Vulkan device-selection layer (an implicit layer) asks Wayland for the default
+/// GPU, and libwayland prints `error: XDG_RUNTIME_DIR is invalid or not set in the
+/// environment.` twice where there is no desktop session (a headless run, CI, ssh). wgpu
+/// picks the adapter itself, so there the layer is turned off, unless the user set it.
+fn quiet_headless_vulkan() {
+    let session = std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|dir| Path::new(&dir).is_dir());
+    if !session && std::env::var_os("NODEVICE_SELECT").is_none() {
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
+}
+
 fn main() -> ExitCode {
     keep_freed_memory();
+    // Before any thread exists: setting the environment is not thread-safe.
+    quiet_headless_vulkan();
     let cli = Cli::parse();
     match run(cli) {
         Ok(outcome) => ExitCode::from(outcome as u8),
@@ -387,9 +404,14 @@ fn grade_tasks(data: &GraderData, tasks: &[TaskSpec], args: &GradeArgs) -> Resul
         };
         let page = report::write_task_report(&mut result, &dir, &template)?;
         if !args.json {
+            let detail = if args.verbose {
+                report::terminal::Detail::Verbose
+            } else {
+                report::terminal::Detail::Short
+            };
             print!(
                 "{}",
-                report::terminal::summary(&result, Some(&page), color())
+                report::terminal::summary(&result, Some(&page), color(), detail)
             );
         }
         outcome = outcome.max(match result.status {
@@ -412,6 +434,12 @@ fn grade_tasks(data: &GraderData, tasks: &[TaskSpec], args: &GradeArgs) -> Resul
             "{passed} of {} tasks passed, {points:.1} of {max:.1} points",
             results.len()
         );
+        let skeletons = results
+            .iter()
+            .all(|r| r.problems.iter().any(|p| p.kind == ProblemKind::Skeleton));
+        if skeletons && data.default_reference_dir().is_some() {
+            println!("Every task is still the lab's skeleton. To see a passing run: grade all --shaders reference_shaders");
+        }
     }
     Ok(outcome)
 }

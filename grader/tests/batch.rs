@@ -261,10 +261,15 @@ fn the_kit_has_no_solutions() {
         std::fs::read_to_string(root().join("reference_shaders/reflection_fragment.glsl")).unwrap();
     assert_ne!(skeleton, solution);
     assert!(!out.join("reference_shaders").exists());
+    // The known mistakes go with the goldens: those of the goldens, and no other.
+    let mistakes: Vec<_> = std::fs::read_dir(out.join("grader/goldens/task1/mistakes"))
+        .unwrap()
+        .collect();
+    assert_eq!(mistakes.len(), 1, "{mistakes:?}");
     // The kit grades on its own, against its goldens.
     let graded = Command::new(env!("CARGO_BIN_EXE_grade"))
         .current_dir(&out)
-        .args(["task1", "--data", "grader", "--out"])
+        .args(["task1", "-v", "--data", "grader", "--out"])
         .arg(out.join("report"))
         .output()
         .unwrap();

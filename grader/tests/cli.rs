@@ -17,7 +17,11 @@ fn grade(args: &[&str]) -> Output {
     if args.first().is_some_and(|a| a.starts_with("task")) {
         command.arg("--out").arg(&out);
     }
-    command.env_remove("WGPU_BACKEND").output().unwrap()
+    command
+        .env_remove("WGPU_BACKEND")
+        .env_remove("XDG_RUNTIME_DIR")
+        .output()
+        .unwrap()
 }
 
 fn stdout(output: &Output) -> String {
@@ -54,12 +58,28 @@ fn task_exit_codes() {
     let passed = grade(&["task1", "--shaders", "reference_shaders"]);
     assert_eq!(passed.status.code(), Some(0), "{}", stdout(&passed));
     assert!(stdout(&passed).starts_with("PASSED task1"));
-    let skeleton = grade(&["task1"]);
+    // A passing task is one line, and prints nothing else, driver noise included (run
+    // here without a desktop session, as in CI).
+    assert_eq!(stdout(&passed).lines().count(), 1, "{}", stdout(&passed));
+    assert_eq!(String::from_utf8_lossy(&passed.stderr), "");
+    let skeleton = grade(&["task2"]);
     assert_eq!(skeleton.status.code(), Some(1));
     assert!(
         stdout(&skeleton).contains("still the lab's skeleton"),
         "{}",
         stdout(&skeleton)
+    );
+    assert_eq!(
+        stdout(&skeleton).lines().count(),
+        1,
+        "{}",
+        stdout(&skeleton)
+    );
+    let verbose = grade(&["task2", "-v", "--shaders", "reference_shaders"]);
+    assert!(
+        stdout(&verbose).contains("ok   probe +X"),
+        "{}",
+        stdout(&verbose)
     );
     let bug = grade(&[
         "task1",

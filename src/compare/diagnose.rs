@@ -40,6 +40,36 @@ pub enum FaceDiagnosis {
     Unrecognised,
 }
 
+impl FaceDiagnosis {
+    /// What the face looks like, said to a student.
+    pub fn in_words(&self) -> String {
+        match self {
+            FaceDiagnosis::Empty => "empty: one colour, as if nothing was drawn".into(),
+            FaceDiagnosis::MatchesOtherFace { face } => {
+                format!("looks like face {}: two faces swapped?", face_name(*face))
+            }
+            FaceDiagnosis::MirroredHorizontally => Symmetry::MirrorHorizontal.in_words().into(),
+            FaceDiagnosis::MirroredVertically => Symmetry::MirrorVertical.in_words().into(),
+            FaceDiagnosis::Rotated { degrees } => format!("rotated {degrees} degrees clockwise"),
+            FaceDiagnosis::Transposed => Symmetry::Transpose.in_words().into(),
+            FaceDiagnosis::AntiTransposed => Symmetry::AntiTranspose.in_words().into(),
+            FaceDiagnosis::MatchesOtherFaceTransformed { face, transform } => {
+                let transform = Symmetry::ALL
+                    .iter()
+                    .find(|s| s.name() == transform)
+                    .map_or(transform.as_str(), |s| s.in_words());
+                format!("looks like face {}, {transform}", face_name(*face))
+            }
+            FaceDiagnosis::NonFinite => "NaN or Inf pixels".into(),
+            FaceDiagnosis::Unrecognised => "like no face of the reference".into(),
+        }
+    }
+}
+
+fn face_name(face: usize) -> &'static str {
+    FACE_NAMES.get(face).copied().unwrap_or("?")
+}
+
 /// The eight symmetries of a square (the dihedral group D4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -81,6 +111,20 @@ impl Symmetry {
             Symmetry::Rotate270 => "rotate_270",
             Symmetry::Transpose => "transpose",
             Symmetry::AntiTranspose => "anti_transpose",
+        }
+    }
+
+    /// The symmetry as a student reads it.
+    pub fn in_words(self) -> &'static str {
+        match self {
+            Symmetry::Identity => "unchanged",
+            Symmetry::MirrorHorizontal => "mirrored left to right",
+            Symmetry::MirrorVertical => "mirrored top to bottom (y flipped?)",
+            Symmetry::Rotate90 => "rotated 90 degrees clockwise",
+            Symmetry::Rotate180 => "rotated 180 degrees",
+            Symmetry::Rotate270 => "rotated 90 degrees counter-clockwise",
+            Symmetry::Transpose => "mirrored about its diagonal (x and y swapped?)",
+            Symmetry::AntiTranspose => "mirrored about its other diagonal",
         }
     }
 

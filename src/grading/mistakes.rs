@@ -322,7 +322,7 @@ pub fn bless(
 }
 
 /// Removes the task's known mistakes rendered beside other expected images than those of
-/// `fingerprint`.
+/// `fingerprint` (but none still being written).
 pub fn keep_only(root: &Path, task: &str, fingerprint: &str) -> Result<(), MistakeError> {
     let keep = folder(root, task, fingerprint);
     let parent = keep.parent().expect("a mistakes folder has a parent");
@@ -337,7 +337,11 @@ pub fn keep_only(root: &Path, task: &str, fingerprint: &str) -> Result<(), Mista
     };
     for entry in entries {
         let path = entry.map_err(|e| error(parent, e))?.path();
-        if path != keep {
+        // A hidden folder is another grading's, still being written.
+        let writing = path
+            .file_name()
+            .is_some_and(|name| name.to_string_lossy().starts_with('.'));
+        if path != keep && !writing {
             std::fs::remove_dir_all(&path).map_err(|e| error(&path, e))?;
         }
     }

@@ -1008,7 +1008,9 @@ impl Grader {
         let naming = Instant::now();
         let mistakes = match (&expected_images, &actual) {
             (Some(expected_images), Some(actual))
-                if self.name_mistakes && images.iter().any(|i| !i.verdict.passed) =>
+                if self.name_mistakes
+                    && !problems.iter().any(|p| p.kind.is_students())
+                    && images.iter().any(|i| !i.verdict.passed) =>
             {
                 let known = self.known_mistakes(task, expected, expected_images);
                 let passed: Vec<bool> = expected_images
@@ -1184,14 +1186,18 @@ fn verdict(task: &TaskSpec, problems: &[Problem], images: &[ImageResult]) -> (St
         }
         Status::Failed => {
             let failed = images.iter().filter(|i| !i.verdict.passed).count();
+            // A line: the first sets in words, then how many more (the report lists all).
+            const SAID: usize = 2;
+            let sets = failed_in_words(task, images);
+            let mut words: Vec<&str> = sets.iter().take(SAID).map(|(_, w)| w.as_str()).collect();
+            let more = format!("and {} more sets", sets.len().saturating_sub(SAID));
+            if sets.len() > SAID {
+                words.push(&more);
+            }
             format!(
                 "failed: {failed} of {} images differ: {}",
                 images.len(),
-                failed_in_words(task, images)
-                    .iter()
-                    .map(|(_, words)| words.as_str())
-                    .collect::<Vec<_>>()
-                    .join("; ")
+                words.join("; ")
             )
         }
     };
@@ -1257,7 +1263,7 @@ fn failed_in_words(task: &TaskSpec, images: &[ImageResult]) -> Vec<(ImageSet, St
         };
         let words = match &set.varying {
             Some(varying) => format!("{scene}{varying} differs on {list}"),
-            None if failed.len() == 1 && !every_face => format!("{scene}{list} differs"),
+            None if failed.len() == 1 || every_face => format!("{scene}{list} differs"),
             None => format!("{scene}{list} differ"),
         };
         out.push((set, words));

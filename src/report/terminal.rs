@@ -10,44 +10,109 @@ fn paint(text: &str, code: &str, color: bool) -> String {
     }
 }
 
-/// A few lines per task: the verdict, the problems (compile errors rendered on the
-/// student's own lines), one line per image, and where the report is.
-pub fn summary(result: &TaskResult, report: Option<&std::path::Path>, color: bool) -> String {
-    let mut out = String::new();
-    let verdict = match result.status {
-        Status::Passed => paint("PASSED", "1;32", color),
-        Status::Failed => paint("FAILED", "1;31", color),
-        Status::Error => paint("ERROR", "1;33", color),
-    };
-    out.push_str(&format!(
-        "{verdict} {} ({}) {:.1}/{:.1} points: {}\n",
-        result.task, result.title, result.points, result.max_points, result.summary
-    ));
-    for problem in &result.problems {
+/// How much the terminal says of a task.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Detail {
+    /// The verdict in a line, then only what the student acts on: errors on their own
+    /// lines, the known mistake, the first note, where the report is.
+    #[default]
+    Short,
+    /// Also every image's numbers and diagnosis, every note and the timings (`-v`).
+    Verbose,
+}
+
+/// The terminal summary of one task (see [`Detail`]).
+pub fn summary(
+    result: &TaskResult,
+    report: Option<&std::path::Path>,
+    color: bool,
+    detail: Detail,
+) -> String {
+    let mut out = headline(result, color);
+    let verbose = detail == Detail::Verbose;
+    for (index, problem) in result.problems.iter().enumerate() {
         match (&problem.diagnostics, problem.kind) {
             (
                 Some(diagnostics),
                 ProblemKind::Compile | ProblemKind::Link | ProblemKind::Undefined,
             ) => out.push_str(&diagnostics.render(color)),
+            // The headline says the first problem already.
+            _ if index == 0 && !verbose => {}
             _ => out.push_str(&format!("  {}\n", problem.message)),
         }
     }
+    out.push_str(&known_mistakes(result, color));
+    if verbose {
+        out.push_str(&images(result, color));
+    }
+    // A skeleton is one line: its notes describe the skeleton, not the student's work.
+    let skeleton = result
+        .problems
+        .iter()
+        .any(|p| p.kind == ProblemKind::Skeleton);
+    let shown = match (verbose, skeleton) {
+        (true, _) => result.notes.len(),
+        (false, true) => 0,
+        (false, false) => 1,
+    };
+    for note in result.notes.iter().take(shown) {
+        let place = match (&note.file, note.line) {
+            (Some(file), Some(line)) => format!(" ({file}:{line})"),
+            (Some(file), None) => format!(" ({file})"),
+            _ => String::new(),
+        };
+        out.push_str(&format!("  note: {}{place}\n", note.message));
+    }
+    if !verbose && !skeleton && result.notes.len() > shown {
+        let more = result.notes.len() - shown;
+        let notes = if more == 1 { "note" } else { "notes" };
+        out.push_str(&format!("  ({more} more {notes}: -v, or the report)\n"));
+    }
+    if verbose {
+        out.push_str(&timings(result));
+    }
+    let worth_a_look = result.status != Status::Passed && !skeleton;
+    if let Some(report) = report.filter(|_| verbose || worth_a_look) {
+        out.push_str(&format!("  report: {}\n", report.display()));
+    }
+    out
+}
+
+/// The verdict, the task, the points and the first reason, in one line.
+fn headline(result: &TaskResult, color: bool) -> String {
+    let verdict = match result.status {
+        Status::Passed => paint("PASSED", "1;32", color),
+        Status::Failed => paint("FAILED", "1;31", color),
+        Status::Error => paint("ERROR", "1;33", color),
+    };
+    format!(
+        "{verdict} {} ({}) {:.1}/{:.1} points: {}\n",
+        result.task, result.title, result.points, result.max_points, result.summary
+    )
+}
+
+/// The known mistakes the pictures are, by their hints.
+fn known_mistakes(result: &TaskResult, color: bool) -> String {
     let hint = paint("hint:", "1;36", color);
     match super::distinct_hints(result).as_slice() {
-        [] => {}
-        [one] => out.push_str(&format!(
-            "  {hint} your pictures are exactly those of a known mistake: {one}\n"
-        )),
+        [] => String::new(),
+        [one] => format!("  {hint} your pictures are exactly those of a known mistake: {one}\n"),
         several => {
-            out.push_str(&format!(
+            let mut out = format!(
                 "  {hint} your pictures are exactly those of {} known mistakes, which draw the same; one of them is yours:\n",
                 several.len()
-            ));
+            );
             for one in several {
                 out.push_str(&format!("    - {one}\n"));
             }
+            out
         }
     }
+}
+
+/// One line per image: its numbers, why it failed, and what it looks like.
+fn images(result: &TaskResult, color: bool) -> String {
+    let mut out = String::new();
     for image in &result.images {
         let mark = if image.verdict.passed {
             paint("ok  ", "32", color)
@@ -72,21 +137,16 @@ pub fn summary(result: &TaskResult, report: Option<&std::path::Path>, color: boo
             out.push_str(&format!(": {}", image.verdict.reason));
         }
         if let Some(diagnosis) = &image.diagnosis {
-            out.push_str(&format!(
-                " [{}]",
-                serde_json::to_string(diagnosis).unwrap_or_default()
-            ));
+            out.push_str(&format!(" ({})", diagnosis.in_words()));
         }
         out.push('\n');
     }
-    for note in &result.notes {
-        let place = match (&note.file, note.line) {
-            (Some(file), Some(line)) => format!(" ({file}:{line})"),
-            (Some(file), None) => format!(" ({file})"),
-            _ => String::new(),
-        };
-        out.push_str(&format!("  note: {}{place}\n", note.message));
-    }
+    out
+}
+
+/// The method's speed beside the six-pass update's, the device and the time taken.
+fn timings(result: &TaskResult) -> String {
+    let mut out = String::new();
     if let (Some(method), Some(six)) = (result.timings.method_ms, result.timings.six_pass_ms) {
         out.push_str(&format!(
             "  speed: your method {method:.2} ms, the six-pass update {six:.2} ms on the same scene ({:.2}x)\n",
@@ -97,8 +157,5 @@ pub fn summary(result: &TaskResult, report: Option<&std::path::Path>, color: boo
         "  on {} · expected images from {} · {:.0} ms\n",
         result.adapter, result.expected_from, result.timings.total_ms
     ));
-    if let Some(report) = report {
-        out.push_str(&format!("  report: {}\n", report.display()));
-    }
     out
 }
