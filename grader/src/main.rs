@@ -15,6 +15,8 @@ use shadergrade::grading::{Expected, Grader, GraderData, Status, TaskResult, Tas
 use shadergrade::render::BackendChoice;
 use shadergrade::report;
 
+mod watch;
+
 #[derive(Parser)]
 #[command(
     name = "grade",
@@ -42,6 +44,13 @@ enum Command {
     List(DataArgs),
     /// Grade every task.
     All(GradeArgs),
+    /// Regrade a task on every save of its files; the HTML report reloads itself.
+    Watch {
+        /// The task to watch.
+        task: String,
+        #[command(flatten)]
+        args: GradeArgs,
+    },
     /// (Teachers) Re-render the goldens from the reference solutions and show what changed.
     Bless {
         #[command(flatten)]
@@ -344,6 +353,11 @@ fn run(cli: Cli) -> Result<Outcome> {
             prairielearn.as_deref(),
             &data,
         ),
+        Command::Watch { task, args } => {
+            let data = GraderData::locate(args.common.data.data.as_deref())?;
+            let task = data.task(&task)?;
+            watch::run(&data, &task, &args)
+        }
         Command::Task(words) => {
             let name = words[0].to_string_lossy().into_owned();
             let mut argv = vec![OsString::from(format!("grade {name}"))];
@@ -382,17 +396,18 @@ fn expected_for(data: &GraderData, args: &GradeArgs) -> Expected {
     }
 }
 
+/// The HTML report's template.
+fn report_template(data: &GraderData) -> Result<String> {
+    let path = data.template("report.html");
+    std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read the report template {}", path.display()))
+}
+
 fn grade_tasks(data: &GraderData, tasks: &[TaskSpec], args: &GradeArgs) -> Result<Outcome> {
     let grader =
         Grader::new(args.common.backend, data.clone()).context("cannot open a GPU device")?;
     let expected = expected_for(data, args);
-    let template_path = data.template("report.html");
-    let template = std::fs::read_to_string(&template_path).with_context(|| {
-        format!(
-            "cannot read the report template {}",
-            template_path.display()
-        )
-    })?;
+    let template = report_template(data)?;
     let mut outcome = Outcome::Passed;
     let mut results: Vec<TaskResult> = Vec::new();
     for task in tasks {

@@ -42,6 +42,34 @@ pub fn write_task_report(
     dir: &Path,
     template: &str,
 ) -> Result<PathBuf, ReportError> {
+    write_report(result, dir, template, None)
+}
+
+/// [`write_task_report`] for `grade watch`: the page reloads itself when a report with
+/// another `stamp` lands. A page opened from disk cannot fetch, but it can load a script:
+/// it loads `stamp.js` every half second, which says the latest stamp. The page and then
+/// the stamp are renamed into place, so a reload never reads half a page.
+pub fn write_live_task_report(
+    result: &mut TaskResult,
+    dir: &Path,
+    template: &str,
+    stamp: u64,
+) -> Result<PathBuf, ReportError> {
+    let index = write_report(result, dir, template, Some(stamp))?;
+    let written = dir.join(".stamp.js");
+    std::fs::write(&written, format!("window.shadergradeStamp = {stamp};\n"))
+        .map_err(|e| write_error(&written, e))?;
+    let stamp_file = dir.join("stamp.js");
+    std::fs::rename(&written, &stamp_file).map_err(|e| write_error(&stamp_file, e))?;
+    Ok(index)
+}
+
+fn write_report(
+    result: &mut TaskResult,
+    dir: &Path,
+    template: &str,
+    live: Option<u64>,
+) -> Result<PathBuf, ReportError> {
     let pictures_dir = dir.join("images");
     std::fs::create_dir_all(&pictures_dir).map_err(|e| write_error(&pictures_dir, e))?;
     let task = result.task.clone();
@@ -109,8 +137,10 @@ pub fn write_task_report(
     let json = serde_json::to_string_pretty(result).map_err(|e| write_error(dir, e))?;
     std::fs::write(dir.join("report.json"), json)
         .map_err(|e| write_error(&dir.join("report.json"), e))?;
-    let page = html::render(template, result, &crosses).map_err(|e| write_error(dir, e))?;
+    let page = html::render(template, result, &crosses, live).map_err(|e| write_error(dir, e))?;
     let index = dir.join("index.html");
-    std::fs::write(&index, page).map_err(|e| write_error(&index, e))?;
+    let written = dir.join(".index.html");
+    std::fs::write(&written, page).map_err(|e| write_error(&written, e))?;
+    std::fs::rename(&written, &index).map_err(|e| write_error(&index, e))?;
     Ok(index)
 }
