@@ -39,6 +39,9 @@ enum Command {
         /// Print the GLSL handed to naga after the rewrite (for debugging the grader).
         #[arg(long)]
         show_generated: bool,
+        /// How diagnostics are printed.
+        #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+        message_format: MessageFormat,
     },
     /// List the tasks, their files and points.
     List(DataArgs),
@@ -255,6 +258,21 @@ struct GradeArgs {
     /// Also print every image's numbers, every note and the timings.
     #[arg(short, long)]
     verbose: bool,
+    /// How diagnostics and verdicts are printed.
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    message_format: MessageFormat,
+}
+
+/// How the terminal output is written (cargo's `--message-format`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum MessageFormat {
+    /// Errors drawn on the student's lines, verdicts in words.
+    Human,
+    /// `FILE:LINE:COL: error: MESSAGE` per diagnostic (VS Code's `$gcc` problem matcher,
+    /// vim's quickfix), a line per verdict.
+    Short,
+    /// One JSON object per line: each diagnostic, then each verdict.
+    Json,
 }
 
 #[derive(Parser)]
@@ -325,7 +343,8 @@ fn run(cli: Cli) -> Result<Outcome> {
         Command::Validate {
             files,
             show_generated,
-        } => Ok(validate(&files, show_generated)),
+            message_format,
+        } => Ok(validate(&files, show_generated, message_format)),
         Command::List(args) => list(&args),
         Command::All(args) => {
             let data = GraderData::locate(args.common.data.data.as_deref())?;
@@ -396,6 +415,20 @@ fn expected_for(data: &GraderData, args: &GradeArgs) -> Expected {
     }
 }
 
+/// What the terminal says of a graded task, in the message format asked for.
+fn said(result: &TaskResult, page: &Path, args: &GradeArgs) -> String {
+    let detail = if args.verbose {
+        report::terminal::Detail::Verbose
+    } else {
+        report::terminal::Detail::Short
+    };
+    match args.message_format {
+        MessageFormat::Human => report::terminal::summary(result, Some(page), color(), detail),
+        MessageFormat::Short => report::terminal::short(result),
+        MessageFormat::Json => report::terminal::json_messages(result),
+    }
+}
+
 /// The HTML report's template.
 fn report_template(data: &GraderData) -> Result<String> {
     let path = data.template("report.html");
@@ -419,15 +452,7 @@ fn grade_tasks(data: &GraderData, tasks: &[TaskSpec], args: &GradeArgs) -> Resul
         };
         let page = report::write_task_report(&mut result, &dir, &template)?;
         if !args.json {
-            let detail = if args.verbose {
-                report::terminal::Detail::Verbose
-            } else {
-                report::terminal::Detail::Short
-            };
-            print!(
-                "{}",
-                report::terminal::summary(&result, Some(&page), color(), detail)
-            );
+            print!("{}", said(&result, &page, args));
         }
         outcome = outcome.max(match result.status {
             Status::Passed => Outcome::Passed,
@@ -438,7 +463,7 @@ fn grade_tasks(data: &GraderData, tasks: &[TaskSpec], args: &GradeArgs) -> Resul
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&results)?);
-    } else if tasks.len() > 1 {
+    } else if tasks.len() > 1 && args.message_format == MessageFormat::Human {
         let points: f32 = results.iter().map(|r| r.points).sum();
         let max: f32 = results.iter().map(|r| r.max_points).sum();
         let passed = results
@@ -900,34 +925,74 @@ fn study(args: &StudyArgs) -> Result<Outcome> {
     Ok(Outcome::Passed)
 }
 
-fn validate(files: &[PathBuf], show_generated: bool) -> Outcome {
-    let color = color();
+/// One file's validation in each message format.
+struct Validated {
+    outcome: Outcome,
+    human: String,
+    short: String,
+    diagnostics: Vec<serde_json::Value>,
+}
+
+fn validated(path: &Path, limits: &InputLimits, show_generated: bool) -> Validated {
+    let shown = path.display();
+    let failed = |outcome, human: String, error: &dyn std::fmt::Display| Validated {
+        outcome,
+        human,
+        short: format!("{shown}: error: {error}\n"),
+        diagnostics: Vec::new(),
+    };
+    match frontend::validate_file(path, limits) {
+        Ok(compiled) => {
+            let generated = if show_generated {
+                format!("{}\n", compiled.generated.text)
+            } else {
+                String::new()
+            };
+            Validated {
+                outcome: Outcome::Passed,
+                human: format!("{shown}: valid {} shader\n{generated}", compiled.stage),
+                short: String::new(),
+                diagnostics: Vec::new(),
+            }
+        }
+        Err(FrontendError::Invalid(diagnostics) | FrontendError::Unlinked(diagnostics)) => {
+            Validated {
+                outcome: Outcome::Failed,
+                human: format!("{shown}: invalid\n{}", diagnostics.render(color())),
+                short: diagnostics.render_short(),
+                diagnostics: diagnostics.to_json(),
+            }
+        }
+        Err(error @ (FrontendError::UnknownStage { .. } | FrontendError::TimedOut { .. })) => {
+            let human = format!("{shown}: invalid\nerror: {error}\n");
+            failed(Outcome::Failed, human, &error)
+        }
+        Err(error) => {
+            let human = format!("{shown}: could not be validated\nerror: {error}\n");
+            failed(Outcome::CouldNotGrade, human, &error)
+        }
+    }
+}
+
+fn validate(files: &[PathBuf], show_generated: bool, format: MessageFormat) -> Outcome {
     let limits = InputLimits::default();
     let mut outcome = Outcome::Passed;
     for path in files {
-        match frontend::validate_file(path, &limits) {
-            Ok(compiled) => {
-                println!("{}: valid {} shader", path.display(), compiled.stage);
-                if show_generated {
-                    println!("{}", compiled.generated.text);
+        let said = validated(path, &limits, show_generated);
+        match format {
+            MessageFormat::Human => print!("{}", said.human),
+            MessageFormat::Short => print!("{}", said.short),
+            MessageFormat::Json => {
+                for diagnostic in &said.diagnostics {
+                    println!("{diagnostic}");
                 }
-            }
-            Err(FrontendError::Invalid(diagnostics) | FrontendError::Unlinked(diagnostics)) => {
-                println!("{}: invalid", path.display());
-                print!("{}", diagnostics.render(color));
-                outcome = outcome.max(Outcome::Failed);
-            }
-            Err(error @ (FrontendError::UnknownStage { .. } | FrontendError::TimedOut { .. })) => {
-                println!("{}: invalid", path.display());
-                println!("error: {error}");
-                outcome = outcome.max(Outcome::Failed);
-            }
-            Err(error) => {
-                println!("{}: could not be validated", path.display());
-                println!("error: {error}");
-                outcome = outcome.max(Outcome::CouldNotGrade);
+                let valid = said.outcome == Outcome::Passed;
+                let verdict =
+                    serde_json::json!({"reason": "validated", "file": path, "valid": valid});
+                println!("{verdict}");
             }
         }
+        outcome = outcome.max(said.outcome);
     }
     outcome
 }

@@ -11,7 +11,7 @@ use notify::{EventKind, RecursiveMode, Watcher};
 use shadergrade::grading::{Grader, GraderData, TaskSpec};
 use shadergrade::report;
 
-use crate::{color, expected_for, report_template, GradeArgs, Outcome};
+use crate::{expected_for, report_template, said, GradeArgs, Outcome};
 
 /// An editor's save is a burst of events (a write, or a new file renamed over the old, a
 /// change of mode): the task is regraded once the burst has been quiet this long.
@@ -47,11 +47,6 @@ pub fn run(data: &GraderData, task: &TaskSpec, args: &GradeArgs) -> Result<Outco
     watcher
         .watch(&args.shaders, RecursiveMode::NonRecursive)
         .with_context(|| format!("cannot watch {}", args.shaders.display()))?;
-    let detail = if args.verbose {
-        report::terminal::Detail::Verbose
-    } else {
-        report::terminal::Detail::Short
-    };
     let mut stamp = 0;
     let page = out.join("index.html");
     let mut grade = |why: String, since: Instant| -> Result<()> {
@@ -59,10 +54,7 @@ pub fn run(data: &GraderData, task: &TaskSpec, args: &GradeArgs) -> Result<Outco
         let mut result = grader.grade(task, &args.shaders, &expected);
         // The verdict first; the page (all its pictures) follows and reloads itself.
         println!("── {why} in {} ms", since.elapsed().as_millis());
-        print!(
-            "{}",
-            report::terminal::summary(&result, Some(&page), color(), detail)
-        );
+        print!("{}", said(&result, &page, args));
         report::write_live_task_report(&mut result, &out, &template, stamp)?;
         println!(
             "watching {} for {} (Ctrl-C to stop)",

@@ -93,6 +93,53 @@ fn task_exit_codes() {
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("no task named `task99`"));
 }
 
+/// `--message-format short` is gcc's `FILE:LINE:COL: error: MESSAGE`, which editors' problem
+/// matchers read; `json` is one object per line.
+#[test]
+fn diagnostics_in_editor_formats() {
+    let file = "tests/task1/bad_compile_error/reflection_fragment.glsl";
+    let short = grade(&["validate", file, "--message-format", "short"]);
+    assert_eq!(short.status.code(), Some(1));
+    assert_eq!(
+        stdout(&short),
+        format!("{file}:27:19: error: cannot assign `vec3` to `vec4`\n")
+    );
+    let graded = grade(&[
+        "task1",
+        "--shaders",
+        "tests/task1/bad_compile_error",
+        "--goldens",
+        "--message-format",
+        "short",
+    ]);
+    assert_eq!(graded.status.code(), Some(1));
+    let lines: Vec<String> = stdout(&graded).lines().map(str::to_owned).collect();
+    assert_eq!(
+        lines[0],
+        format!("{file}:27:19: error: cannot assign `vec3` to `vec4`")
+    );
+    assert!(lines[1].starts_with("FAILED task1"), "{lines:?}");
+    let json = grade(&[
+        "task1",
+        "--shaders",
+        "tests/task1/bad_compile_error",
+        "--goldens",
+        "--message-format",
+        "json",
+    ]);
+    let messages: Vec<serde_json::Value> = stdout(&json)
+        .lines()
+        .map(|line| serde_json::from_str(line).unwrap())
+        .collect();
+    assert_eq!(messages.len(), 2, "{messages:?}");
+    assert_eq!(messages[0]["reason"], "diagnostic");
+    assert_eq!(messages[0]["file"], file);
+    assert_eq!(messages[0]["line"], 27);
+    assert_eq!(messages[0]["column"], 19);
+    assert_eq!(messages[1]["reason"], "verdict");
+    assert_eq!(messages[1]["status"], "failed");
+}
+
 #[test]
 fn no_adapter_says_what_to_install() {
     // Linux has no Metal: asking for it is the same as a machine with no adapter at all.

@@ -103,6 +103,57 @@ impl Diagnostics {
             .collect()
     }
 
+    /// One line per diagnostic, `FILE:LINE:COL: error: MESSAGE` (the form of gcc's messages,
+    /// which VS Code's `$gcc` problem matcher and vim's quickfix read); a diagnostic that
+    /// points nowhere is `FILE: error: MESSAGE`.
+    pub fn render_short(&self) -> String {
+        let mut out = String::new();
+        for (item, position) in self.items.iter().zip(self.positions()) {
+            let place = match position {
+                Some(Position { line, column }) => format!("{}:{line}:{column}", self.file.name),
+                None => self.file.name.clone(),
+            };
+            let severity = match item.severity {
+                Severity::Error => "error",
+                Severity::Warning => "warning",
+            };
+            out.push_str(&format!("{place}: {severity}: {}\n", item.message));
+        }
+        out
+    }
+
+    /// One JSON object per diagnostic (for tools): the file, the primary position, the
+    /// severity, the message, every label with its position, and the notes.
+    pub fn to_json(&self) -> Vec<serde_json::Value> {
+        self.items
+            .iter()
+            .zip(self.positions())
+            .map(|(item, position)| {
+                let labels: Vec<serde_json::Value> = item
+                    .labels
+                    .iter()
+                    .map(|label| {
+                        let (line, column) = self.file.line_col(label.range.start);
+                        serde_json::json!({
+                            "line": line, "column": column, "message": label.message,
+                            "primary": label.primary,
+                        })
+                    })
+                    .collect();
+                serde_json::json!({
+                    "reason": "diagnostic",
+                    "file": self.file.name,
+                    "line": position.map(|p| p.line),
+                    "column": position.map(|p| p.column),
+                    "severity": item.severity,
+                    "message": item.message,
+                    "labels": labels,
+                    "notes": item.notes,
+                })
+            })
+            .collect()
+    }
+
     /// Renders every diagnostic as codespan does (`┌─ file.glsl:12:5` with the line shown).
     pub fn render(&self, color: bool) -> String {
         let files = SimpleFile::new(self.file.name.as_str(), self.file.text.as_str());

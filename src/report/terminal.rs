@@ -159,3 +159,43 @@ fn timings(result: &TaskResult) -> String {
     ));
     out
 }
+
+/// The task in the short message format: each diagnostic in a line of its own
+/// ([`Diagnostics::render_short`](crate::frontend::Diagnostics::render_short)), then the
+/// verdict in one.
+pub fn short(result: &TaskResult) -> String {
+    let mut out = String::new();
+    for problem in &result.problems {
+        if let Some(diagnostics) = &problem.diagnostics {
+            out.push_str(&diagnostics.render_short());
+        }
+    }
+    out.push_str(&headline(result, false));
+    out
+}
+
+/// The task in the JSON message format: one object per line, each diagnostic
+/// (`"reason": "diagnostic"`), then the verdict (`"reason": "verdict"`).
+pub fn json_messages(result: &TaskResult) -> String {
+    let mut out = String::new();
+    for problem in &result.problems {
+        if let Some(diagnostics) = &problem.diagnostics {
+            for message in diagnostics.to_json() {
+                out.push_str(&message.to_string());
+                out.push('\n');
+            }
+        }
+    }
+    let verdict = serde_json::json!({
+        "reason": "verdict",
+        "task": result.task,
+        "status": result.status,
+        "points": result.points,
+        "max_points": result.max_points,
+        "summary": result.summary,
+        "hints": super::distinct_hints(result),
+    });
+    out.push_str(&verdict.to_string());
+    out.push('\n');
+    out
+}
