@@ -253,9 +253,43 @@ fn range_of(file: &SourceFile, message: &LogMessage) -> Range<usize> {
     line_range.start + trimmed_start..line_range.start + text.trim_end().len()
 }
 
+/// The line of `file` that a message's line number means: a `#line N` directive numbers
+/// the line after it N (GLSL 4.50 section 3.4), and glslang counts as it says, while the
+/// student reads the file's own lines.
+fn physical_line(file: &SourceFile, reported: usize) -> usize {
+    // (the first line of a region, the number it is given), in the file's order.
+    let mut regions = vec![(1, 1)];
+    for (range, active) in lexer::directive_activity(&file.text) {
+        let words: Vec<&str> = file.text[range.clone()]
+            .trim_start_matches(|c: char| c == '#' || c.is_whitespace())
+            .split_whitespace()
+            .collect();
+        if let (["line", number, ..], Some(true) | None) = (words.as_slice(), active) {
+            if let Ok(number) = number.parse::<usize>() {
+                regions.push((file.line_col(range.start).0 + 1, number));
+            }
+        }
+    }
+    let lines = file.text.lines().count().max(1);
+    let ends = regions
+        .iter()
+        .skip(1)
+        .map(|(start, _)| *start)
+        .chain([lines + 1]);
+    regions
+        .iter()
+        .zip(ends)
+        .find(|((start, number), end)| (*number..*number + (end - start)).contains(&reported))
+        .map_or(reported, |((start, number), _)| start + (reported - number))
+}
+
 fn diagnostics_of(file: &SourceFile, stage: Stage, log: &str) -> Diagnostics {
     let mut items: Vec<Diagnostic> = parse_log(log)
         .into_iter()
+        .map(|mut m| {
+            m.line = m.line.map(|line| physical_line(file, line));
+            m
+        })
         .filter(|m| m.error)
         .filter(|m| !m.text.contains("compilation errors.") && m.text != "compilation terminated")
         .map(|m| {
@@ -612,8 +646,16 @@ fn driver_rules(file: &SourceFile) -> Option<Diagnostic> {
                 .with_note(VERSION_NOTE),
         );
     }
+    // One the preprocessor skips (`#if 0`) is not read at all, as Mesa does not read it.
+    let skipped: Vec<Range<usize>> = lexer::directive_activity(text)
+        .into_iter()
+        .filter(|(_, active)| *active == Some(false))
+        .map(|(range, _)| range)
+        .collect();
     let late = directives.iter().find(|d| {
-        words(d).first() == Some(&"extension") && first_code.is_some_and(|code| code < d.start)
+        words(d).first() == Some(&"extension")
+            && first_code.is_some_and(|code| code < d.start)
+            && !skipped.contains(d)
     })?;
     Some(
         Diagnostic::error("`#extension` must come before any code")

@@ -29,6 +29,90 @@ pub fn directives(text: &str) -> Vec<Range<usize>> {
     scan(text).1
 }
 
+/// One open conditional: whether its current branch is taken, and whether one was.
+struct Branch {
+    taken: Option<bool>,
+    any: Option<bool>,
+}
+
+/// Whether the directives of `open` conditionals are active: None where one is unknown.
+fn active(open: &[Branch]) -> Option<bool> {
+    open.iter().try_fold(true, |all, b| Some(all && b.taken?))
+}
+
+/// A conditional's value where it can be told without a preprocessor: `#if 0`, `#if 1`,
+/// `#ifdef` and `#ifndef` of a name the file defined (or never did) before.
+fn condition(words: &[&str], defined: &[String], unknown: &[String]) -> Option<bool> {
+    let is_defined = |name: &str| {
+        (!unknown.iter().any(|u| u == name)).then(|| defined.iter().any(|d| d == name))
+    };
+    match words {
+        [_, "0"] => Some(false),
+        [_, "1"] => Some(true),
+        ["ifdef", name] => is_defined(name),
+        ["ifndef", name] => is_defined(name).map(|d| !d),
+        _ => None,
+    }
+}
+
+/// Each directive with whether the preprocessor reads it: false inside a block it skips
+/// (`#if 0`, the `#else` of `#if 1`, `#ifdef` of a name never defined, ...), None where
+/// that cannot be told here (an expression, or a name defined in such a block). A
+/// conditional directive itself is as active as the block around it.
+pub fn directive_activity(text: &str) -> Vec<(Range<usize>, Option<bool>)> {
+    let (mut defined, mut unknown): (Vec<String>, Vec<String>) = (Vec::new(), Vec::new());
+    let mut open: Vec<Branch> = Vec::new();
+    let mut out = Vec::new();
+    for range in directives(text) {
+        let words: Vec<&str> = text[range.clone()]
+            .trim_start_matches(|c: char| c == '#' || c.is_whitespace())
+            .split_whitespace()
+            .collect();
+        let name = |word: &str| word.split('(').next().unwrap_or(word).to_owned();
+        let activity = match words.first().copied() {
+            Some("if" | "ifdef" | "ifndef") => {
+                let around = active(&open);
+                let taken = condition(&words, &defined, &unknown);
+                open.push(Branch { taken, any: taken });
+                around
+            }
+            Some(word @ ("elif" | "else")) => {
+                let around = active(&open[..open.len().saturating_sub(1)]);
+                let this = if word == "else" {
+                    Some(true)
+                } else {
+                    condition(&words, &defined, &unknown)
+                };
+                if let Some(branch) = open.last_mut() {
+                    branch.taken = match branch.any {
+                        Some(true) => Some(false),
+                        Some(false) => this,
+                        None => None,
+                    };
+                    branch.any = branch.any.zip(this).map(|(a, t)| a || t);
+                }
+                around
+            }
+            Some("endif") => {
+                open.pop();
+                active(&open)
+            }
+            _ => {
+                let here = active(&open);
+                match (here, words.as_slice()) {
+                    (Some(true), ["define", n, ..]) => defined.push(name(n)),
+                    (Some(true), ["undef", n]) => defined.retain(|d| *d != name(n)),
+                    (None, ["define" | "undef", n, ..]) => unknown.push(name(n)),
+                    _ => {}
+                }
+                here
+            }
+        };
+        out.push((range, activity));
+    }
+    out
+}
+
 fn scan(text: &str) -> (Vec<Token>, Vec<Range<usize>>) {
     let bytes = text.as_bytes();
     let mut out = Vec::new();
@@ -129,5 +213,28 @@ mod tests {
         assert_eq!(directives.len(), 2, "{directives:?}");
         assert!(directives[0].starts_with("#version"));
         assert!(directives[1].starts_with("#define N 4"));
+    }
+
+    #[test]
+    fn skipped_blocks_are_told_apart_from_unknown_ones() {
+        let text = "#version 450 core\n#define A\n#if 0\n#extension X : require\n#else\n#line 10\n#endif\n#ifdef A\n#pragma a\n#endif\n#ifndef A\n#pragma b\n#endif\n#if N > 2\n#define B\n#endif\n#ifdef B\n#pragma c\n#endif\n";
+        let activity: Vec<(&str, Option<bool>)> = directive_activity(text)
+            .into_iter()
+            .map(|(range, active)| (text[range].trim_end(), active))
+            .collect();
+        let of = |directive: &str| {
+            activity
+                .iter()
+                .find(|(d, _)| *d == directive)
+                .map(|(_, a)| *a)
+                .unwrap()
+        };
+        assert_eq!(of("#extension X : require"), Some(false));
+        assert_eq!(of("#line 10"), Some(true));
+        assert_eq!(of("#pragma a"), Some(true));
+        assert_eq!(of("#pragma b"), Some(false));
+        // Inside a condition that needs the preprocessor, and what it may have defined.
+        assert_eq!(of("#define B"), None);
+        assert_eq!(of("#pragma c"), None);
     }
 }
