@@ -717,6 +717,36 @@ impl Grader {
         known
     }
 
+    /// The known mistakes a failed grading's pictures (`rendered`: the expected and the
+    /// student's) are; none where every image passed or the student's code has a problem of
+    /// its own.
+    fn named_mistakes(
+        &self,
+        task: &TaskSpec,
+        expected: &Expected,
+        (expected_images, actual): (&[Rendered], &[Rendered]),
+        images: &[ImageResult],
+        problems: &[Problem],
+    ) -> Vec<NamedMistake> {
+        let students_problem = problems.iter().any(|p| p.kind.is_students());
+        if !self.name_mistakes || students_problem || images.iter().all(|i| i.verdict.passed) {
+            return Vec::new();
+        }
+        let known = self.known_mistakes(task, expected, expected_images);
+        let passed: Vec<bool> = expected_images
+            .iter()
+            .map(|e| images.iter().any(|i| i.name == e.name && i.verdict.passed))
+            .collect();
+        mistakes::recognise(task, &known, expected_images, actual, &passed)
+            .into_iter()
+            .map(|m| NamedMistake {
+                name: m.entry.name.clone(),
+                description: m.entry.description.clone(),
+                hint: m.entry.hint.clone(),
+            })
+            .collect()
+    }
+
     /// Renders the expected images from the teacher's solutions, once per session.
     fn expected_from_reference(
         &self,
@@ -980,21 +1010,11 @@ impl Grader {
         };
         timings.method_ms = actual.as_ref().and_then(|a| a.method_ms);
         let emission = actual.as_ref().and_then(|a| a.emission.clone());
-        let mut notes = match (&emission, &built) {
-            (Some(emission), Some(built)) => emission_notes(
-                task,
-                emission,
-                expected_emission.as_ref(),
-                built,
-                student_dir,
-            ),
-            _ => Vec::new(),
-        };
-        if let Some(problem) = emission
-            .as_ref()
-            .and_then(|emission| mixed_layer_problem(task, emission, student_dir))
-        {
-            problems.push(problem);
+        let mut notes = Vec::new();
+        if let (Some(emission), Some(built)) = (&emission, &built) {
+            let expected = expected_emission.as_ref();
+            notes = emission_notes(task, emission, expected, built, student_dir);
+            problems.extend(mixed_layer_problem(task, emission, student_dir));
         }
         let actual = actual.map(|a| a.images);
 
@@ -1007,25 +1027,13 @@ impl Grader {
         notes.extend(varying_notes(task, &images, &pictures, student_dir));
         let naming = Instant::now();
         let mistakes = match (&expected_images, &actual) {
-            (Some(expected_images), Some(actual))
-                if self.name_mistakes
-                    && !problems.iter().any(|p| p.kind.is_students())
-                    && images.iter().any(|i| !i.verdict.passed) =>
-            {
-                let known = self.known_mistakes(task, expected, expected_images);
-                let passed: Vec<bool> = expected_images
-                    .iter()
-                    .map(|e| images.iter().any(|i| i.name == e.name && i.verdict.passed))
-                    .collect();
-                mistakes::recognise(task, &known, expected_images, actual, &passed)
-                    .into_iter()
-                    .map(|m| NamedMistake {
-                        name: m.entry.name.clone(),
-                        description: m.entry.description.clone(),
-                        hint: m.entry.hint.clone(),
-                    })
-                    .collect()
-            }
+            (Some(expected_images), Some(actual)) => self.named_mistakes(
+                task,
+                expected,
+                (expected_images, actual),
+                &images,
+                &problems,
+            ),
             _ => Vec::new(),
         };
         timings.mistakes_ms = ms(naming);
