@@ -543,8 +543,7 @@ fn bless(
             &corpus.join(&task.name),
             &grader.goldens_root(),
             true,
-        )
-        .with_context(|| format!("cannot write the known mistakes of {}", task.name))?;
+        )?;
         for mistake in blessed {
             match mistake.outcome {
                 Ok(images) => println!(
@@ -679,6 +678,11 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
                             p.message
                         )
                     })?;
+                // The workers name a mistake from the cache beside the goldens; a cache that
+                // cannot be written costs the hints, never a point.
+                if let Err(error) = grader.prepare_known_mistakes(task, reference) {
+                    eprintln!("warning: {}: no known mistakes: {error}", task.name);
+                }
             }
             dir
         }
@@ -817,17 +821,12 @@ fn known_mistakes_for_kit(data: &GraderData) -> Result<()> {
             .load_goldens(&task)
             .map_err(|p| anyhow::anyhow!("{}: {}", task.name, p.message))?;
         let fingerprint = mistakes::fingerprint(&goldens);
-        if mistakes::load(&root, &task.name, &fingerprint)?.is_none() {
-            mistakes::bless(
-                &grader,
-                &task,
-                &reference,
-                &corpus.join(&task.name),
-                &root,
-                false,
-            )?;
+        let corpus = corpus.join(&task.name);
+        let current = Some(mistakes::corpus_fingerprint(&corpus));
+        if mistakes::load(&root, &task.name, &fingerprint, current.as_deref())?.is_none() {
+            mistakes::bless(&grader, &task, &reference, &corpus, &root, false)?;
         }
-        if mistakes::load(&root, &task.name, &fingerprint)?.is_none() {
+        if mistakes::load(&root, &task.name, &fingerprint, current.as_deref())?.is_none() {
             eprintln!("warning: {}: the goldens are not the reference's rendering here; run `grade bless {}`: the kit names no mistake for it", task.name, task.name);
         }
         mistakes::keep_only(&root, &task.name, &fingerprint)?;
@@ -931,6 +930,8 @@ struct Validated {
     human: String,
     short: String,
     diagnostics: Vec<serde_json::Value>,
+    /// An error on no line (an unknown stage, a time limit, the grader's own).
+    error: Option<String>,
 }
 
 fn validated(path: &Path, limits: &InputLimits, show_generated: bool) -> Validated {
@@ -940,6 +941,7 @@ fn validated(path: &Path, limits: &InputLimits, show_generated: bool) -> Validat
         human,
         short: format!("{shown}: error: {error}\n"),
         diagnostics: Vec::new(),
+        error: Some(error.to_string()),
     };
     match frontend::validate_file(path, limits) {
         Ok(compiled) => {
@@ -953,6 +955,7 @@ fn validated(path: &Path, limits: &InputLimits, show_generated: bool) -> Validat
                 human: format!("{shown}: valid {} shader\n{generated}", compiled.stage),
                 short: String::new(),
                 diagnostics: Vec::new(),
+                error: None,
             }
         }
         Err(FrontendError::Invalid(diagnostics) | FrontendError::Unlinked(diagnostics)) => {
@@ -961,6 +964,7 @@ fn validated(path: &Path, limits: &InputLimits, show_generated: bool) -> Validat
                 human: format!("{shown}: invalid\n{}", diagnostics.render(color())),
                 short: diagnostics.render_short(),
                 diagnostics: diagnostics.to_json(),
+                error: None,
             }
         }
         Err(error @ (FrontendError::UnknownStage { .. } | FrontendError::TimedOut { .. })) => {
@@ -987,8 +991,9 @@ fn validate(files: &[PathBuf], show_generated: bool, format: MessageFormat) -> O
                     println!("{diagnostic}");
                 }
                 let valid = said.outcome == Outcome::Passed;
-                let verdict =
-                    serde_json::json!({"reason": "validated", "file": path, "valid": valid});
+                let verdict = serde_json::json!({
+                    "reason": "validated", "file": path, "valid": valid, "error": said.error,
+                });
                 println!("{verdict}");
             }
         }

@@ -47,7 +47,11 @@ pub fn run(data: &GraderData, task: &TaskSpec, args: &GradeArgs) -> Result<Outco
     watcher
         .watch(&args.shaders, RecursiveMode::NonRecursive)
         .with_context(|| format!("cannot watch {}", args.shaders.display()))?;
-    let mut stamp = 0;
+    // A page left open from an earlier session must see this session's stamps as new.
+    let session = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as u64);
+    let mut stamp = session * 1000;
     let page = out.join("index.html");
     let mut grade = |why: String, since: Instant| -> Result<()> {
         stamp += 1;

@@ -6,6 +6,7 @@
 
 #![cfg(all(target_os = "linux", target_env = "gnu"))]
 
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -99,15 +100,12 @@ fn kill(pid: u32) {
 }
 
 /// SIGKILLs the batch `after` it started, with its workers (a teacher's kill -9 of the
-/// process group); whether it was still running.
+/// process group: the batch runs in a group of its own); whether it was still running.
 fn kill_after(mut child: Child, after: Duration) -> bool {
     std::thread::sleep(after);
     let running = child.try_wait().unwrap().is_none();
-    let workers = children(child.id());
-    child.kill().unwrap();
-    for worker in workers {
-        kill(worker);
-    }
+    // SAFETY: kill(2) of this test's own process group.
+    unsafe { libc::kill(-(child.id() as i32), libc::SIGKILL) };
     let _ = child.wait();
     running
 }
@@ -139,6 +137,15 @@ fn faults_around_a_batch_lose_no_point() {
     assert!(finish(&class, &uninterrupted, false));
     let expected = grades(&uninterrupted);
     assert!(expected.contains("ada,20.00"), "{expected}");
+    // A student's mistake is named in the reason a teacher's export and the student read.
+    let journal = std::fs::read_to_string(uninterrupted.join("results.jsonl")).unwrap();
+    let dana = journal
+        .lines()
+        .map(|line| serde_json::from_str::<serde_json::Value>(line).unwrap())
+        .find(|r| r["submission"] == "dana" && r["task"] == "task1")
+        .unwrap();
+    let reason = dana["reason"].as_str().unwrap();
+    assert!(reason.contains("exactly those of a known mistake: mix(x, y, a)"), "{reason}");
 
     // The batch killed at several points, resumed each time, then to its end.
     let killed = base.join("killed");
@@ -146,7 +153,10 @@ fn faults_around_a_batch_lose_no_point() {
     let mut resume = false;
     let mut interrupted = 0;
     for after in [300, 900, 1600] {
-        let child = batch(&class, &killed, resume).spawn().unwrap();
+        let child = batch(&class, &killed, resume)
+            .process_group(0)
+            .spawn()
+            .unwrap();
         interrupted += usize::from(kill_after(child, Duration::from_millis(after)));
         resume = true;
     }

@@ -253,11 +253,21 @@ fn range_of(file: &SourceFile, message: &LogMessage) -> Range<usize> {
     line_range.start + trimmed_start..line_range.start + text.trim_end().len()
 }
 
-/// The line of `file` that a message's line number means: a `#line N` directive numbers
-/// the line after it N (GLSL 4.50 section 3.4), and glslang counts as it says, while the
-/// student reads the file's own lines.
-fn physical_line(file: &SourceFile, reported: usize) -> usize {
-    // (the first line of a region, the number it is given), in the file's order.
+/// How `file`'s lines are numbered: (the first line of a region, the number it is given),
+/// in the file's order. A `#line N` numbers the line after it N (GLSL 4.50 section 3.4);
+/// before version 330 it numbers the directive's own line N, as glslang counts.
+fn line_regions(file: &SourceFile) -> Vec<(usize, usize)> {
+    let version = lexer::directives(&file.text).first().and_then(|range| {
+        let words: Vec<&str> = file.text[range.clone()]
+            .trim_start_matches(|c: char| c == '#' || c.is_whitespace())
+            .split_whitespace()
+            .collect();
+        match words.as_slice() {
+            ["version", number, rest @ ..] => Some((number.parse::<u32>().ok()?, rest == ["es"])),
+            _ => None,
+        }
+    });
+    let next_line = version.is_none_or(|(number, es)| es || number >= 330);
     let mut regions = vec![(1, 1)];
     for (range, active) in lexer::directive_activity(&file.text) {
         let words: Vec<&str> = file.text[range.clone()]
@@ -266,10 +276,21 @@ fn physical_line(file: &SourceFile, reported: usize) -> usize {
             .collect();
         if let (["line", number, ..], Some(true) | None) = (words.as_slice(), active) {
             if let Ok(number) = number.parse::<usize>() {
+                let number = if next_line {
+                    number
+                } else {
+                    number.saturating_add(1)
+                };
                 regions.push((file.line_col(range.start).0 + 1, number));
             }
         }
     }
+    regions
+}
+
+/// The line of `file` that a message's line number means, by its [`line_regions`]: the
+/// student reads the file's own lines.
+fn physical_line(file: &SourceFile, regions: &[(usize, usize)], reported: usize) -> usize {
     let lines = file.text.lines().count().max(1);
     let ends = regions
         .iter()
@@ -279,15 +300,18 @@ fn physical_line(file: &SourceFile, reported: usize) -> usize {
     regions
         .iter()
         .zip(ends)
-        .find(|((start, number), end)| (*number..*number + (end - start)).contains(&reported))
+        .find(|((start, number), end)| {
+            (*number..number.saturating_add(end.saturating_sub(*start))).contains(&reported)
+        })
         .map_or(reported, |((start, number), _)| start + (reported - number))
 }
 
 fn diagnostics_of(file: &SourceFile, stage: Stage, log: &str) -> Diagnostics {
+    let regions = line_regions(file);
     let mut items: Vec<Diagnostic> = parse_log(log)
         .into_iter()
         .map(|mut m| {
-            m.line = m.line.map(|line| physical_line(file, line));
+            m.line = m.line.map(|line| physical_line(file, &regions, line));
             m
         })
         .filter(|m| m.error)

@@ -35,16 +35,24 @@ struct Branch {
     any: Option<bool>,
 }
 
-/// Whether the directives of `open` conditionals are active: None where one is unknown.
+/// Whether the directives of `open` conditionals are active: false where one branch is
+/// not taken, whatever the others are; else None where one is unknown.
 fn active(open: &[Branch]) -> Option<bool> {
+    if open.iter().any(|b| b.taken == Some(false)) {
+        return Some(false);
+    }
     open.iter().try_fold(true, |all, b| Some(all && b.taken?))
 }
 
 /// A conditional's value where it can be told without a preprocessor: `#if 0`, `#if 1`,
 /// `#ifdef` and `#ifndef` of a name the file defined (or never did) before.
 fn condition(words: &[&str], defined: &[String], unknown: &[String]) -> Option<bool> {
+    // The implementation defines names of its own (`GL_core_profile`, `__VERSION__`, an
+    // extension's `GL_ARB_...`): whether one is defined is not the file's to say.
+    let predefined = |name: &str| name.starts_with("GL_") || name.starts_with("__");
     let is_defined = |name: &str| {
-        (!unknown.iter().any(|u| u == name)).then(|| defined.iter().any(|d| d == name))
+        (!predefined(name) && !unknown.iter().any(|u| u == name))
+            .then(|| defined.iter().any(|d| d == name))
     };
     match words {
         [_, "0"] => Some(false),
@@ -236,5 +244,13 @@ mod tests {
         // Inside a condition that needs the preprocessor, and what it may have defined.
         assert_eq!(of("#define B"), None);
         assert_eq!(of("#pragma c"), None);
+        // The implementation's own names, and a skipped block inside an unknown one.
+        let text = "#ifdef GL_ARB_shader_viewport_layer_array\n#pragma d\n#endif\n#if N\n#if 0\n#pragma e\n#endif\n#endif\n";
+        let activity: Vec<Option<bool>> = directive_activity(text)
+            .into_iter()
+            .filter(|(range, _)| text[range.clone()].starts_with("#pragma"))
+            .map(|(_, active)| active)
+            .collect();
+        assert_eq!(activity, [None, Some(false)]);
     }
 }

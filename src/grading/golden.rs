@@ -14,6 +14,11 @@ pub enum GoldenError {
     Write { path: String, message: String },
 }
 
+/// How a value is kept in a golden's 16 bits.
+pub fn quantised(value: f32) -> u16 {
+    (value.clamp(0.0, 1.0) * 65535.0).round() as u16
+}
+
 pub fn save(path: &Path, image: &FloatImage) -> Result<(), GoldenError> {
     let error = |message: String| GoldenError::Write {
         path: path.display().to_string(),
@@ -22,11 +27,7 @@ pub fn save(path: &Path, image: &FloatImage) -> Result<(), GoldenError> {
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent).map_err(|e| error(e.to_string()))?;
     }
-    let data: Vec<u16> = image
-        .pixels
-        .iter()
-        .flat_map(|p| p.map(|c| (c.clamp(0.0, 1.0) * 65535.0).round() as u16))
-        .collect();
+    let data: Vec<u16> = image.pixels.iter().flat_map(|p| p.map(quantised)).collect();
     let buffer =
         image::ImageBuffer::<image::Rgba<u16>, Vec<u16>>::from_raw(image.width, image.height, data)
             .ok_or_else(|| error("image size does not match its pixels".into()))?;

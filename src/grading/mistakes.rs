@@ -3,10 +3,11 @@
 //!
 //! They are a cache, not sources (a few megabytes per task): `grade bless` and `grade kit`
 //! write them, and a grading against the reference solutions writes them when they are
-//! missing or stale. Stale means rendered for other expected images: `mistakes.toml` keeps
-//! the [`fingerprint`] of the expected images they were rendered beside, and a grading uses
-//! them only when its own expected images have the same, so that they are invalidated with
-//! the expected images.
+//! missing or stale. Stale means rendered for other expected images, or from another
+//! corpus: the folder is named by the [`fingerprint`] of the expected images they were
+//! rendered beside, so that they are invalidated with the expected images, and
+//! `mistakes.toml` keeps the [`corpus_fingerprint`], which a grading that has the corpus
+//! checks.
 //!
 //! Layout, under a goldens folder: `TASK/mistakes/FINGERPRINT/mistakes.toml` names each
 //! mistake, its hint and the images it changes; `TASK/mistakes/FINGERPRINT/NAME/STEM.png`
@@ -22,7 +23,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::corpus;
-use super::golden;
+use super::golden::{self, quantised};
 use super::outcome::file_stem;
 use super::run::{Grader, Rendered};
 use super::sets;
@@ -37,6 +38,12 @@ pub enum MistakeError {
     Read { path: String, message: String },
     #[error("cannot write the known mistakes {path}: {message}")]
     Write { path: String, message: String },
+    #[error(
+        "cannot render the known mistakes: the reference in {path} does not render: {message}"
+    )]
+    Render { path: String, message: String },
+    #[error("cannot stage the seeded bug {case}: {message}")]
+    Stage { case: String, message: String },
     #[error(transparent)]
     Golden(#[from] golden::GoldenError),
     #[error(transparent)]
@@ -47,6 +54,9 @@ pub enum MistakeError {
 struct Index {
     /// The [`fingerprint`] of the expected images the mistakes were rendered beside.
     expected: String,
+    /// The [`corpus_fingerprint`] of the corpus they were rendered from.
+    #[serde(default)]
+    corpus: String,
     #[serde(default)]
     mistake: Vec<Entry>,
 }
@@ -123,16 +133,44 @@ fn load_index(folder: &Path) -> Result<Option<Index>, MistakeError> {
         })
 }
 
+/// A fingerprint of a task's corpus as bless reads it: `cases.toml` and every case's files,
+/// so that a changed hint, case or shader makes the mistakes rendered from it stale.
+pub fn corpus_fingerprint(corpus_dir: &Path) -> String {
+    let mut hasher = crc32fast::Hasher::new();
+    let mut files = vec![corpus_dir.join("cases.toml")];
+    if let Ok(cases) = std::fs::read_dir(corpus_dir) {
+        for case in cases.flatten().map(|e| e.path()).filter(|p| p.is_dir()) {
+            if let Ok(entries) = std::fs::read_dir(&case) {
+                files.extend(entries.flatten().map(|e| e.path()));
+            }
+        }
+    }
+    files.sort();
+    for file in &files {
+        hasher.update(
+            file.strip_prefix(corpus_dir)
+                .unwrap_or(file)
+                .to_string_lossy()
+                .as_bytes(),
+        );
+        hasher.update(&std::fs::read(file).unwrap_or_default());
+    }
+    format!("{:08x}", hasher.finalize())
+}
+
 /// The task's known mistakes under the goldens folder `root`, in the corpus's order, where
-/// they were rendered beside expected images of this `fingerprint`; None where they are
-/// missing or stale.
+/// they were rendered beside expected images of this `fingerprint` (and, where `corpus` is
+/// given, from a corpus of that [`corpus_fingerprint`]); None where they are missing or
+/// stale.
 pub fn load(
     root: &Path,
     task: &str,
     fingerprint: &str,
+    corpus: Option<&str>,
 ) -> Result<Option<Vec<Mistake>>, MistakeError> {
     let folder = folder(root, task, fingerprint);
-    let Some(index) = load_index(&folder)?.filter(|i| i.expected == fingerprint) else {
+    let current = |i: &Index| i.expected == fingerprint && corpus.is_none_or(|c| i.corpus == c);
+    let Some(index) = load_index(&folder)?.filter(current) else {
         return Ok(None);
     };
     index
@@ -193,11 +231,6 @@ pub fn recognise<'a>(
         .collect()
 }
 
-/// How a value is kept in a golden's 16 bits.
-fn quantised(value: f32) -> u16 {
-    (value.clamp(0.0, 1.0) * 65535.0).round() as u16
-}
-
 /// `image` with alpha 0 (and black) where its pixel is kept as `expected`'s would be.
 fn changes_from(image: &FloatImage, expected: &FloatImage) -> FloatImage {
     let mut changes = image.clone();
@@ -233,8 +266,9 @@ pub struct Blessed {
 }
 
 /// Renders each seeded bug with a hint of the task's corpus in `corpus_dir` (its cases over
-/// the reference in `reference_dir`) and writes the task's known mistakes under `root`;
-/// with `prune`, removes those rendered beside other expected images.
+/// the reference in `reference_dir`) and writes the task's known mistakes under `root`,
+/// replacing those of the same expected images rendered from another corpus; with `prune`,
+/// also removes those rendered beside other expected images.
 pub fn bless(
     grader: &Grader,
     task: &TaskSpec,
@@ -243,26 +277,60 @@ pub fn bless(
     root: &Path,
     prune: bool,
 ) -> Result<Vec<Blessed>, MistakeError> {
-    let write_error = |path: &Path, e: std::io::Error| MistakeError::Write {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    };
-    let cases = corpus::cases(corpus_dir)?.unwrap_or_default();
     let expected = grader
         .reference_rendering(task, reference_dir)
-        .map_err(|p| MistakeError::Read {
+        .map_err(|p| MistakeError::Render {
             path: reference_dir.display().to_string(),
-            message: format!("the reference does not render: {}", p.message),
+            message: p.message,
         })?;
-    let unique = format!("{}-{}", std::process::id(), task.name);
-    let staging = std::env::temp_dir().join(format!("shadergrade-bless-{unique}"));
-    let expected_fingerprint = fingerprint(&expected.images);
-    let folder = folder(root, &task.name, &expected_fingerprint);
-    let fresh = folder.with_file_name(format!(".{expected_fingerprint}-{unique}"));
     let mut index = Index {
-        expected: expected_fingerprint,
+        expected: fingerprint(&expected.images),
+        corpus: corpus_fingerprint(corpus_dir),
         mistake: Vec::new(),
     };
+    let folder = folder(root, &task.name, &index.expected);
+    // Unique among the writers that may share the goldens folder (several processes, and
+    // machines sharing a disk).
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    let unique = format!("{}-{nanos}-{}", std::process::id(), task.name);
+    let fresh = folder.with_file_name(format!(".{}-{unique}", index.expected));
+    let staging = std::env::temp_dir().join(format!("shadergrade-bless-{unique}"));
+    let rendered = render_mistakes(
+        grader,
+        task,
+        (reference_dir, corpus_dir),
+        &expected.images,
+        (&staging, &fresh),
+        &mut index,
+    );
+    let _ = std::fs::remove_dir_all(&staging);
+    let blessed = match rendered.and_then(|blessed| write_index(&fresh, &index).map(|()| blessed)) {
+        Ok(blessed) => blessed,
+        Err(error) => {
+            let _ = std::fs::remove_dir_all(&fresh);
+            return Err(error);
+        }
+    };
+    put_in_place(&fresh, &folder, &index.corpus)?;
+    if prune {
+        keep_only(root, &task.name, &index.expected)?;
+    }
+    Ok(blessed)
+}
+
+/// Renders each seeded bug with a hint, staged in `staging`, and writes the images it
+/// changes into `fresh`; `index` hears of each.
+fn render_mistakes(
+    grader: &Grader,
+    task: &TaskSpec,
+    (reference_dir, corpus_dir): (&Path, &Path),
+    expected: &[Rendered],
+    (staging, fresh): (&Path, &Path),
+    index: &mut Index,
+) -> Result<Vec<Blessed>, MistakeError> {
+    let cases = corpus::cases(corpus_dir)?.unwrap_or_default();
     let mut blessed = Vec::new();
     for case in cases.iter().filter(|c| c.is_bug()) {
         let Some(hint) = &case.hint else { continue };
@@ -272,13 +340,16 @@ pub fn bless(
             reference_dir,
             &staging.join(&case.name),
         )
-        .map_err(|e| write_error(&staging, e))?;
+        .map_err(|e| MistakeError::Stage {
+            case: corpus_dir.join(&case.name).display().to_string(),
+            message: e.to_string(),
+        })?;
         let outcome = match grader.render_dir(task, &dir) {
             Ok(rendering) => {
-                let changed = changed_images(task, &rendering.images, &expected.images);
+                let changed = changed_images(task, &rendering.images, expected);
                 for (image, expected) in &changed {
                     golden::save(
-                        &image_path(&fresh, &case.name, &image.name),
+                        &image_path(fresh, &case.name, &image.name),
                         &changes_from(&image.image, &expected.image),
                     )?;
                 }
@@ -301,24 +372,51 @@ pub fn bless(
             outcome,
         });
     }
-    let _ = std::fs::remove_dir_all(&staging);
+    Ok(blessed)
+}
+
+fn write_index(fresh: &Path, index: &Index) -> Result<(), MistakeError> {
+    let path = fresh.join(INDEX);
     let text = format!(
         "# Written by shadergrade from the task's fidelity corpus: each seeded bug with a hint,\n\
          # and the images whose pictures it changes. A cache: do not edit.\n\n{}",
-        toml::to_string(&index).expect("the index serialises")
+        toml::to_string(index).expect("the index serialises")
     );
-    std::fs::create_dir_all(&fresh).map_err(|e| write_error(&fresh, e))?;
-    std::fs::write(fresh.join(INDEX), text).map_err(|e| write_error(&fresh, e))?;
-    // Another grading may have put the same in place meanwhile, and may be reading it.
+    std::fs::create_dir_all(fresh)
+        .and_then(|()| std::fs::write(&path, text))
+        .map_err(|e| MistakeError::Write {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+}
+
+/// Renames `fresh` to `folder`. A folder already there from the same corpus may be another
+/// grading's, being read: it stays, and `fresh` goes. One from another corpus is moved
+/// aside first, then removed.
+fn put_in_place(fresh: &Path, folder: &Path, corpus: &str) -> Result<(), MistakeError> {
+    let error = |path: &Path, e: std::io::Error| MistakeError::Write {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
     if folder.exists() {
-        std::fs::remove_dir_all(&fresh).map_err(|e| write_error(&fresh, e))?;
-    } else if std::fs::rename(&fresh, &folder).is_err() {
-        let _ = std::fs::remove_dir_all(&fresh);
+        let same = matches!(load_index(folder), Ok(Some(i)) if i.corpus == corpus);
+        if same {
+            return std::fs::remove_dir_all(fresh).map_err(|e| error(fresh, e));
+        }
+        let aside = fresh.with_extension("old");
+        if std::fs::rename(folder, &aside).is_ok() {
+            let _ = std::fs::remove_dir_all(&aside);
+        }
     }
-    if prune {
-        keep_only(root, &task.name, &index.expected)?;
+    match std::fs::rename(fresh, folder) {
+        Ok(()) => Ok(()),
+        // Another writer was quicker: its folder is as good.
+        Err(_) if folder.exists() => std::fs::remove_dir_all(fresh).map_err(|e| error(fresh, e)),
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(fresh);
+            Err(error(folder, e))
+        }
     }
-    Ok(blessed)
 }
 
 /// Removes the task's known mistakes rendered beside other expected images than those of

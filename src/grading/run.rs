@@ -329,9 +329,11 @@ impl Grader {
             Ok(program) => program,
             // Said as the student's problem when the program fails without the checks too.
             Err(problem) if checks.is_empty() => return Err(problem),
-            Err(problem) => {
+            Err(mut problem) => {
                 build(&[])?;
-                return Err(check_failed("the varyings", problem));
+                problem.kind = ProblemKind::Internal;
+                problem.message = format!("the varying checks do not build: {}", problem.message);
+                return Err(problem);
             }
         };
         let varyings = task.varyings.iter().map(|c| c.name.clone()).collect();
@@ -521,6 +523,12 @@ impl Grader {
             };
             // The sets of a scene come in the order the targets are drawn: the colour
             // images, then each varying check's.
+            assert_eq!(
+                scene_sets.len(),
+                images.len(),
+                "{}: the image sets of scene {scene} and the targets drawn are in step",
+                task.name
+            );
             for (set, images) in scene_sets.into_iter().zip(images) {
                 rendering
                     .images
@@ -678,43 +686,83 @@ impl Grader {
         self.expected_from_reference(task, &prepared, dir)
     }
 
-    /// The task's known mistakes for these expected images, read once per session. Where
-    /// they are missing or stale and the reference solutions and the corpus are at hand,
-    /// they are rendered first (see [`mistakes`]); else there are none, and a grading names
-    /// no mistake.
+    /// The task's known mistakes for these expected images, read once per session: from the
+    /// goldens' folder (a batch's own expected images first). Where they are missing or
+    /// stale and the reference solutions and the corpus are at hand, they are rendered first
+    /// (see [`mistakes`]); else there are none, and a grading names no mistake.
     fn known_mistakes(
         &self,
         task: &TaskSpec,
         expected: &Expected,
         expected_images: &[Rendered],
     ) -> Rc<Vec<Mistake>> {
-        let root = match expected {
-            Expected::GoldensIn(root) => root.clone(),
-            _ => self.goldens_root(),
-        };
+        let mut roots = vec![self.goldens_root()];
+        if let Expected::GoldensIn(root) = expected {
+            roots.insert(0, root.clone());
+        }
         let fingerprint = mistakes::fingerprint(expected_images);
-        let key = (root.clone(), format!("{} {fingerprint}", task.name));
+        let key = (roots[0].clone(), format!("{} {fingerprint}", task.name));
         if let Some(known) = self.mistakes.borrow().get(&key) {
             return known.clone();
         }
+        let corpus = self.data.default_corpus_dir().map(|c| c.join(&task.name));
+        let corpus_fingerprint = corpus.as_deref().map(mistakes::corpus_fingerprint);
         let load = || {
-            mistakes::load(&root, &task.name, &fingerprint)
+            roots.iter().find_map(|root| {
+                mistakes::load(
+                    root,
+                    &task.name,
+                    &fingerprint,
+                    corpus_fingerprint.as_deref(),
+                )
                 .ok()
                 .flatten()
+            })
         };
         let known = load()
             .or_else(|| {
-                let Expected::Reference(reference) = expected else {
+                let (Expected::Reference(reference), Some(corpus)) = (expected, &corpus) else {
                     return None;
                 };
-                let corpus = self.data.default_corpus_dir()?.join(&task.name);
-                mistakes::bless(self, task, reference, &corpus, &root, false).ok()?;
+                mistakes::bless(self, task, reference, corpus, &self.goldens_root(), false).ok()?;
                 load()
             })
             .unwrap_or_default();
         let known = Rc::new(known);
         self.mistakes.borrow_mut().insert(key, known.clone());
         known
+    }
+
+    /// Renders the task's known mistakes beside the goldens where they are missing or stale
+    /// for the reference in `reference` and the corpus beside the data (`grade batch` does
+    /// this once for its workers, which grade against a copy of the expected images).
+    pub fn prepare_known_mistakes(
+        &self,
+        task: &TaskSpec,
+        reference: &Path,
+    ) -> Result<(), mistakes::MistakeError> {
+        let Some(corpus) = self.data.default_corpus_dir().map(|c| c.join(&task.name)) else {
+            return Ok(());
+        };
+        let expected = self.reference_rendering(task, reference).map_err(|p| {
+            mistakes::MistakeError::Render {
+                path: reference.display().to_string(),
+                message: p.message,
+            }
+        })?;
+        let fingerprint = mistakes::fingerprint(&expected.images);
+        let current = mistakes::corpus_fingerprint(&corpus);
+        if mistakes::load(
+            &self.goldens_root(),
+            &task.name,
+            &fingerprint,
+            Some(&current),
+        )?
+        .is_none()
+        {
+            mistakes::bless(self, task, reference, &corpus, &self.goldens_root(), false)?;
+        }
+        Ok(())
     }
 
     /// The known mistakes a failed grading's pictures (`rendered`: the expected and the
@@ -1198,7 +1246,10 @@ fn verdict(task: &TaskSpec, problems: &[Problem], images: &[ImageResult]) -> (St
             const SAID: usize = 2;
             let sets = failed_in_words(task, images);
             let mut words: Vec<&str> = sets.iter().take(SAID).map(|(_, w)| w.as_str()).collect();
-            let more = format!("and {} more sets", sets.len().saturating_sub(SAID));
+            let more = format!(
+                "and {} more (the report lists them)",
+                sets.len().saturating_sub(SAID)
+            );
             if sets.len() > SAID {
                 words.push(&more);
             }

@@ -194,6 +194,14 @@ impl TaskSpec {
                 task.render.samples
             )));
         }
+        if let Some(twice) = task
+            .scenes
+            .iter()
+            .enumerate()
+            .find(|(i, scene)| task.scenes[..*i].contains(scene))
+        {
+            return Err(error(format!("scenes: `{}` is named twice", twice.1)));
+        }
         if task.scenes.is_empty() {
             return Err(error("scenes = []: name at least one scene".into()));
         }

@@ -98,6 +98,14 @@ pub enum BindError {
         program_samples: u32,
         target_samples: u32,
     },
+    #[error(
+        "`{program}` draws into one target per fragment shader ({fragments}), not into {targets}"
+    )]
+    Targets {
+        program: String,
+        fragments: usize,
+        targets: usize,
+    },
 }
 
 /// The vertex attributes scenes offer, at fixed locations.

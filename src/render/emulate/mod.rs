@@ -931,10 +931,13 @@ impl EmulatedProgram {
                 clock.mark(gpu, encoder, stage);
             }
         };
-        assert!(
-            !targets.is_empty() && targets.len() <= self.rasters.len(),
-            "one target for the program's fragment shader and at most one per check"
-        );
+        if targets.is_empty() || targets.len() > self.rasters.len() {
+            return Err(BindError::Targets {
+                program: self.label.clone(),
+                fragments: self.rasters.len(),
+                targets: targets.len(),
+            });
+        }
         // The program without its pass-through geometry shader has no checks.
         if let (false, Some(assembled), 1) = (inspect, &self.assembled, targets.len()) {
             return assembled.encode_into(gpu, encoder, targets, draws, false, clock);
