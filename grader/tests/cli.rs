@@ -1,14 +1,9 @@
 //! The `grade` binary's exit codes and output: 0 passed, 1 failed, 2 could not grade.
 
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
+mod common;
+use common::root;
 
 fn grade(args: &[&str]) -> Output {
     let out = std::env::temp_dir().join(format!("shadergrade-cli-{}", std::process::id()));

@@ -11,22 +11,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-fn copy_shaders(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "glsl") {
-            std::fs::copy(&path, to.join(path.file_name().unwrap())).unwrap();
-        }
-    }
-}
+mod common;
+use common::{copy_shaders, root};
 
 /// Two correct submissions, the skeletons, and a mistake in task 1.
 fn class(base: &Path) -> PathBuf {
@@ -145,7 +131,10 @@ fn faults_around_a_batch_lose_no_point() {
         .find(|r| r["submission"] == "dana" && r["task"] == "task1")
         .unwrap();
     let reason = dana["reason"].as_str().unwrap();
-    assert!(reason.contains("exactly those of a known mistake: mix(x, y, a)"), "{reason}");
+    assert!(
+        reason.contains("exactly those of a known mistake: mix(x, y, a)"),
+        "{reason}"
+    );
 
     // The batch killed at several points, resumed each time, then to its end.
     let killed = base.join("killed");

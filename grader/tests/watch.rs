@@ -2,17 +2,13 @@
 //! left open in a real browser on the old verdict moves to the new one.
 
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::sync::mpsc;
 use std::time::Duration;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
+mod common;
+use common::root;
 
 /// Debian's `chromium` (installed by .ci/run), or another Chromium on the PATH.
 fn chromium() -> PathBuf {
