@@ -70,6 +70,17 @@ fn task_exit_codes() {
         "{}",
         stdout(&skeleton)
     );
+    // A first `grade all` on the skeletons: one line per task, then how to see a pass.
+    let all = grade(&["all"]);
+    let lines: Vec<String> = stdout(&all).lines().map(str::to_owned).collect();
+    assert_eq!(lines.len(), 9 + 2, "{lines:#?}");
+    assert!(
+        lines
+            .last()
+            .unwrap()
+            .ends_with("grade all --shaders reference_shaders"),
+        "{lines:#?}"
+    );
     let verbose = grade(&["task2", "-v", "--shaders", "reference_shaders"]);
     assert!(
         stdout(&verbose).contains("ok   probe +X"),

@@ -934,21 +934,34 @@ impl Grader {
     /// A student file left as the lab's skeleton is a problem of its own: it says what to
     /// do rather than what differs.
     fn skeleton_problems(&self, task: &TaskSpec, student_dir: &Path) -> Vec<Problem> {
-        let mut problems = Vec::new();
-        for file in task.student_files() {
-            let student = std::fs::read_to_string(student_dir.join(file));
-            let skeleton = std::fs::read_to_string(self.data.skeleton(file));
-            if let (Ok(student), Ok(skeleton)) = (student, skeleton) {
-                if normalised(&student) == normalised(&skeleton) {
-                    problems.push(Problem::new(
-                        ProblemKind::Skeleton,
-                        Some(file),
-                        format!("`{file}` is still the lab's skeleton: write your solution where its TODO says"),
-                    ));
+        let untouched: Vec<&str> = task
+            .student_files()
+            .into_iter()
+            .filter(|file| {
+                let student = std::fs::read_to_string(student_dir.join(file));
+                let skeleton = std::fs::read_to_string(self.data.skeleton(file));
+                matches!((student, skeleton), (Ok(s), Ok(k)) if normalised(&s) == normalised(&k))
+            })
+            .collect();
+        // One problem however many files: a skeleton is said in one line.
+        let message =
+            match untouched.as_slice() {
+                [] => return Vec::new(),
+                [file] => format!(
+                    "`{file}` is still the lab's skeleton: write your solution where its TODO says"
+                ),
+                files => {
+                    format!(
+                "{} are still the lab's skeletons: write your solution where their TODOs say",
+                files.iter().map(|f| format!("`{f}`")).collect::<Vec<_>>().join(" and ")
+            )
                 }
-            }
-        }
-        problems
+            };
+        vec![Problem::new(
+            ProblemKind::Skeleton,
+            untouched.first().copied(),
+            message,
+        )]
     }
 
     /// The expected images of `task`: rendered from the reference (checked against the
