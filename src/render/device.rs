@@ -118,6 +118,22 @@ fn install_hint() -> String {
     }
 }
 
+/// The Mesa version a driver names (`Mesa 20.3.5 (LLVM 11.0.1)`), as (major, minor).
+fn mesa_version(driver_info: &str) -> Option<(u32, u32)> {
+    let after = &driver_info[driver_info.find("Mesa ")? + "Mesa ".len()..];
+    let mut numbers = after.split(|c: char| !c.is_ascii_digit());
+    Some((numbers.next()?.parse().ok()?, numbers.next()?.parse().ok()?))
+}
+
+/// Mesa's lavapipe before 21 (Debian 11 ships 20.3, which calls itself "not a conformant
+/// vulkan implementation") crashes the grader with a segmentation fault; llvmpipe GL of
+/// the same Mesa grades right. An automatic choice passes it over.
+fn old_lavapipe(info: &wgpu::AdapterInfo) -> bool {
+    info.backend == wgpu::Backend::Vulkan
+        && info.device_type == wgpu::DeviceType::Cpu
+        && mesa_version(&info.driver_info).is_some_and(|version| version < (21, 0))
+}
+
 /// Vulkan, Metal, DX12 and WebGPU always filter across cube-map face edges; GL does so only
 /// with `GL_TEXTURE_CUBE_MAP_SEAMLESS`, which wgpu-hal 30 never enables. Without it every
 /// face seam shows as a line in a reflection rendered on GL, and the same shader would grade
@@ -169,6 +185,13 @@ impl Gpu {
                 continue;
             };
             let info = adapter.get_info();
+            if choice == BackendChoice::Auto && old_lavapipe(&info) {
+                tried.push(format!(
+                    "{} ({}): Mesa before 21",
+                    info.name, info.driver_info
+                ));
+                continue;
+            }
             let summary = AdapterSummary {
                 name: info.name.clone(),
                 driver: info.driver.clone(),
@@ -217,5 +240,20 @@ impl Gpu {
     pub fn wait(&self) {
         // A lost device shows up as errors on the next use; waiting cannot fail otherwise.
         let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mesa_versions_are_read_from_driver_info() {
+        assert_eq!(mesa_version("Mesa 20.3.5 (LLVM 11.0.1)"), Some((20, 3)));
+        assert_eq!(
+            mesa_version("4.5 (Core Profile) Mesa 22.3.6"),
+            Some((22, 3))
+        );
+        assert_eq!(mesa_version("NVIDIA 550.54"), None);
     }
 }
