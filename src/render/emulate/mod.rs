@@ -314,6 +314,22 @@ pub struct EmulatedDraw<'a> {
     pub textures: HashMap<&'static str, BoundTexture<'a>>,
 }
 
+/// A range of a draw's primitives, and the draw's primitives and instances of this group.
+#[derive(Clone, Copy)]
+struct PrimitiveRange {
+    first: u64,
+    count: u64,
+    primitives: u64,
+    instances: u32,
+}
+
+/// Each face's run of indices and its indirect draw, as the compaction writes them.
+#[derive(Clone, Copy)]
+struct Faces<'a> {
+    indices: &'a wgpu::Buffer,
+    arguments: &'a wgpu::Buffer,
+}
+
 /// One fragment shader behind the pass-through rasteriser that draws the records.
 struct Raster {
     pipeline: wgpu::RenderPipeline,
@@ -423,6 +439,200 @@ fn cannot_carry(file: &crate::frontend::SourceFile, message: String) -> ProgramE
     }))
 }
 
+/// The keys of the varyings a stage reads.
+fn reads(shader: &ParsedShader) -> Vec<String> {
+    shader
+        .declarations
+        .varyings(Direction::In)
+        .map(|input| input.key.clone())
+        .collect()
+}
+
+/// How the grader's text goes around a stage that runs as compute.
+fn emulated_form(tuning: Tuning, (prelude, epilogue): (String, String)) -> StageForm {
+    StageForm::Emulated {
+        prelude,
+        epilogue,
+        unroll: tuning.unroll_loops,
+    }
+}
+
+/// The vertex shader as compute, and the record it writes.
+struct VertexPart {
+    stage: ComputeStage,
+    compiled: CompiledShader,
+    record: Record,
+    codes: VertexCodes,
+    /// One thread runs every instance of its vertex.
+    fused: bool,
+}
+
+impl VertexPart {
+    /// `readers`: what the next stage reads; `(instances, has_geometry, layer_from)` as
+    /// [`EmulatedProgram::build`] has them.
+    fn build(
+        gpu: &Gpu,
+        label: &str,
+        vertex: &ParsedShader,
+        (plan, tuning): (&crate::frontend::LinkPlan, Tuning),
+        (instances, has_geometry, layer_from): (u32, bool, Option<&str>),
+        readers: &[String],
+    ) -> Result<VertexPart, ProgramError> {
+        let record = Record::of_read(&vertex.declarations, Direction::Out, |key| {
+            readers.iter().any(|k| k == key)
+        })
+        .map_err(|u| cannot_carry(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
+        // One thread runs every instance of its vertex where they share nothing but their
+        // inputs. Without a geometry stage, primitive assembly reads the vertices' code
+        // words, packed for all instances where one thread runs them all.
+        let fused = instances > 1 && vertex.declarations.private_globals.is_empty();
+        let codes = if has_geometry {
+            VertexCodes::None
+        } else if fused && instances <= generate::PACKED_INSTANCES {
+            VertexCodes::Packed
+        } else {
+            VertexCodes::PerInstance
+        };
+        let fused = fused && codes != VertexCodes::PerInstance;
+        let text = generate::vertex_stage(&vertex.declarations, &record, codes, fused, layer_from);
+        let compiled = vertex.compile(plan, &emulated_form(tuning, text))?;
+        let bindings = [
+            Binding::ReadOnly,
+            Binding::ReadWrite,
+            Binding::Uniform,
+            Binding::ReadWrite,
+            Binding::ReadWrite,
+        ];
+        let stage = ComputeStage::of_shader(
+            gpu,
+            &format!("{label} vertex"),
+            &compiled,
+            &bindings[..if codes == VertexCodes::None { 3 } else { 5 }],
+        )?;
+        Ok(VertexPart {
+            stage,
+            compiled,
+            record,
+            codes,
+            fused,
+        })
+    }
+}
+
+/// The geometry shader as compute, in both variants: the stages, its layout, the record it
+/// writes (what `fragment_reads` names), whether one thread runs a primitive's
+/// invocations, and the inspected variant's compiled shader (for the report).
+fn geometry_part(
+    gpu: &Gpu,
+    label: &str,
+    geometry: &ParsedShader,
+    (plan, tuning): (&crate::frontend::LinkPlan, Tuning),
+    vertex_record: &Record,
+    fragment_reads: &[String],
+) -> Result<(Variants, GeometryLayout, Record, bool, CompiledShader), ProgramError> {
+    let layout = geometry
+        .geometry
+        .clone()
+        .expect("a parsed geometry shader has a layout");
+    if layout.input != InputPrimitive::Triangles {
+        return Err(unsupported(
+            &geometry.file,
+            format!(
+                "the scenes draw triangles, but this geometry shader takes {:?}",
+                layout.input
+            )
+            .to_lowercase(),
+        ));
+    }
+    if layout.output != OutputPrimitive::TriangleStrip {
+        return Err(unsupported(
+            &geometry.file,
+            "the emulated geometry stage rasterises `triangle_strip` output only; points and line strips are not drawn".into(),
+        ));
+    }
+    let record = Record::of_read(&geometry.declarations, Direction::Out, |key| {
+        fragment_reads.iter().any(|k| k == key)
+    })
+    .map_err(|u| cannot_carry(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
+    // Invocations of one primitive run in one thread where nothing but their inputs is
+    // shared between them (see `generate::geometry_stage`).
+    let fused = layout.invocations > 1 && geometry.declarations.private_globals.is_empty();
+    let mut inspected = None;
+    let variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
+        let text = generate::geometry_stage(
+            &geometry.declarations,
+            &layout,
+            vertex_record,
+            &record,
+            inspect,
+            fused,
+        );
+        let compiled = geometry.compile(plan, &emulated_form(tuning, text))?;
+        // An inspected stage also writes the emitted vertices' layers.
+        let mut bindings = TWO_IN_THREE_OUT.to_vec();
+        if inspect {
+            bindings.push(Binding::ReadWrite);
+        }
+        let stage =
+            ComputeStage::of_shader(gpu, &format!("{label} geometry"), &compiled, &bindings)?;
+        if inspect {
+            inspected = Some(compiled);
+        }
+        Ok(stage)
+    };
+    let stages = Variants::build(variant)?;
+    let inspected = inspected.expect("both variants are built");
+    Ok((stages, layout, record, fused, inspected))
+}
+
+/// Primitive assembly straight from the vertex records, in both variants.
+fn assembly_part(
+    gpu: &Gpu,
+    label: &str,
+    vertex_record: &Record,
+    codes: VertexCodes,
+) -> Result<Variants, ProgramError> {
+    Variants::build(|inspect: bool| -> Result<ComputeStage, ProgramError> {
+        let text = if !inspect && codes == VertexCodes::Packed {
+            generate::packed_assembly_shader()
+        } else {
+            generate::assembly_shader(vertex_record, inspect)
+        };
+        let module = generated_module(naga::ShaderStage::Compute, &text, "primitive assembly")?;
+        ComputeStage::new(
+            gpu,
+            &format!("{label} assembly"),
+            None,
+            &module,
+            &ASSEMBLY[..if inspect { 6 } else { 5 }],
+        )
+    })
+}
+
+/// The compaction's passes: count, scan, scatter, and the count of a plain update.
+fn compaction_stages(gpu: &Gpu, label: &str) -> Result<[ComputeStage; 4], ProgramError> {
+    let stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
+        let module = generated_module(
+            naga::ShaderStage::Compute,
+            &generate::compaction_shader(phase),
+            phase,
+        )?;
+        ComputeStage::new(
+            gpu,
+            &format!("{label} {phase}"),
+            None,
+            &module,
+            &TWO_IN_THREE_OUT,
+        )
+    };
+    Ok([
+        stage("count")?,
+        stage("scan")?,
+        stage("scatter")?,
+        stage("count_packed")?,
+    ])
+}
+
 impl EmulatedProgram {
     /// The emulated program of a vertex shader, an optional geometry shader and a fragment
     /// shader, drawing `instances` instances into targets with `samples` samples per pixel.
@@ -529,156 +739,52 @@ impl EmulatedProgram {
         tuning: Tuning,
         layer_from: Option<&str>,
     ) -> Result<EmulatedProgram, ProgramError> {
-        let fragment = fragments[0];
-        let form = |prelude: String, epilogue: String| StageForm::Emulated {
-            prelude,
-            epilogue,
-            unroll: tuning.unroll_loops,
-        };
         let chain: Vec<&ParsedShader> = std::iter::once(vertex)
             .chain(geometry)
-            .chain(std::iter::once(fragment))
+            .chain(std::iter::once(fragments[0]))
             .collect();
         let plans = link(&chain)?;
-        // A check links with the same stages as the program's own fragment shader does.
-        for check in &fragments[1..] {
-            let mut chain = chain.clone();
-            *chain.last_mut().expect("a fragment stage") = check;
-            link(&chain)?;
-        }
-        // Each record carries only what the next stage reads.
-        let reads = |shader: &ParsedShader| -> Vec<String> {
-            shader
-                .declarations
-                .varyings(Direction::In)
-                .map(|input| input.key.clone())
-                .collect()
-        };
+        // Each record carries only what the next stage reads: the fragment stage's record
+        // what any of the fragment shaders reads.
         let fragment_reads: Vec<String> = fragments.iter().flat_map(|f| reads(f)).collect();
-        let vertex_readers = reads(geometry.unwrap_or(fragment));
-        let vertex_record = Record::of_read(&vertex.declarations, Direction::Out, |key| {
-            vertex_readers.iter().any(|k| k == key)
-        })
-        .map_err(|u| cannot_carry(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
-        // One thread runs every instance of its vertex where they share nothing but their
-        // inputs. Without a geometry stage, primitive assembly reads the vertices' code
-        // words, packed for all instances where one thread runs them all.
-        let fused = instances > 1 && vertex.declarations.private_globals.is_empty();
-        let codes = if geometry.is_some() {
-            VertexCodes::None
-        } else if fused && instances <= generate::PACKED_INSTANCES {
-            VertexCodes::Packed
-        } else {
-            VertexCodes::PerInstance
+        let vertex_readers = match geometry {
+            Some(geometry) => reads(geometry),
+            None => fragment_reads.clone(),
         };
-        let fused = fused && codes != VertexCodes::PerInstance;
-        let (prelude, epilogue) = generate::vertex_stage(
-            &vertex.declarations,
-            &vertex_record,
-            codes,
-            fused,
-            layer_from,
-        );
-        let vertex_compiled = vertex.compile(&plans[0], &form(prelude, epilogue))?;
-        let vertex_bindings = [
-            Binding::ReadOnly,
-            Binding::ReadWrite,
-            Binding::Uniform,
-            Binding::ReadWrite,
-            Binding::ReadWrite,
-        ];
-        let vertex_stage = ComputeStage::of_shader(
+        let vertex_part = VertexPart::build(
             gpu,
-            &format!("{label} vertex"),
-            &vertex_compiled,
-            &vertex_bindings[..if codes == VertexCodes::None { 3 } else { 5 }],
+            label,
+            vertex,
+            (&plans[0], tuning),
+            (instances, geometry.is_some(), layer_from),
+            &vertex_readers,
         )?;
-        let mut shaders = vec![vertex_compiled];
-        let mut geometry_fused = false;
-        let (geometry_stage, assembly, raster_record) = match geometry {
+        let mut shaders = vec![vertex_part.compiled];
+        let record = &vertex_part.record;
+        let (geometry_stage, assembly, raster_record, geometry_fused) = match geometry {
             Some(geometry) => {
-                let layout = geometry
-                    .geometry
-                    .clone()
-                    .expect("a parsed geometry shader has a layout");
-                if layout.input != InputPrimitive::Triangles {
-                    return Err(unsupported(
-                        &geometry.file,
-                        format!(
-                            "the scenes draw triangles, but this geometry shader takes {:?}",
-                            layout.input
-                        )
-                        .to_lowercase(),
-                    ));
-                }
-                if layout.output != OutputPrimitive::TriangleStrip {
-                    return Err(unsupported(
-                        &geometry.file,
-                        "the emulated geometry stage rasterises `triangle_strip` output only; points and line strips are not drawn".into(),
-                    ));
-                }
-                let record = Record::of_read(&geometry.declarations, Direction::Out, |key| {
-                    fragment_reads.iter().any(|k| k == key)
-                })
-                .map_err(|u| cannot_carry(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
-                // Invocations of one primitive run in one thread where nothing but their
-                // inputs is shared between them (see `generate::geometry_stage`).
-                let fused =
-                    layout.invocations > 1 && geometry.declarations.private_globals.is_empty();
-                geometry_fused = fused;
-                let variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
-                    let (prelude, epilogue) = generate::geometry_stage(
-                        &geometry.declarations,
-                        &layout,
-                        &vertex_record,
-                        &record,
-                        inspect,
-                        fused,
-                    );
-                    let compiled = geometry.compile(&plans[1], &form(prelude, epilogue))?;
-                    // An inspected stage also writes the emitted vertices' layers.
-                    let mut bindings = TWO_IN_THREE_OUT.to_vec();
-                    if inspect {
-                        bindings.push(Binding::ReadWrite);
-                    }
-                    let stage = ComputeStage::of_shader(
-                        gpu,
-                        &format!("{label} geometry"),
-                        &compiled,
-                        &bindings,
-                    )?;
-                    if inspect {
-                        shaders.push(compiled);
-                    }
-                    Ok(stage)
-                };
-                let stages = Variants::build(variant)?;
-                (Some((stages, layout, record.clone())), None, record)
+                let (stages, layout, out_record, fused, inspected) = geometry_part(
+                    gpu,
+                    label,
+                    geometry,
+                    (&plans[1], tuning),
+                    record,
+                    &fragment_reads,
+                )?;
+                shaders.push(inspected);
+                let stage = Some((stages, layout, out_record.clone()));
+                (stage, None, out_record, fused)
             }
             None => {
-                let variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
-                    let text = if !inspect && codes == VertexCodes::Packed {
-                        generate::packed_assembly_shader()
-                    } else {
-                        generate::assembly_shader(&vertex_record, inspect)
-                    };
-                    let module =
-                        generated_module(naga::ShaderStage::Compute, &text, "primitive assembly")?;
-                    ComputeStage::new(
-                        gpu,
-                        &format!("{label} assembly"),
-                        None,
-                        &module,
-                        &ASSEMBLY[..if inspect { 6 } else { 5 }],
-                    )
-                };
-                (None, Some(Variants::build(variant)?), vertex_record.clone())
+                let assembly = assembly_part(gpu, label, record, vertex_part.codes)?;
+                (None, Some(assembly), record.clone(), false)
             }
         };
         let raster_layout1 =
             generated_layout(gpu, label, &[Binding::ReadOnly], wgpu::ShaderStages::VERTEX);
         let mut rasters = Vec::new();
         for (index, fragment) in fragments.iter().enumerate() {
+            // A check links with the same stages as the program's own fragment shader does.
             let plan = if index == 0 {
                 plans.last().expect("a fragment plan").clone()
             } else {
@@ -698,40 +804,20 @@ impl EmulatedProgram {
             rasters.push(raster);
             shaders.push(compiled);
         }
-        let compaction_stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
-            let module = generated_module(
-                naga::ShaderStage::Compute,
-                &generate::compaction_shader(phase),
-                phase,
-            )?;
-            ComputeStage::new(
-                gpu,
-                &format!("{label} {phase}"),
-                None,
-                &module,
-                &TWO_IN_THREE_OUT,
-            )
-        };
-        let compaction = [
-            compaction_stage("count")?,
-            compaction_stage("scan")?,
-            compaction_stage("scatter")?,
-            compaction_stage("count_packed")?,
-        ];
         Ok(EmulatedProgram {
             label: label.to_owned(),
             shaders,
             instances,
             samples,
-            vertex: vertex_stage,
+            vertex: vertex_part.stage,
             raster_stride: raster_record.stride,
-            vertex_record,
+            vertex_record: vertex_part.record,
             geometry: geometry_stage,
             geometry_fused,
-            vertex_codes: codes,
-            vertex_fused: fused,
+            vertex_codes: vertex_part.codes,
+            vertex_fused: vertex_part.fused,
             assembly,
-            compaction,
+            compaction: compaction_stages(gpu, label)?,
             rasters,
             raster_layout1,
             chunk_limit: None,
@@ -1006,42 +1092,18 @@ impl EmulatedProgram {
                     )
                 });
                 // 1. The vertex shader, in dispatches the device can take.
-                let vertex_group0 = bind_group(
+                let vertex_buffers = [
+                    Some(&vertex_records),
+                    vertex_codes.as_ref(),
+                    vertex_layers.as_ref(),
+                ];
+                self.encode_vertices(
                     gpu,
-                    &self.label,
-                    &self.vertex.layout0,
-                    &self.vertex.slots0,
-                    &draw.values,
-                    &draw.textures,
+                    encoder,
+                    draw,
+                    (instance_base, instances),
+                    vertex_buffers,
                 )?;
-                // Threads are laid out (vertex, instance), in dispatches of as many vertices
-                // as the device takes in x.
-                let mesh_vertices = u64::from(draw.mesh.vertex_count);
-                let mut first = 0u64;
-                while first < mesh_vertices {
-                    let count = (mesh_vertices - first).min(max_threads);
-                    let uniform = Self::uniform(
-                        gpu,
-                        &[
-                            draw.mesh.vertex_count,
-                            instances,
-                            first as u32,
-                            instance_base,
-                        ],
-                    );
-                    let mut buffers = vec![&draw.mesh.vertices, &vertex_records, &uniform];
-                    buffers.extend(&vertex_codes);
-                    buffers.extend(&vertex_layers);
-                    let group1 = Self::group(gpu, &self.vertex.layout1, &buffers);
-                    let mut pass = encoder.begin_compute_pass(&Default::default());
-                    pass.set_pipeline(&self.vertex.pipeline);
-                    pass.set_bind_group(0, &vertex_group0, &[]);
-                    pass.set_bind_group(1, &group1, &[]);
-                    let rows = if self.vertex_fused { 1 } else { instances };
-                    pass.dispatch_workgroups(count.div_ceil(u64::from(WORKGROUP)) as u32, rows, 1);
-                    drop(pass);
-                    first += count;
-                }
                 mark(encoder, "vertex");
                 // 2. The geometry stage (or primitive assembly), compaction and 3. rasterisation,
                 // in chunks of primitives small enough for the device's buffers. The chunk's
@@ -1160,55 +1222,24 @@ impl EmulatedProgram {
                     let (vertex_source, group_counts, groups) =
                         match (&self.geometry, &self.assembly, &geometry_buffers) {
                             (Some((stages, layout, _)), _, Some((gs_vertices, gs_counts))) => {
-                                let stage = stages.get(inspect);
-                                let invocations = count * u64::from(layout.invocations);
-                                let first_invocation =
-                                    first_primitive * u64::from(layout.invocations);
-                                let uniform = Self::uniform(
+                                let range = PrimitiveRange {
+                                    first: first_primitive,
+                                    count,
+                                    primitives,
+                                    instances,
+                                };
+                                let buffers = [&vertex_records, gs_vertices, &triangles, gs_counts];
+                                let counts = self.encode_geometry(
                                     gpu,
-                                    &[
-                                        primitives as u32,
-                                        instances,
-                                        draw.mesh.vertex_count,
-                                        first_invocation as u32,
-                                        (first_invocation + invocations) as u32,
-                                        0,
-                                        layout.invocations,
-                                        0,
-                                    ],
-                                );
-                                let group0 = bind_group(
-                                    gpu,
-                                    &self.label,
-                                    &stage.layout0,
-                                    &stage.slots0,
-                                    &draw.values,
-                                    &draw.textures,
+                                    encoder,
+                                    draw,
+                                    (stages.get(inspect), layout),
+                                    range,
+                                    buffers,
+                                    gs_layers.as_ref(),
                                 )?;
-                                let mut buffers = vec![
-                                    &vertex_records,
-                                    &draw.mesh.indices,
-                                    gs_vertices,
-                                    &triangles,
-                                    gs_counts,
-                                    &uniform,
-                                ];
-                                buffers.extend(&gs_layers);
-                                let group1 = Self::group(gpu, &stage.layout1, &buffers);
-                                let mut pass = encoder.begin_compute_pass(&Default::default());
-                                let threads = invocations / self.invocations_per_thread();
-                                Self::dispatch(&mut pass, stage, &group0, &group1, threads);
-                                drop(pass);
                                 mark(encoder, "geometry");
-                                if inspect {
-                                    readbacks.push(Readback::copy(
-                                        gpu,
-                                        encoder,
-                                        ReadbackKind::Counts,
-                                        gs_counts,
-                                        invocations * 16,
-                                    ));
-                                }
+                                readbacks.extend(counts.filter(|_| inspect));
                                 (gs_vertices, gs_counts, self.groups(count, inspect))
                             }
                             (None, Some(stages), _) => {
@@ -1218,46 +1249,41 @@ impl EmulatedProgram {
                                 let from_records = inspect
                                     || (self.vertex_codes == VertexCodes::Packed && !packed);
                                 walk_slots = from_records;
-                                let stage = stages.get(from_records);
-                                let uniform = Self::uniform(
-                                    gpu,
-                                    &[
-                                        primitives as u32,
-                                        instances,
-                                        draw.mesh.vertex_count,
-                                        first_primitive as u32,
-                                        (first_primitive + count) as u32,
-                                        0,
-                                        0,
-                                        0,
-                                    ],
-                                );
                                 // A plain update classifies triangles by the vertices'
                                 // code words; an inspected one reads their records.
                                 let vertices = match (&vertex_codes, from_records) {
                                     (Some(codes), false) => codes,
                                     _ => &vertex_records,
                                 };
-                                let mut buffers = vec![
-                                    vertices,
-                                    &draw.mesh.indices,
-                                    &triangles,
-                                    &assembly_counts,
-                                    &uniform,
-                                ];
-                                if from_records {
-                                    buffers.extend(&vertex_layers);
-                                }
-                                let group1 = Self::group(gpu, &stage.layout1, &buffers);
                                 let (groups, threads) = if packed {
                                     (packed_groups, ranges)
                                 } else {
                                     let groups = self.groups(count, inspect);
                                     (groups, groups)
                                 };
-                                let mut pass = encoder.begin_compute_pass(&Default::default());
-                                Self::dispatch(&mut pass, stage, &empty, &group1, threads);
-                                drop(pass);
+                                let range = PrimitiveRange {
+                                    first: first_primitive,
+                                    count,
+                                    primitives,
+                                    instances,
+                                };
+                                let layers = vertex_layers.as_ref().filter(|_| from_records);
+                                let mut buffers = vec![
+                                    vertices,
+                                    &draw.mesh.indices,
+                                    &triangles,
+                                    &assembly_counts,
+                                ];
+                                buffers.extend(layers);
+                                self.encode_assembly(
+                                    gpu,
+                                    encoder,
+                                    draw,
+                                    (stages.get(from_records), &empty),
+                                    range,
+                                    &buffers,
+                                    threads,
+                                );
                                 mark(encoder, "assembly");
                                 if inspect {
                                     readbacks.push(Readback::copy(
@@ -1275,83 +1301,44 @@ impl EmulatedProgram {
                             }
                         };
                     if inspect {
-                        let group_size = self.group_size(true) as u32;
-                        readbacks.push(Readback::copy(
-                            gpu,
-                            encoder,
-                            ReadbackKind::Triangles { group_size },
-                            &triangles,
-                            slots * 16,
-                        ));
                         let layers = gs_layers
                             .as_ref()
                             .or(vertex_layers.as_ref())
                             .expect("an inspected update keeps its vertices' layers");
-                        readbacks.push(Readback::copy(
+                        readbacks.extend(self.inspected(
                             gpu,
                             encoder,
-                            ReadbackKind::Layers,
+                            (&triangles, slots),
                             layers,
-                            layers.size(),
-                        ));
-                        readbacks.push(Readback::copy(
-                            gpu,
-                            encoder,
-                            ReadbackKind::Vertices(self.raster_stride),
                             vertex_source,
-                            vertex_source.size(),
                         ));
                     }
                     // Compaction: each face's triangles as one run of indices, in GL's order, and
                     // the indexed indirect draw of each run.
-                    let chunk_threads = groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
-                    let compaction_uniform = Self::uniform(
+                    let faces = Faces {
+                        indices: &indices,
+                        arguments: &arguments,
+                    };
+                    self.encode_compaction(
                         gpu,
-                        &[
-                            groups as u32,
-                            chunk_threads as u32,
-                            self.group_size(inspect) as u32,
-                            0,
-                        ],
+                        encoder,
+                        &empty,
+                        [&triangles, group_counts, &counts],
+                        faces,
+                        (groups, walk_slots, inspect),
                     );
-                    {
-                        let mut pass = encoder.begin_compute_pass(&Default::default());
-                        let count = &self.compaction[if walk_slots { 0 } else { 3 }];
-                        let phases = [count, &self.compaction[1], &self.compaction[2]];
-                        for (phase, stage) in phases.into_iter().enumerate() {
-                            let group1 = Self::group(
-                                gpu,
-                                &stage.layout1,
-                                &[
-                                    &triangles,
-                                    group_counts,
-                                    &counts,
-                                    &indices,
-                                    &arguments,
-                                    &compaction_uniform,
-                                ],
-                            );
-                            let phase_threads = if phase == 1 { 6 } else { chunk_threads };
-                            Self::dispatch(&mut pass, stage, &empty, &group1, phase_threads);
-                        }
-                    }
                     mark(encoder, "compaction");
-                    let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
-                    let drawn = self.rasters.iter().zip(&raster_groups).zip(targets);
-                    for (((raster, group0), target), cleared) in drawn.zip(&mut cleared) {
-                        for layer in 0..6u32 {
-                            let load = std::mem::replace(&mut cleared[layer as usize], true);
-                            let mut pass =
-                                target.begin_layer_pass(encoder, layer, load, "emulated layer");
-                            pass.set_pipeline(&raster.pipeline);
-                            pass.set_bind_group(0, group0, &[]);
-                            pass.set_bind_group(1, &group1, &[]);
-                            pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-                            pass.draw_indexed_indirect(&arguments, u64::from(layer) * 20);
-                            drop(pass);
-                            target.end_layer_pass(encoder, layer);
-                        }
-                    }
+                    let faces = Faces {
+                        indices: &indices,
+                        arguments: &arguments,
+                    };
+                    self.encode_rasters(
+                        gpu,
+                        encoder,
+                        (targets, &raster_groups, &mut cleared),
+                        vertex_source,
+                        faces,
+                    );
                     mark(encoder, "raster");
                     first_primitive += count;
                 }
@@ -1365,6 +1352,255 @@ impl EmulatedProgram {
             }
         }
         Ok(readbacks)
+    }
+
+    /// The geometry shader over a `range` of primitives, writing `[records, gs vertices,
+    /// triangle slots, gs counts]` (and the emitted layers, when inspected); returns the copy
+    /// of the counts an inspected update reads.
+    #[allow(clippy::too_many_arguments)]
+    fn encode_geometry(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        draw: &EmulatedDraw<'_>,
+        (stage, layout): (&ComputeStage, &GeometryLayout),
+        range: PrimitiveRange,
+        [vertex_records, gs_vertices, triangles, gs_counts]: [&wgpu::Buffer; 4],
+        gs_layers: Option<&wgpu::Buffer>,
+    ) -> Result<Option<Readback>, BindError> {
+        let invocations = range.count * u64::from(layout.invocations);
+        let first_invocation = range.first * u64::from(layout.invocations);
+        let uniform = Self::uniform(
+            gpu,
+            &[
+                range.primitives as u32,
+                range.instances,
+                draw.mesh.vertex_count,
+                first_invocation as u32,
+                (first_invocation + invocations) as u32,
+                0,
+                layout.invocations,
+                0,
+            ],
+        );
+        let group0 = bind_group(
+            gpu,
+            &self.label,
+            &stage.layout0,
+            &stage.slots0,
+            &draw.values,
+            &draw.textures,
+        )?;
+        let mut buffers = vec![
+            vertex_records,
+            &draw.mesh.indices,
+            gs_vertices,
+            triangles,
+            gs_counts,
+            &uniform,
+        ];
+        buffers.extend(gs_layers);
+        let group1 = Self::group(gpu, &stage.layout1, &buffers);
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        let threads = invocations / self.invocations_per_thread();
+        Self::dispatch(&mut pass, stage, &group0, &group1, threads);
+        drop(pass);
+        Ok(gs_layers.map(|_| {
+            Readback::copy(
+                gpu,
+                encoder,
+                ReadbackKind::Counts,
+                gs_counts,
+                invocations * 16,
+            )
+        }))
+    }
+
+    /// Primitive assembly of `draw` over a `range` of primitives in `threads` threads,
+    /// from and into `buffers` (vertices, indices, triangle slots, group counts, then the
+    /// vertices' layers when from the records); the range's uniform goes after the counts.
+    #[allow(clippy::too_many_arguments)]
+    fn encode_assembly(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        draw: &EmulatedDraw<'_>,
+        (stage, empty): (&ComputeStage, &wgpu::BindGroup),
+        range: PrimitiveRange,
+        buffers: &[&wgpu::Buffer],
+        threads: u64,
+    ) {
+        let uniform = Self::uniform(
+            gpu,
+            &[
+                range.primitives as u32,
+                range.instances,
+                draw.mesh.vertex_count,
+                range.first as u32,
+                (range.first + range.count) as u32,
+                0,
+                0,
+                0,
+            ],
+        );
+        let mut group = buffers[..4].to_vec();
+        group.push(&uniform);
+        group.extend(&buffers[4..]);
+        let group1 = Self::group(gpu, &stage.layout1, &group);
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        Self::dispatch(&mut pass, stage, empty, &group1, threads);
+    }
+
+    /// The vertex shader over one group of instances of `draw`, writing `buffers`: the
+    /// records and, where the program has them, the vertices' code words and layers.
+    fn encode_vertices(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        draw: &EmulatedDraw<'_>,
+        (instance_base, instances): (u32, u32),
+        buffers: [Option<&wgpu::Buffer>; 3],
+    ) -> Result<(), BindError> {
+        let max_threads =
+            u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
+        let vertex_group0 = bind_group(
+            gpu,
+            &self.label,
+            &self.vertex.layout0,
+            &self.vertex.slots0,
+            &draw.values,
+            &draw.textures,
+        )?;
+        // Threads are laid out (vertex, instance), in dispatches of as many vertices as the
+        // device takes in x.
+        let mesh_vertices = u64::from(draw.mesh.vertex_count);
+        let mut first = 0u64;
+        while first < mesh_vertices {
+            let count = (mesh_vertices - first).min(max_threads);
+            let uniform = Self::uniform(
+                gpu,
+                &[
+                    draw.mesh.vertex_count,
+                    instances,
+                    first as u32,
+                    instance_base,
+                ],
+            );
+            let mut group = vec![&draw.mesh.vertices];
+            group.extend(buffers[0]);
+            group.push(&uniform);
+            group.extend(buffers[1..].iter().flatten());
+            let group1 = Self::group(gpu, &self.vertex.layout1, &group);
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&self.vertex.pipeline);
+            pass.set_bind_group(0, &vertex_group0, &[]);
+            pass.set_bind_group(1, &group1, &[]);
+            let rows = if self.vertex_fused { 1 } else { instances };
+            pass.dispatch_workgroups(count.div_ceil(u64::from(WORKGROUP)) as u32, rows, 1);
+            drop(pass);
+            first += count;
+        }
+        Ok(())
+    }
+
+    /// What an inspected update copies back for the report: the `triangles` of a chunk's
+    /// `slots`, the emitted vertices' `layers`, and the vertex records the faces draw.
+    fn inspected(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        (triangles, slots): (&wgpu::Buffer, u64),
+        layers: &wgpu::Buffer,
+        vertex_source: &wgpu::Buffer,
+    ) -> [Readback; 3] {
+        let group_size = self.group_size(true) as u32;
+        [
+            Readback::copy(
+                gpu,
+                encoder,
+                ReadbackKind::Triangles { group_size },
+                triangles,
+                slots * 16,
+            ),
+            Readback::copy(gpu, encoder, ReadbackKind::Layers, layers, layers.size()),
+            Readback::copy(
+                gpu,
+                encoder,
+                ReadbackKind::Vertices(self.raster_stride),
+                vertex_source,
+                vertex_source.size(),
+            ),
+        ]
+    }
+
+    /// The compaction of a chunk's `groups` (`[triangles, group counts, counts]`) into each
+    /// face's run of indices and its indirect draw; `walk_slots` where the groups carry no
+    /// packed per-layer counts.
+    fn encode_compaction(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        empty: &wgpu::BindGroup,
+        [triangles, group_counts, counts]: [&wgpu::Buffer; 3],
+        faces: Faces<'_>,
+        (groups, walk_slots, inspect): (u64, bool, bool),
+    ) {
+        let chunk_threads = groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
+        let compaction_uniform = Self::uniform(
+            gpu,
+            &[
+                groups as u32,
+                chunk_threads as u32,
+                self.group_size(inspect) as u32,
+                0,
+            ],
+        );
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        let count = &self.compaction[if walk_slots { 0 } else { 3 }];
+        let phases = [count, &self.compaction[1], &self.compaction[2]];
+        for (phase, stage) in phases.into_iter().enumerate() {
+            let group1 = Self::group(
+                gpu,
+                &stage.layout1,
+                &[
+                    triangles,
+                    group_counts,
+                    counts,
+                    faces.indices,
+                    faces.arguments,
+                    &compaction_uniform,
+                ],
+            );
+            let phase_threads = if phase == 1 { 6 } else { chunk_threads };
+            Self::dispatch(&mut pass, stage, empty, &group1, phase_threads);
+        }
+    }
+
+    /// Each face of each target drawn from `vertex_source` through its fragment shader; a
+    /// layer's first pass clears it (`cleared` remembers which have been).
+    fn encode_rasters(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        (targets, groups0, cleared): (&[&Target], &[wgpu::BindGroup], &mut [[bool; 6]]),
+        vertex_source: &wgpu::Buffer,
+        faces: Faces<'_>,
+    ) {
+        let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
+        let drawn = self.rasters.iter().zip(groups0).zip(targets);
+        for (((raster, group0), target), cleared) in drawn.zip(cleared) {
+            for layer in 0..6u32 {
+                let load = std::mem::replace(&mut cleared[layer as usize], true);
+                let mut pass = target.begin_layer_pass(encoder, layer, load, "emulated layer");
+                pass.set_pipeline(&raster.pipeline);
+                pass.set_bind_group(0, group0, &[]);
+                pass.set_bind_group(1, &group1, &[]);
+                pass.set_index_buffer(faces.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed_indirect(faces.arguments, u64::from(layer) * 20);
+                drop(pass);
+                target.end_layer_pass(encoder, layer);
+            }
+        }
     }
 
     fn invocations(&self) -> u64 {
