@@ -314,6 +314,37 @@ pub struct EmulatedDraw<'a> {
     pub textures: HashMap<&'static str, BoundTexture<'a>>,
 }
 
+/// How a group of instances of a draw is cut into chunks of primitives, with the chunk's
+/// scratch buffers (see [`EmulatedProgram::chunk_plan`]).
+struct ChunkPlan {
+    /// Primitives per chunk, and in the group.
+    chunk: u64,
+    total_primitives: u64,
+    /// Packed assembly's ranges per instance and groups in all.
+    ranges: u64,
+    packed_groups: u64,
+    /// Whether packed assembly takes the whole draw in one chunk.
+    packs: bool,
+    /// The geometry stage's vertices and counts.
+    geometry_buffers: Option<(wgpu::Buffer, wgpu::Buffer)>,
+    gs_layers: Option<wgpu::Buffer>,
+    triangles: wgpu::Buffer,
+    counts: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    arguments: wgpu::Buffer,
+    assembly_counts: wgpu::Buffer,
+}
+
+/// What every chunk of a group of instances reads: the vertex stage's buffers (see
+/// [`EmulatedProgram::vertex_buffers`]), the rasters' group 0, and an empty group.
+struct GroupBuffers {
+    records: wgpu::Buffer,
+    codes: Option<wgpu::Buffer>,
+    layers: Option<wgpu::Buffer>,
+    raster_groups: Vec<wgpu::BindGroup>,
+    empty: wgpu::BindGroup,
+}
+
 /// A range of a draw's primitives, and the draw's primitives and instances of this group.
 #[derive(Clone, Copy)]
 struct PrimitiveRange {
@@ -1039,8 +1070,6 @@ impl EmulatedProgram {
         // own: six clearing passes took 1.4-1.8 ms of an update on lavapipe at 256x256.
         let mut cleared = vec![[false; 6]; targets.len()];
 
-        let max_threads =
-            u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
         let mut readbacks: Vec<Readback> = Vec::new();
         let binding_limit = gpu
             .limits
@@ -1068,29 +1097,8 @@ impl EmulatedProgram {
                 let instances = group.min(self.instances - instance_base);
                 let vertices = u64::from(draw.mesh.vertex_count) * u64::from(instances);
                 let primitives = u64::from(draw.mesh.index_count / 3);
-                let vertex_records = self.scratch(
-                    gpu,
-                    "vertex records",
-                    vertices * u64::from(self.vertex_record.stride) * 4,
-                    wgpu::BufferUsages::empty(),
-                );
-                let code_bytes = match self.vertex_codes {
-                    VertexCodes::None => None,
-                    VertexCodes::PerInstance => Some(vertices * 4),
-                    VertexCodes::Packed => Some(u64::from(draw.mesh.vertex_count) * 8),
-                };
-                let vertex_codes = code_bytes.map(|bytes| {
-                    self.scratch(gpu, "vertex codes", bytes, wgpu::BufferUsages::empty())
-                });
-                // With codes, the vertices' layers as written, for an inspected update.
-                let vertex_layers = code_bytes.map(|_| {
-                    self.scratch(
-                        gpu,
-                        "vertex layers",
-                        vertices * 4,
-                        wgpu::BufferUsages::empty(),
-                    )
-                });
+                let (vertex_records, vertex_codes, vertex_layers) =
+                    self.vertex_buffers(gpu, draw, vertices);
                 // 1. The vertex shader, in dispatches the device can take.
                 let vertex_buffers = [
                     Some(&vertex_records),
@@ -1108,239 +1116,38 @@ impl EmulatedProgram {
                 // 2. The geometry stage (or primitive assembly), compaction and 3. rasterisation,
                 // in chunks of primitives small enough for the device's buffers. The chunk's
                 // buffers are allocated once and reused, so memory stays bounded by one chunk.
-                let raster_groups = self
-                    .rasters
-                    .iter()
-                    .take(targets.len())
-                    .map(|raster| {
-                        bind_group(
-                            gpu,
-                            &self.label,
-                            &raster.layout0,
-                            &raster.slots0,
-                            &draw.values,
-                            &draw.textures,
-                        )
-                    })
-                    .collect::<Result<Vec<_>, _>>()?;
-                let total_primitives = primitives * u64::from(instances);
-                // A chunk's threads fit one dispatch: one per GS invocation (or per primitive,
-                // fused), or one per range of primitives in primitive assembly.
-                let primitives_per_dispatch = match &self.geometry {
-                    Some(_) => max_threads * self.invocations_per_thread() / self.invocations(),
-                    None => max_threads * u64::from(generate::ASSEMBLY_RANGE),
+                let raster_groups = self.raster_groups(gpu, draw, targets.len())?;
+                let plan = self.chunk_plan(gpu, (primitives, instances), inspect, binding_limit);
+                let group = GroupBuffers {
+                    records: vertex_records,
+                    codes: vertex_codes,
+                    layers: vertex_layers,
+                    raster_groups,
+                    empty: gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                        label: None,
+                        layout: &self.compaction[0].layout0,
+                        entries: &[],
+                    }),
                 };
-                let chunk = self
-                    .chunk_primitives(gpu)
-                    .min(primitives_per_dispatch)
-                    .min(total_primitives.max(1));
-                // Compaction walks groups: geometry-stage threads or invocations, or ranges of
-                // primitives. The buffers fit either kind of update.
-                // Packed assembly takes the whole draw in one chunk, in groups rounded up to
-                // whole ranges per instance; where those would not fit one binding, the
-                // draw goes in chunks assembled from the records.
-                let ranges = primitives.div_ceil(u64::from(generate::ASSEMBLY_RANGE));
-                let packed_groups = u64::from(instances) * ranges;
-                let packs = self.vertex_codes == VertexCodes::Packed
-                    && chunk >= total_primitives
-                    && packed_groups * u64::from(generate::ASSEMBLY_RANGE) * 16 <= binding_limit;
-                let chunk_groups = if packs {
-                    self.groups(chunk, true).max(packed_groups)
-                } else {
-                    self.groups(chunk, true)
-                };
-                let chunk_slots = chunk_groups * self.group_size(true);
-                let chunk_invocations = chunk * self.invocations();
-                let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
-                    (
-                        self.scratch(
-                            gpu,
-                            "gs vertices",
-                            chunk_invocations
-                                * u64::from(layout.max_vertices)
-                                * u64::from(record.stride)
-                                * 4,
-                            wgpu::BufferUsages::empty(),
-                        ),
-                        self.scratch(
-                            gpu,
-                            "gs counts",
-                            chunk_invocations * 16,
-                            wgpu::BufferUsages::empty(),
-                        ),
-                    )
-                });
-                // An inspected geometry stage also writes every emitted vertex's layer.
-                let gs_layers = match (&self.geometry, inspect) {
-                    (Some((_, layout, _)), true) => Some(self.scratch(
-                        gpu,
-                        "gs layers",
-                        chunk_invocations * u64::from(layout.max_vertices) * 4,
-                        wgpu::BufferUsages::empty(),
-                    )),
-                    _ => None,
-                };
-                let triangles = self.scratch(
-                    gpu,
-                    "triangle slots",
-                    chunk_slots * 16,
-                    wgpu::BufferUsages::empty(),
-                );
-                let threads = chunk_groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
-                let counts = self.scratch(
-                    gpu,
-                    "compaction counts",
-                    threads * 6 * 4,
-                    wgpu::BufferUsages::empty(),
-                );
-                let indices = self.scratch(
-                    gpu,
-                    "face indices",
-                    chunk_slots * 12,
-                    wgpu::BufferUsages::INDEX,
-                );
-                let arguments =
-                    self.scratch(gpu, "indirect draws", 6 * 20, wgpu::BufferUsages::INDIRECT);
-                let assembly_counts = self.scratch(
-                    gpu,
-                    "assembly counts",
-                    chunk_groups * 16,
-                    wgpu::BufferUsages::empty(),
-                );
-                let empty = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: None,
-                    layout: &self.compaction[0].layout0,
-                    entries: &[],
-                });
-                let mut first_primitive = 0u64;
-                while first_primitive < total_primitives {
-                    let count = (total_primitives - first_primitive).min(chunk);
-                    let slots = self.groups(count, inspect) * self.group_size(inspect);
-                    // Whether the compaction counts by walking the slots (an inspected update's
-                    // groups carry no packed per-layer counts).
-                    let mut walk_slots = inspect;
-                    let (vertex_source, group_counts, groups) =
-                        match (&self.geometry, &self.assembly, &geometry_buffers) {
-                            (Some((stages, layout, _)), _, Some((gs_vertices, gs_counts))) => {
-                                let range = PrimitiveRange {
-                                    first: first_primitive,
-                                    count,
-                                    primitives,
-                                    instances,
-                                };
-                                let buffers = [&vertex_records, gs_vertices, &triangles, gs_counts];
-                                let counts = self.encode_geometry(
-                                    gpu,
-                                    encoder,
-                                    draw,
-                                    (stages.get(inspect), layout),
-                                    range,
-                                    buffers,
-                                    gs_layers.as_ref(),
-                                )?;
-                                mark(encoder, "geometry");
-                                readbacks.extend(counts.filter(|_| inspect));
-                                (gs_vertices, gs_counts, self.groups(count, inspect))
-                            }
-                            (None, Some(stages), _) => {
-                                // Packed codes cover the whole draw in one dispatch; a draw
-                                // in chunks is assembled from the records, as inspected.
-                                let packed = packs && !inspect;
-                                let from_records = inspect
-                                    || (self.vertex_codes == VertexCodes::Packed && !packed);
-                                walk_slots = from_records;
-                                // A plain update classifies triangles by the vertices'
-                                // code words; an inspected one reads their records.
-                                let vertices = match (&vertex_codes, from_records) {
-                                    (Some(codes), false) => codes,
-                                    _ => &vertex_records,
-                                };
-                                let (groups, threads) = if packed {
-                                    (packed_groups, ranges)
-                                } else {
-                                    let groups = self.groups(count, inspect);
-                                    (groups, groups)
-                                };
-                                let range = PrimitiveRange {
-                                    first: first_primitive,
-                                    count,
-                                    primitives,
-                                    instances,
-                                };
-                                let layers = vertex_layers.as_ref().filter(|_| from_records);
-                                let mut buffers = vec![
-                                    vertices,
-                                    &draw.mesh.indices,
-                                    &triangles,
-                                    &assembly_counts,
-                                ];
-                                buffers.extend(layers);
-                                self.encode_assembly(
-                                    gpu,
-                                    encoder,
-                                    draw,
-                                    (stages.get(from_records), &empty),
-                                    range,
-                                    &buffers,
-                                    threads,
-                                );
-                                mark(encoder, "assembly");
-                                if inspect {
-                                    readbacks.push(Readback::copy(
-                                        gpu,
-                                        encoder,
-                                        ReadbackKind::GroupCounts,
-                                        &assembly_counts,
-                                        groups * 16,
-                                    ));
-                                }
-                                (&vertex_records, &assembly_counts, groups)
-                            }
-                            _ => {
-                                unreachable!("a program has a geometry stage or primitive assembly")
-                            }
-                        };
-                    if inspect {
-                        let layers = gs_layers
-                            .as_ref()
-                            .or(vertex_layers.as_ref())
-                            .expect("an inspected update keeps its vertices' layers");
-                        readbacks.extend(self.inspected(
-                            gpu,
-                            encoder,
-                            (&triangles, slots),
-                            layers,
-                            vertex_source,
-                        ));
-                    }
-                    // Compaction: each face's triangles as one run of indices, in GL's order, and
-                    // the indexed indirect draw of each run.
-                    let faces = Faces {
-                        indices: &indices,
-                        arguments: &arguments,
+                let mut first = 0u64;
+                while first < plan.total_primitives {
+                    let range = PrimitiveRange {
+                        first,
+                        count: (plan.total_primitives - first).min(plan.chunk),
+                        primitives,
+                        instances,
                     };
-                    self.encode_compaction(
+                    let out = (&mut readbacks, cleared.as_mut_slice());
+                    self.encode_chunk(
                         gpu,
                         encoder,
-                        &empty,
-                        [&triangles, group_counts, &counts],
-                        faces,
-                        (groups, walk_slots, inspect),
-                    );
-                    mark(encoder, "compaction");
-                    let faces = Faces {
-                        indices: &indices,
-                        arguments: &arguments,
-                    };
-                    self.encode_rasters(
-                        gpu,
-                        encoder,
-                        (targets, &raster_groups, &mut cleared),
-                        vertex_source,
-                        faces,
-                    );
-                    mark(encoder, "raster");
-                    first_primitive += count;
+                        (draw, targets, inspect),
+                        (&plan, range),
+                        &group,
+                        out,
+                        &mut mark,
+                    )?;
+                    first += range.count;
                 }
             }
         }
@@ -1449,6 +1256,295 @@ impl EmulatedProgram {
         let group1 = Self::group(gpu, &stage.layout1, &group);
         let mut pass = encoder.begin_compute_pass(&Default::default());
         Self::dispatch(&mut pass, stage, empty, &group1, threads);
+    }
+
+    /// How a group of instances of a draw goes in chunks of primitives, and the chunk's
+    /// scratch buffers (allocated once and reused, so memory stays bounded by one chunk).
+    fn chunk_plan(
+        &self,
+        gpu: &Gpu,
+        (primitives, instances): (u64, u32),
+        inspect: bool,
+        binding_limit: u64,
+    ) -> ChunkPlan {
+        let max_threads =
+            u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
+        let total_primitives = primitives * u64::from(instances);
+        // A chunk's threads fit one dispatch: one per GS invocation (or per primitive,
+        // fused), or one per range of primitives in primitive assembly.
+        let primitives_per_dispatch = match &self.geometry {
+            Some(_) => max_threads * self.invocations_per_thread() / self.invocations(),
+            None => max_threads * u64::from(generate::ASSEMBLY_RANGE),
+        };
+        let chunk = self
+            .chunk_primitives(gpu)
+            .min(primitives_per_dispatch)
+            .min(total_primitives.max(1));
+        // Compaction walks groups: geometry-stage threads or invocations, or ranges of
+        // primitives. The buffers fit either kind of update.
+        // Packed assembly takes the whole draw in one chunk, in groups rounded up to
+        // whole ranges per instance; where those would not fit one binding, the
+        // draw goes in chunks assembled from the records.
+        let ranges = primitives.div_ceil(u64::from(generate::ASSEMBLY_RANGE));
+        let packed_groups = u64::from(instances) * ranges;
+        let packs = self.vertex_codes == VertexCodes::Packed
+            && chunk >= total_primitives
+            && packed_groups * u64::from(generate::ASSEMBLY_RANGE) * 16 <= binding_limit;
+        let chunk_groups = if packs {
+            self.groups(chunk, true).max(packed_groups)
+        } else {
+            self.groups(chunk, true)
+        };
+        let chunk_slots = chunk_groups * self.group_size(true);
+        let chunk_invocations = chunk * self.invocations();
+        let geometry_buffers = self.geometry.as_ref().map(|(_, layout, record)| {
+            (
+                self.scratch(
+                    gpu,
+                    "gs vertices",
+                    chunk_invocations
+                        * u64::from(layout.max_vertices)
+                        * u64::from(record.stride)
+                        * 4,
+                    wgpu::BufferUsages::empty(),
+                ),
+                self.scratch(
+                    gpu,
+                    "gs counts",
+                    chunk_invocations * 16,
+                    wgpu::BufferUsages::empty(),
+                ),
+            )
+        });
+        // An inspected geometry stage also writes every emitted vertex's layer.
+        let gs_layers = match (&self.geometry, inspect) {
+            (Some((_, layout, _)), true) => Some(self.scratch(
+                gpu,
+                "gs layers",
+                chunk_invocations * u64::from(layout.max_vertices) * 4,
+                wgpu::BufferUsages::empty(),
+            )),
+            _ => None,
+        };
+        let triangles = self.scratch(
+            gpu,
+            "triangle slots",
+            chunk_slots * 16,
+            wgpu::BufferUsages::empty(),
+        );
+        let threads = chunk_groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
+        let counts = self.scratch(
+            gpu,
+            "compaction counts",
+            threads * 6 * 4,
+            wgpu::BufferUsages::empty(),
+        );
+        let indices = self.scratch(
+            gpu,
+            "face indices",
+            chunk_slots * 12,
+            wgpu::BufferUsages::INDEX,
+        );
+        let arguments = self.scratch(gpu, "indirect draws", 6 * 20, wgpu::BufferUsages::INDIRECT);
+        let assembly_counts = self.scratch(
+            gpu,
+            "assembly counts",
+            chunk_groups * 16,
+            wgpu::BufferUsages::empty(),
+        );
+        ChunkPlan {
+            chunk,
+            total_primitives,
+            ranges,
+            packed_groups,
+            packs,
+            geometry_buffers,
+            gs_layers,
+            triangles,
+            counts,
+            indices,
+            arguments,
+            assembly_counts,
+        }
+    }
+
+    /// One chunk of a group of instances: the geometry stage (or primitive assembly), the
+    /// inspected read-backs, the compaction and the rasters into `targets`.
+    #[allow(clippy::too_many_arguments)]
+    fn encode_chunk(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        (draw, targets, inspect): (&EmulatedDraw<'_>, &[&Target], bool),
+        (plan, range): (&ChunkPlan, PrimitiveRange),
+        group: &GroupBuffers,
+        (readbacks, cleared): (&mut Vec<Readback>, &mut [[bool; 6]]),
+        mark: &mut dyn FnMut(&mut wgpu::CommandEncoder, &'static str),
+    ) -> Result<(), BindError> {
+        let slots = self.groups(range.count, inspect) * self.group_size(inspect);
+        // Whether the compaction counts by walking the slots (an inspected update's
+        // groups carry no packed per-layer counts).
+        let mut walk_slots = inspect;
+        let (vertex_source, group_counts, groups) =
+            match (&self.geometry, &self.assembly, &plan.geometry_buffers) {
+                (Some((stages, layout, _)), _, Some((gs_vertices, gs_counts))) => {
+                    let buffers = [&group.records, gs_vertices, &plan.triangles, gs_counts];
+                    let counts = self.encode_geometry(
+                        gpu,
+                        encoder,
+                        draw,
+                        (stages.get(inspect), layout),
+                        range,
+                        buffers,
+                        plan.gs_layers.as_ref(),
+                    )?;
+                    mark(encoder, "geometry");
+                    readbacks.extend(counts.filter(|_| inspect));
+                    (gs_vertices, gs_counts, self.groups(range.count, inspect))
+                }
+                (None, Some(stages), _) => {
+                    // Packed codes cover the whole draw in one dispatch; a draw
+                    // in chunks is assembled from the records, as inspected.
+                    let packed = plan.packs && !inspect;
+                    let from_records =
+                        inspect || (self.vertex_codes == VertexCodes::Packed && !packed);
+                    walk_slots = from_records;
+                    // A plain update classifies triangles by the vertices'
+                    // code words; an inspected one reads their records.
+                    let vertices = match (&group.codes, from_records) {
+                        (Some(codes), false) => codes,
+                        _ => &group.records,
+                    };
+                    let (groups, threads) = if packed {
+                        (plan.packed_groups, plan.ranges)
+                    } else {
+                        let groups = self.groups(range.count, inspect);
+                        (groups, groups)
+                    };
+                    let layers = group.layers.as_ref().filter(|_| from_records);
+                    let mut buffers = vec![
+                        vertices,
+                        &draw.mesh.indices,
+                        &plan.triangles,
+                        &plan.assembly_counts,
+                    ];
+                    buffers.extend(layers);
+                    self.encode_assembly(
+                        gpu,
+                        encoder,
+                        draw,
+                        (stages.get(from_records), &group.empty),
+                        range,
+                        &buffers,
+                        threads,
+                    );
+                    mark(encoder, "assembly");
+                    if inspect {
+                        readbacks.push(Readback::copy(
+                            gpu,
+                            encoder,
+                            ReadbackKind::GroupCounts,
+                            &plan.assembly_counts,
+                            groups * 16,
+                        ));
+                    }
+                    (&group.records, &plan.assembly_counts, groups)
+                }
+                _ => {
+                    unreachable!("a program has a geometry stage or primitive assembly")
+                }
+            };
+        if inspect {
+            let layers = plan
+                .gs_layers
+                .as_ref()
+                .or(group.layers.as_ref())
+                .expect("an inspected update keeps its vertices' layers");
+            readbacks.extend(self.inspected(
+                gpu,
+                encoder,
+                (&plan.triangles, slots),
+                layers,
+                vertex_source,
+            ));
+        }
+        // Compaction: each face's triangles as one run of indices, in GL's order, and
+        // the indexed indirect draw of each run.
+        let faces = Faces {
+            indices: &plan.indices,
+            arguments: &plan.arguments,
+        };
+        self.encode_compaction(
+            gpu,
+            encoder,
+            &group.empty,
+            [&plan.triangles, group_counts, &plan.counts],
+            faces,
+            (groups, walk_slots, inspect),
+        );
+        mark(encoder, "compaction");
+        let faces = Faces {
+            indices: &plan.indices,
+            arguments: &plan.arguments,
+        };
+        self.encode_rasters(
+            gpu,
+            encoder,
+            (targets, &group.raster_groups, cleared),
+            vertex_source,
+            faces,
+        );
+        mark(encoder, "raster");
+        Ok(())
+    }
+
+    /// The scratch buffers the vertex stage writes for `vertices` vertices of `draw`: the
+    /// records and, where primitive assembly reads them, the code words and the layers.
+    fn vertex_buffers(
+        &self,
+        gpu: &Gpu,
+        draw: &EmulatedDraw<'_>,
+        vertices: u64,
+    ) -> (wgpu::Buffer, Option<wgpu::Buffer>, Option<wgpu::Buffer>) {
+        let none = wgpu::BufferUsages::empty();
+        let records = self.scratch(
+            gpu,
+            "vertex records",
+            vertices * u64::from(self.vertex_record.stride) * 4,
+            none,
+        );
+        let code_bytes = match self.vertex_codes {
+            VertexCodes::None => None,
+            VertexCodes::PerInstance => Some(vertices * 4),
+            VertexCodes::Packed => Some(u64::from(draw.mesh.vertex_count) * 8),
+        };
+        let codes = code_bytes.map(|bytes| self.scratch(gpu, "vertex codes", bytes, none));
+        // With codes, the vertices' layers as written, for an inspected update.
+        let layers = code_bytes.map(|_| self.scratch(gpu, "vertex layers", vertices * 4, none));
+        (records, codes, layers)
+    }
+
+    /// Group 0 of the first `count` rasters (the fragment shaders' resources) for `draw`.
+    fn raster_groups(
+        &self,
+        gpu: &Gpu,
+        draw: &EmulatedDraw<'_>,
+        count: usize,
+    ) -> Result<Vec<wgpu::BindGroup>, BindError> {
+        self.rasters
+            .iter()
+            .take(count)
+            .map(|raster| {
+                bind_group(
+                    gpu,
+                    &self.label,
+                    &raster.layout0,
+                    &raster.slots0,
+                    &draw.values,
+                    &draw.textures,
+                )
+            })
+            .collect()
     }
 
     /// The vertex shader over one group of instances of `draw`, writing `buffers`: the
