@@ -8,5 +8,6 @@ pub mod bench;
 pub mod compare;
 pub mod frontend;
 pub mod grading;
+pub mod image;
 pub mod render;
 pub mod report;

@@ -5,7 +5,6 @@
 use std::path::{Path, PathBuf};
 
 use shadergrade::grading::corpus::{self, Case};
-use shadergrade::grading::task::Method;
 use shadergrade::grading::{Expected, Grader, GraderData, Status, TaskSpec};
 use shadergrade::render::emulate::Tuning;
 use shadergrade::render::BackendChoice;
@@ -134,7 +133,7 @@ fn unrolling_changes_no_picture_in_the_corpus() {
         let Some(cases) = corpus::cases(&folder).unwrap() else {
             continue;
         };
-        if task.method != Method::Layered {
+        if task.method.layered().is_none() {
             continue;
         }
         for case in &cases {

@@ -113,7 +113,8 @@ struct BenchArgs {
     /// Timed runs per measurement, after one warm-up run.
     #[arg(long, default_value_t = 5)]
     runs: u32,
-    /// Only these methods (six_passes, gs_18_vertices, gs_invocations, instancing_gs, instancing_vs_layer).
+    /// Only these methods (six_passes, and each task's `bench` name: gs_18_vertices,
+    /// gs_invocations, instancing_gs, instancing_vs_layer).
     #[arg(long = "method")]
     methods: Vec<String>,
     /// The shaders to time (default: the reference solutions).

@@ -15,7 +15,8 @@ use std::time::Instant;
 use glam::{Mat4, Vec3};
 
 use crate::frontend::{self, InputLimits, ParsedShader, Stage};
-use crate::grading::GraderData;
+use crate::grading::task::{ProgramSpec, ShaderRef};
+use crate::grading::{GraderData, TaskSpec};
 use crate::render::clock::StageClock;
 use crate::render::emulate::{EmulatedDraw, EmulatedProgram, Tuning};
 use crate::render::mesh::Mesh;
@@ -26,14 +27,8 @@ use crate::render::target::upload;
 use crate::render::textures::checker;
 use crate::render::{Gpu, Program, ProgramError, Target};
 
-/// The methods, in the lab's order, with their names in the JSON.
-pub const METHODS: [&str; 5] = [
-    "six_passes",
-    "gs_18_vertices",
-    "gs_invocations",
-    "instancing_gs",
-    "instancing_vs_layer",
-];
+/// The name of the baseline: the surroundings' object program, six cameras, six passes.
+pub const SIX_PASSES: &str = "six_passes";
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct BenchConfig {
@@ -42,6 +37,7 @@ pub struct BenchConfig {
     /// Samples per pixel (1 or 4).
     pub samples: Vec<u32>,
     pub runs: u32,
+    /// The methods by name (see [`methods`]); none means all of them.
     pub methods: Vec<String>,
     /// Also time each stage of every update on its own (see [`StageClock`]).
     pub stages: bool,
@@ -54,7 +50,7 @@ impl Default for BenchConfig {
             sizes: vec![256],
             samples: vec![1],
             runs: 5,
-            methods: METHODS.iter().map(|m| m.to_string()).collect(),
+            methods: Vec::new(),
             stages: false,
         }
     }
@@ -99,6 +95,8 @@ pub enum BenchError {
     },
     #[error("cannot read {path}: {message}")]
     Shader { path: String, message: String },
+    #[error("cannot read the tasks")]
+    Tasks(#[source] Box<crate::grading::data::DataError>),
     #[error("unknown method `{name}`; the methods are {known}")]
     UnknownMethod { name: String, known: String },
     #[error("{0}")]
@@ -176,15 +174,96 @@ pub fn six_spheres(triangles: u32) -> Mesh {
     mesh
 }
 
-fn parse(path: &Path) -> Result<ParsedShader, BenchError> {
-    let limits = InputLimits::default();
-    let error = |message: String| BenchError::Shader {
-        path: path.display().to_string(),
-        message,
+/// A method as `grade bench` times it, read from the task files.
+#[derive(Clone, Debug)]
+pub struct BenchMethod {
+    /// Its name in the JSON: [`SIX_PASSES`], or the task's `bench`.
+    pub name: String,
+    program: ProgramSpec,
+    /// Instances per draw of a layered method; None for the six passes.
+    layered: Option<u32>,
+}
+
+/// The methods in the lab's order: the six passes (the surroundings' object program of the
+/// first timed task), then each task that names itself for the benchmark with `bench`, in
+/// the tasks' order.
+pub fn methods(data: &GraderData) -> Result<Vec<BenchMethod>, BenchError> {
+    let tasks = data.tasks().map_err(|e| BenchError::Tasks(Box::new(e)))?;
+    let timed: Vec<&TaskSpec> = tasks.iter().filter(|t| t.bench.is_some()).collect();
+    let Some(first) = timed.first() else {
+        return Ok(Vec::new());
     };
-    let stage = Stage::from_path(path).ok_or_else(|| error("no stage in the file name".into()))?;
-    let file = frontend::read_source(path, &limits).map_err(|e| error(e.to_string()))?;
-    frontend::parse_shader(file, stage, &limits).map_err(|e| error(e.to_string()))
+    let mut methods = vec![BenchMethod {
+        name: SIX_PASSES.to_owned(),
+        program: first.surroundings.object.clone(),
+        layered: None,
+    }];
+    methods.extend(timed.iter().filter_map(|task| {
+        Some(BenchMethod {
+            name: task.bench.clone()?,
+            program: task.program.clone(),
+            layered: Some(task.method.layered()?.instances),
+        })
+    }));
+    Ok(methods)
+}
+
+/// The methods `config` names, in its order (all of them where it names none).
+fn chosen(data: &GraderData, config: &BenchConfig) -> Result<Vec<BenchMethod>, BenchError> {
+    let all = methods(data)?;
+    if config.methods.is_empty() {
+        return Ok(all);
+    }
+    config
+        .methods
+        .iter()
+        .map(|name| {
+            all.iter()
+                .find(|m| m.name == *name)
+                .cloned()
+                .ok_or_else(|| BenchError::UnknownMethod {
+                    name: name.clone(),
+                    known: all
+                        .iter()
+                        .map(|m| m.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                })
+        })
+        .collect()
+}
+
+/// Reads and checks a program as grading does (OpenGL's rules, in a guarded thread), with
+/// the student's files from `shaders`.
+fn parse(
+    data: &GraderData,
+    shaders: &Path,
+    spec: &ProgramSpec,
+) -> Result<Vec<ParsedShader>, BenchError> {
+    let limits = InputLimits::default();
+    let mut files = Vec::new();
+    for reference in spec.files() {
+        let (path, student) = match reference {
+            ShaderRef::Framework(file) => (data.framework_shader(file), false),
+            ShaderRef::Student(file) => (shaders.join(file), true),
+        };
+        let error = |message: String| BenchError::Shader {
+            path: path.display().to_string(),
+            message,
+        };
+        let stage =
+            Stage::from_path(&path).ok_or_else(|| error("no stage in the file name".into()))?;
+        let file = frontend::read_source(&path, &limits).map_err(|e| error(e.to_string()))?;
+        files.push(frontend::StageFile {
+            file,
+            stage,
+            student,
+        });
+    }
+    frontend::parse_program(files, &limits).map_err(|e| BenchError::Shader {
+        path: shaders.display().to_string(),
+        message: e.to_string(),
+    })
 }
 
 enum Built {
@@ -196,67 +275,38 @@ fn build(
     gpu: &Gpu,
     data: &GraderData,
     shaders: &Path,
-    method: &str,
+    method: &BenchMethod,
     samples: u32,
 ) -> Result<Built, BenchError> {
-    let framework = |f: &str| parse(&data.framework_shader(f));
-    let student = |f: &str| parse(&shaders.join(f));
     let program_error = |source| BenchError::Program {
-        method: method.to_owned(),
+        method: method.name.clone(),
         source: Box::new(source),
     };
-    let layered = |vertex: ParsedShader,
-                   geometry: Option<ParsedShader>,
-                   instances: u32|
-     -> Result<Built, BenchError> {
-        let fragment = framework("texture_to_cube_fragment.glsl")?;
-        // Many updates of a large scene: worth the longer compile of unrolled loops.
-        EmulatedProgram::new(
-            gpu,
-            method,
-            &vertex,
-            geometry.as_ref(),
-            &fragment,
-            instances,
-            samples,
-            Tuning::throughput(),
-        )
-        .map(|p| Built::Layered(Box::new(p)))
-        .map_err(program_error)
-    };
-    match method {
-        "six_passes" => Program::multisampled(
-            gpu,
-            method,
-            &framework("object_vertex.glsl")?,
-            &framework("object_fragment.glsl")?,
-            samples,
-        )
-        .map(Built::SixPasses)
-        .map_err(program_error),
-        "gs_18_vertices" => layered(
-            framework("texture_to_cube_vertex.glsl")?,
-            Some(student("texture_to_cube_geometry.glsl")?),
-            1,
-        ),
-        "gs_invocations" => layered(
-            framework("texture_to_cube_vertex.glsl")?,
-            Some(student("texture_to_cube_invocations_geometry.glsl")?),
-            1,
-        ),
-        "instancing_gs" => layered(
-            student("texture_to_cube_instancing_vertex.glsl")?,
-            Some(student("texture_to_cube_instancing_geometry.glsl")?),
-            6,
-        ),
-        "instancing_vs_layer" => layered(
-            student("texture_to_cube_instancing_no_gs_vertex.glsl")?,
-            None,
-            6,
-        ),
-        other => Err(BenchError::UnknownMethod {
-            name: other.to_owned(),
-            known: METHODS.join(", "),
+    let parsed = parse(data, shaders, &method.program)?;
+    match (method.layered, parsed.as_slice()) {
+        (None, [vertex, fragment]) => {
+            Program::multisampled(gpu, &method.name, vertex, fragment, samples)
+                .map(Built::SixPasses)
+                .map_err(program_error)
+        }
+        (Some(instances), [vertex, geometry @ .., fragment]) if geometry.len() <= 1 => {
+            // Many updates of a large scene: worth the longer compile of unrolled loops.
+            EmulatedProgram::new(
+                gpu,
+                &method.name,
+                vertex,
+                geometry.first(),
+                fragment,
+                instances,
+                samples,
+                Tuning::throughput(),
+            )
+            .map(|p| Built::Layered(Box::new(p)))
+            .map_err(program_error)
+        }
+        _ => Err(BenchError::Shader {
+            path: data.root.join("tasks").display().to_string(),
+            message: format!("method {}: a program of vertex, optional geometry and fragment shaders", method.name),
         }),
     }
 }
@@ -316,11 +366,12 @@ pub fn run(
     config: &BenchConfig,
     progress: &mut dyn FnMut(&BenchRun),
 ) -> Result<BenchReport, BenchError> {
+    let methods = chosen(data, config)?;
     let programs = config
         .samples
         .iter()
-        .flat_map(|&samples| config.methods.iter().map(move |m| (samples, m)))
-        .map(|(samples, m)| Ok((m.clone(), samples, build(gpu, data, shaders, m, samples)?)))
+        .flat_map(|&samples| methods.iter().map(move |m| (samples, m)))
+        .map(|(samples, m)| Ok((m.name.clone(), samples, build(gpu, data, shaders, m, samples)?)))
         .collect::<Result<Vec<_>, BenchError>>()?;
     let texture = upload(gpu, "bench texture", &[bench_texture()]).create_view(&Default::default());
     let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
@@ -485,7 +536,7 @@ impl BenchReport {
                 .runs
                 .iter()
                 .find(|r| {
-                    r.method == "six_passes"
+                    r.method == SIX_PASSES
                         && r.triangles == run.triangles
                         && r.size == run.size
                         && r.samples == run.samples

@@ -130,10 +130,17 @@ pub fn write(report: &BenchReport, path: &Path) -> Result<bool, Box<dyn std::err
             mesh.disable_x_axis().disable_y_axis();
         }
         mesh.draw()?;
-        for (index, method) in super::METHODS.iter().enumerate() {
+        // One colour per method in every panel: in the order the report first names them.
+        let mut methods: Vec<&str> = Vec::new();
+        for run in &report.runs {
+            if !methods.contains(&run.method.as_str()) {
+                methods.push(&run.method);
+            }
+        }
+        for (index, method) in methods.into_iter().enumerate() {
             let mut points: Vec<(f64, f64)> = runs
                 .iter()
-                .filter(|r| r.method == *method)
+                .filter(|r| r.method == method)
                 .map(|r| (r.triangles as f64, r.median_ms))
                 .collect();
             points.sort_by(|a, b| a.0.total_cmp(&b.0));

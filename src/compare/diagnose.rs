@@ -1,11 +1,9 @@
 //! Says what a failed face looks like instead: another face, the same face mirrored or
 //! rotated, an empty image, or non-finite output.
 
-use super::image::{classify, Finiteness, FloatImage};
 use super::metrics::{evaluate, judge, Mode, Thresholds};
-
-/// Names of the cube faces in wgpu's layer order, for reports.
-pub const FACE_NAMES: [&str; 6] = ["+X", "-X", "+Y", "-Y", "+Z", "-Z"];
+use crate::image::{classify, Finiteness, FloatImage};
+use crate::render::cube::FACE_NAMES;
 
 /// What a failed face looks like instead of its reference.
 ///

@@ -3,7 +3,7 @@
 
 use std::cmp::Ordering;
 
-use super::image::{classify, linear_to_srgb8, Finiteness, FloatImage};
+use crate::image::{classify, linear_to_srgb8, Finiteness, FloatImage};
 
 /// Thresholds are data (read from TOML by the caller via serde), each with a note on where
 /// it was measured.

@@ -4,6 +4,7 @@
 pub mod corpus;
 pub mod data;
 pub mod golden;
+pub mod method;
 pub mod mistakes;
 pub mod outcome;
 pub mod run;

@@ -9,14 +9,11 @@ use std::time::Instant;
 
 use crate::compare::{self, FloatImage};
 use crate::frontend::{self, FrontendError, InputLimits, ParsedShader, Stage};
-use crate::render::cube::FACE_COUNT;
-use crate::render::emulate::{EmissionReport, EmulatedDraw, EmulatedProgram, Tuning};
-use crate::render::passes::{
-    encode_layer, face_camera, scene_textures, six_pass_update, surroundings, Draw, Surroundings,
-};
-use crate::render::scene::cube_values;
+use crate::render::cube::{FACE_COUNT, FACE_NAMES};
+use crate::render::emulate::{EmissionReport, Tuning};
+use crate::render::passes::Surroundings;
 use crate::render::{
-    BackendChoice, BindError, DeviceError, Gpu, GpuScene, Program, ProgramError, Target,
+    BackendChoice, BindError, DeviceError, Gpu, GpuScene, Program, ProgramError,
 };
 
 use super::data::GraderData;
@@ -24,7 +21,8 @@ use super::golden;
 use super::mistakes::{self, Mistake, NamedMistake};
 use super::outcome::*;
 use super::sets::{self, ImageSet};
-use super::task::{DrawSet, Method, ProgramSpec, ShaderRef, TaskSpec};
+use super::method::UnderTest;
+use super::task::{ProgramSpec, ShaderRef, TaskSpec};
 
 /// Where the expected images come from.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -58,31 +56,16 @@ pub struct Rendering {
     pub method_ms: Option<f64>,
 }
 
-/// A program under test, built for its task's method.
-pub enum Built {
-    Direct(Program),
-    Emulated(Box<Layered>),
-}
-
-/// One set's images as a method renders them: the camera or face name, its kind, the image.
-type Images = Vec<(String, ImageKind, FloatImage)>;
-
-/// A layered program under test: the task's program, with one more fragment shader per
-/// varying check (in the task's order) drawing the same emitted triangles in the same
-/// update.
-pub struct Layered {
-    pub program: EmulatedProgram,
-    pub varyings: Vec<String>,
-}
-
 /// Work shared by every grading of the same scene and settings: the scene on the GPU, the
 /// framework programs, the six-pass environment map, and the six-pass update's time for
 /// the layered tasks' comparison of speed.
-struct Prepared {
-    scene: GpuScene,
-    surroundings: Surroundings,
-    environment: Option<wgpu::TextureView>,
-    six_pass_ms: Option<f64>,
+pub struct Prepared {
+    pub scene: GpuScene,
+    pub surroundings: Surroundings,
+    /// The six-pass environment map (the reflection method's).
+    pub environment: Option<wgpu::TextureView>,
+    /// The six-pass update's time (the layered methods', in the timed scene).
+    pub six_pass_ms: Option<f64>,
 }
 
 /// Known mistakes by goldens folder and by task and fingerprint of the expected images.
@@ -106,12 +89,12 @@ pub struct Grader {
     mistakes: RefCell<KnownMistakes>,
 }
 
-fn ms(since: Instant) -> f64 {
+pub(crate) fn ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1000.0
 }
 
 /// Why a program could not be built, as a problem for the report.
-fn program_problem(error: ProgramError, file: Option<&str>) -> Problem {
+pub(crate) fn program_problem(error: ProgramError, file: Option<&str>) -> Problem {
     match error {
         ProgramError::Shader(FrontendError::Invalid(diagnostics)) => {
             let file_name = diagnostics.file.name.clone();
@@ -171,7 +154,7 @@ fn normalised(text: &str) -> String {
     text.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-fn internal(message: impl Into<String>) -> Problem {
+pub(crate) fn internal(message: impl Into<String>) -> Problem {
     Problem::new(ProblemKind::Internal, None, message)
 }
 
@@ -203,7 +186,7 @@ impl Grader {
 
     /// Reads every stage of a program spec, with student files from `student_dir`, and
     /// parses them once OpenGL's rules (glslang) have accepted the program.
-    fn parse_program(
+    pub(crate) fn parse_program(
         &self,
         spec: &ProgramSpec,
         student_dir: &Path,
@@ -252,7 +235,7 @@ impl Grader {
     ) -> Result<Program, Problem> {
         if spec.geometry.is_some() {
             return Err(internal(
-                "a geometry shader runs through the emulated stages: use `method = \"layered\"` for this task",
+                "a geometry shader runs through the emulated stages: use `method = { kind = \"layered\", ... }` for this task",
             ));
         }
         let parsed = self.parse_program(spec, student_dir)?;
@@ -266,78 +249,10 @@ impl Grader {
         task: &TaskSpec,
         label: &str,
         student_dir: &Path,
-    ) -> Result<Built, Problem> {
-        match task.method {
-            Method::Reflection => Ok(Built::Direct(self.program(
-                label,
-                &task.program,
-                student_dir,
-                task.render.samples,
-            )?)),
-            Method::Layered => self.layered(task, label, student_dir),
-        }
-    }
-
-    /// The task's program through the emulated stages, with its varying checks.
-    fn layered(&self, task: &TaskSpec, label: &str, student_dir: &Path) -> Result<Built, Problem> {
-        let settings = task.layered.as_ref().ok_or_else(|| {
-            internal(format!(
-                "task {} is layered but has no [layered] table",
-                task.name
-            ))
-        })?;
-        let parsed = self.parse_program(&task.program, student_dir)?;
-        let (vertex, geometry, fragment) =
-            match parsed.as_slice() {
-                [vertex, geometry, fragment] => (vertex, Some(geometry), fragment),
-                [vertex, fragment] => (vertex, None, fragment),
-                _ => return Err(internal(
-                    "a layered program has a vertex, an optional geometry and a fragment shader",
-                )),
-            };
-        // Each check is a framework fragment shader of the same interface, judged with the
-        // student's stages as GL would link them: where the task's program builds, the
-        // checks do, or the grader is wrong.
-        let check_failed = |name: &str, mut problem: Problem| {
-            problem.kind = ProblemKind::Internal;
-            problem.message = format!("the check of `{name}` does not build: {}", problem.message);
-            problem
-        };
-        let mut checks = Vec::new();
-        for check in &task.varyings {
-            let mut parsed = self
-                .parse_program(&task.varying_program(check), student_dir)
-                .map_err(|p| check_failed(&check.name, p))?;
-            checks.push(parsed.pop().expect("a program has a fragment shader"));
-        }
-        let checks: Vec<&ParsedShader> = checks.iter().collect();
-        let build = |checks: &[&ParsedShader]| {
-            EmulatedProgram::with_checks(
-                &self.gpu,
-                label,
-                vertex,
-                geometry,
-                fragment,
-                checks,
-                settings.instances,
-                task.render.samples,
-                self.tuning,
-            )
-            .map_err(|e| program_problem(e, None))
-        };
-        let program = match build(&checks) {
-            Ok(program) => program,
-            // Said as the student's problem when the program fails without the checks too.
-            Err(problem) if checks.is_empty() => return Err(problem),
-            Err(mut problem) => {
-                build(&[])?;
-                problem.kind = ProblemKind::Internal;
-                problem.message = format!("the varying checks do not build: {}", problem.message);
-                return Err(problem);
-            }
-        };
-        let varyings = task.varyings.iter().map(|c| c.name.clone()).collect();
-        Ok(Built::Emulated(Box::new(Layered { program, varyings })))
+    ) -> Result<Box<dyn UnderTest>, Problem> {
+        task.method
+            .implementation()
+            .build(self, task, label, student_dir)
     }
 
     /// The prepared work of each of the task's scenes, in the task's order. Only the first
@@ -358,7 +273,7 @@ impl Grader {
     ) -> Result<Rc<Prepared>, Problem> {
         let key = format!(
             "{}|{}|{}|{:?}|{:?}|{timed}",
-            scene_name, task.render.cube_size, task.render.samples, task.surroundings, task.layered
+            scene_name, task.render.cube_size, task.render.samples, task.surroundings, task.method
         );
         if let Some(prepared) = self.prepared.borrow().get(&key) {
             return Ok(prepared.clone());
@@ -389,99 +304,23 @@ impl Grader {
             environment: None,
             six_pass_ms: None,
         };
-        match task.method {
-            Method::Reflection => {
-                let target = six_pass_update(
-                    &self.gpu,
-                    &prepared.scene,
-                    &prepared.surroundings,
-                    task.render.cube_size,
-                )
-                .map_err(|e| internal(e.to_string()))?;
-                prepared.environment = Some(target.cube_view(&self.gpu));
-            }
-            Method::Layered if timed => {
-                let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
-                // The baseline the layered methods are compared with: the same draws, six
-                // cameras, six passes. The first run warms the driver; the second is timed.
-                let target = Target::multisampled(
-                    &self.gpu,
-                    "six passes",
-                    task.render.cube_size,
-                    task.render.cube_size,
-                    6,
-                    task.render.samples,
-                );
-                let mut best = f64::INFINITY;
-                for _ in 0..2 {
-                    let started = Instant::now();
-                    self.six_pass_set(&prepared, draw_set, &target)
-                        .map_err(|e| internal(e.to_string()))?;
-                    self.gpu.wait();
-                    best = best.min(ms(started));
-                }
-                prepared.six_pass_ms = Some(best);
-            }
-            Method::Layered => {}
-        }
+        task.method
+            .implementation()
+            .prepare(self, task, &mut prepared, timed)?;
         let prepared = Rc::new(prepared);
         self.prepared.borrow_mut().insert(key, prepared.clone());
         Ok(prepared)
     }
 
-    /// The six-pass update of one draw set (objects or skybox) into `target`.
-    fn six_pass_set(
-        &self,
-        prepared: &Prepared,
-        draw_set: DrawSet,
-        target: &Target,
-    ) -> Result<(), BindError> {
-        let scene = &prepared.scene;
-        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        for face in 0..FACE_COUNT {
-            let camera = face_camera(face, scene.cube_center());
-            let draws: Vec<Draw> = match draw_set {
-                DrawSet::Objects => scene
-                    .objects
-                    .iter()
-                    .map(|o| Draw {
-                        program: &prepared.surroundings.object,
-                        mesh: &o.mesh,
-                        values: camera.merged(&o.values),
-                        textures: scene_textures(scene, Some(o), None),
-                        instances: 1,
-                    })
-                    .collect(),
-                DrawSet::Skybox => vec![Draw {
-                    program: &prepared.surroundings.skybox,
-                    mesh: &scene.skybox_mesh,
-                    values: camera.clone(),
-                    textures: scene_textures(scene, None, None),
-                    instances: 1,
-                }],
-            };
-            encode_layer(&self.gpu, &mut encoder, target, face as u32, &draws)?;
-        }
-        self.gpu.queue.submit([encoder.finish()]);
-        Ok(())
-    }
-
-    /// The six faces of the six-pass update of a layered task's draw set (the baseline every
-    /// layered method must agree with).
+    /// The six faces of the six-pass update of a layered task's draw set in its first
+    /// scene (the baseline every layered method must agree with).
     pub fn six_pass_faces(&self, task: &TaskSpec) -> Result<Vec<FloatImage>, Problem> {
+        let layered = task
+            .method
+            .layered()
+            .ok_or_else(|| internal(format!("task {} is not layered", task.name)))?;
         let prepared = self.prepared_scene(task, &task.scenes[0], true)?;
-        let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
-        let target = Target::multisampled(
-            &self.gpu,
-            "six passes",
-            task.render.cube_size,
-            task.render.cube_size,
-            6,
-            task.render.samples,
-        );
-        self.six_pass_set(&prepared, draw_set, &target)
-            .map_err(|e| internal(e.to_string()))?;
-        Ok(target.read(&self.gpu))
+        super::method::layered::six_pass_faces(self, task, layered, &prepared)
     }
 
     /// Renders the task's images with the program under test: every set of
@@ -491,7 +330,7 @@ impl Grader {
         &self,
         task: &TaskSpec,
         prepared: &[Rc<Prepared>],
-        built: &Built,
+        built: &dyn UnderTest,
         timings: &mut Timings,
     ) -> Result<Rendering, BindError> {
         let mut rendering = Rendering {
@@ -503,24 +342,18 @@ impl Grader {
         for (index, prepared) in prepared.iter().enumerate() {
             let scene = &task.scenes[index];
             let scene_sets: Vec<&ImageSet> = sets.iter().filter(|s| s.scene == *scene).collect();
-            let images: Vec<Images> = match built {
-                Built::Direct(program) => {
-                    vec![self.render_views(task, prepared, program, timings)?]
+            let timed = index == 0;
+            let drawn = built.render_scene(self, task, prepared, timed, timings)?;
+            if let Some(emission) = drawn.emission {
+                match &mut rendering.emission {
+                    Some(all) => all.add(&emission),
+                    None => rendering.emission = Some(emission),
                 }
-                Built::Emulated(layered) => {
-                    let timed = index == 0;
-                    let (images, emission, method_ms) =
-                        self.render_faces(task, prepared, layered, timed, timings)?;
-                    match &mut rendering.emission {
-                        Some(all) => all.add(&emission),
-                        None => rendering.emission = Some(emission),
-                    }
-                    if timed {
-                        rendering.method_ms = Some(method_ms);
-                    }
-                    images
-                }
-            };
+            }
+            if timed {
+                rendering.method_ms = drawn.method_ms;
+            }
+            let images = drawn.sets;
             // The sets of a scene come in the order the targets are drawn: the colour
             // images, then each varying check's.
             assert_eq!(
@@ -543,136 +376,11 @@ impl Grader {
         Ok(rendering)
     }
 
-    /// The main views of a scene, the program under test drawing its central object.
-    fn render_views(
-        &self,
-        task: &TaskSpec,
-        prepared: &Prepared,
-        program: &Program,
-        timings: &mut Timings,
-    ) -> Result<Images, BindError> {
-        let scene = &prepared.scene;
-        let environment = prepared.environment.as_ref();
-        let size = task.render.view_size;
-        let mut targets = Vec::new();
-        let started = Instant::now();
-        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        for camera in &scene.spec.cameras {
-            let values = camera.values(1.0);
-            let mut draws = surroundings(scene, &prepared.surroundings, &values, environment);
-            if let Some(central) = &scene.central {
-                draws.push(Draw {
-                    program,
-                    mesh: &central.mesh,
-                    values: values.merged(&central.values),
-                    textures: scene_textures(scene, Some(central), environment),
-                    instances: 1,
-                });
-            }
-            let target =
-                Target::multisampled(&self.gpu, &camera.name, size, size, 1, task.render.samples);
-            encode_layer(&self.gpu, &mut encoder, &target, 0, &draws)?;
-            targets.push((camera.name.clone(), target));
-        }
-        self.gpu.queue.submit([encoder.finish()]);
-        self.gpu.wait();
-        timings.render_ms += ms(started);
-        let started = Instant::now();
-        let images = targets
-            .into_iter()
-            .map(|(name, target)| (name, ImageKind::View, target.read(&self.gpu).remove(0)))
-            .collect();
-        timings.readback_ms += ms(started);
-        Ok(images)
-    }
-
-    /// The six faces of one layered draw of a scene's draw set: the program's colour images,
-    /// then each varying check's, drawn in one inspected update (and, when `timed`, timed
-    /// first without inspection and without the checks).
-    fn render_faces(
-        &self,
-        task: &TaskSpec,
-        prepared: &Prepared,
-        layered: &Layered,
-        timed: bool,
-        timings: &mut Timings,
-    ) -> Result<(Vec<Images>, EmissionReport, f64), BindError> {
-        let scene = &prepared.scene;
-        let draw_set = task.layered.as_ref().map_or(DrawSet::Objects, |l| l.draw);
-        let cube = cube_values(scene.cube_center());
-        let draws: Vec<EmulatedDraw> = match draw_set {
-            DrawSet::Objects => scene
-                .objects
-                .iter()
-                .map(|o| EmulatedDraw {
-                    mesh: &o.mesh,
-                    values: cube.merged(&o.values),
-                    textures: scene_textures(scene, Some(o), None),
-                })
-                .collect(),
-            DrawSet::Skybox => vec![EmulatedDraw {
-                mesh: &scene.skybox_mesh,
-                values: cube.clone(),
-                textures: scene_textures(scene, None, None),
-            }],
-        };
-        let size = task.render.cube_size;
-        let samples = task.render.samples;
-        // A check's image is of values: transparent where nothing is drawn, so that a note
-        // can tell a wrong value from a wrong coverage.
-        let targets: Vec<Target> = (0..=layered.varyings.len())
-            .map(|index| {
-                let mut target = Target::multisampled(&self.gpu, "layered", size, size, 6, samples);
-                if index > 0 {
-                    target.clear = wgpu::Color::TRANSPARENT;
-                }
-                target
-            })
-            .collect();
-        let targets: Vec<&Target> = targets.iter().collect();
-        let program = &layered.program;
-        // Timed without inspection, as the six-pass baseline is: the first run warms the
-        // driver up, the second is timed.
-        let mut method_ms = f64::INFINITY;
-        for _ in 0..if timed { 2 } else { 0 } {
-            let started = Instant::now();
-            program.encode(&self.gpu, targets[0], &draws, false)?;
-            self.gpu.wait();
-            method_ms = method_ms.min(ms(started));
-        }
-        let started = Instant::now();
-        let emission = program
-            .encode_checked(&self.gpu, &targets, &draws, true)?
-            .expect("an inspected update reports what was emitted");
-        self.gpu.wait();
-        timings.render_ms += ms(started);
-        let started = Instant::now();
-        let images = targets
-            .iter()
-            .map(|target| {
-                target
-                    .read(&self.gpu)
-                    .into_iter()
-                    .enumerate()
-                    .map(|(face, image)| {
-                        (
-                            compare::FACE_NAMES[face].to_owned(),
-                            ImageKind::Face(face as u32),
-                            image,
-                        )
-                    })
-                    .collect()
-            })
-            .collect();
-        timings.readback_ms += ms(started);
-        Ok((images, emission, method_ms))
-    }
-
     /// Renders the shaders in `dir` for `task` as a grading does, untimed.
     pub fn render_dir(&self, task: &TaskSpec, dir: &Path) -> Result<Rendering, Problem> {
         let prepared = self.prepared(task)?;
         let built = self.build(task, &format!("{} {}", task.name, dir.display()), dir)?;
-        self.render(task, &prepared, &built, &mut Timings::default())
+        self.render(task, &prepared, built.as_ref(), &mut Timings::default())
             .map_err(|e| Problem::new(ProblemKind::Binding, None, e.to_string()))
     }
 
@@ -822,7 +530,7 @@ impl Grader {
                 p
             })?;
         let rendering = self
-            .render(task, prepared, &built, &mut Timings::default())
+            .render(task, prepared, built.as_ref(), &mut Timings::default())
             .map_err(|e| internal(format!("the reference solution does not bind: {e}")))?;
         let rendering = Rc::new(rendering);
         self.expected.borrow_mut().insert(key, rendering.clone());
@@ -836,21 +544,7 @@ impl Grader {
     ) -> Result<Vec<(String, String, ImageKind)>, Problem> {
         let mut names = Vec::new();
         for set in ImageSet::of(task) {
-            let images: Vec<(String, ImageKind)> = match task.method {
-                Method::Reflection => self
-                    .data
-                    .scene(&set.scene)
-                    .map_err(|e| internal(e.to_string()))?
-                    .cameras
-                    .iter()
-                    .map(|c| (c.name.clone(), ImageKind::View))
-                    .collect(),
-                Method::Layered => compare::FACE_NAMES
-                    .iter()
-                    .enumerate()
-                    .map(|(face, name)| (name.to_string(), ImageKind::Face(face as u32)))
-                    .collect(),
-            };
+            let images = task.method.implementation().image_names(self, &set.scene)?;
             names.extend(
                 images
                     .into_iter()
@@ -1060,7 +754,7 @@ impl Grader {
         };
         timings.expected_ms = ms(expecting);
         let actual = match (&prepared, &built) {
-            (Ok(prepared), Some(built)) => match self.render(task, prepared, built, &mut timings) {
+            (Ok(prepared), Some(built)) => match self.render(task, prepared, built.as_ref(), &mut timings) {
                 Ok(rendering) => Some(rendering),
                 Err(error) => {
                     problems.push(Problem::new(ProblemKind::Binding, None, error.to_string()));
@@ -1072,9 +766,9 @@ impl Grader {
         timings.method_ms = actual.as_ref().and_then(|a| a.method_ms);
         let emission = actual.as_ref().and_then(|a| a.emission.clone());
         let mut notes = Vec::new();
-        if let (Some(emission), Some(built)) = (&emission, &built) {
+        if let Some(emission) = &emission {
             let expected = expected_emission.as_ref();
-            notes = emission_notes(task, emission, expected, built, student_dir);
+            notes = emission_notes(task, emission, expected, student_dir);
             problems.extend(mixed_layer_problem(task, emission, student_dir));
         }
         let actual = actual.map(|a| a.images);
@@ -1317,7 +1011,7 @@ fn failed_in_words(task: &TaskSpec, images: &[ImageResult]) -> Vec<(ImageSet, St
         if failed.is_empty() {
             continue;
         }
-        let every_face = failed.len() == compare::FACE_NAMES.len()
+        let every_face = failed.len() == FACE_NAMES.len()
             && failed.iter().all(|i| matches!(i.kind, ImageKind::Face(_)));
         let failed: Vec<&str> = failed
             .iter()
@@ -1492,12 +1186,8 @@ fn emission_notes(
     task: &TaskSpec,
     emission: &EmissionReport,
     expected: Option<&EmissionReport>,
-    built: &Built,
     student_dir: &Path,
 ) -> Vec<Note> {
-    let Built::Emulated(_) = built else {
-        return Vec::new();
-    };
     let layer_file = layer_file(task).map(str::to_owned);
     let at = |needle: &str| -> (Option<String>, Option<usize>) {
         match &layer_file {
@@ -1523,7 +1213,7 @@ fn emission_notes(
                 note(
                     format!(
                         "face {}: {actual} triangles, the reference draws {wanted}",
-                        compare::FACE_NAMES[face]
+                        FACE_NAMES[face]
                     ),
                     (None, None),
                 );

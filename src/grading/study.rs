@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use super::corpus;
 use super::run::{Expected, Grader};
-use super::task::{Method, TaskSpec};
+use super::task::TaskSpec;
 use super::Status;
 
 /// The settings a study tries: every combination of a cube size, a sample count and a
@@ -107,10 +107,11 @@ pub fn run(
                 task: task.name.clone(),
                 cube_size: size,
                 // Only the reflection tasks render main views; a layered task's faces are all.
-                view_size: match task.method {
-                    Method::Reflection => graded.render.view_size,
-                    Method::Layered => 0,
-                },
+                view_size: task
+                    .method
+                    .implementation()
+                    .view_size(&graded.render)
+                    .unwrap_or(0),
                 samples,
                 preset: preset.to_owned(),
                 bugs: 0,

@@ -5,41 +5,7 @@ use std::path::Path;
 
 use crate::compare::Thresholds;
 
-/// The building blocks a task composes; each is implemented once in Rust.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Method {
-    /// Six-pass cube update of the surroundings, then the main views with the program under
-    /// test drawing the central object, sampling the cube map as `environment_map`.
-    Reflection,
-    /// One layered pass into the cube map with the program under test (a geometry shader
-    /// writing `gl_Layer`, or a vertex shader writing it), through the emulated stages; the
-    /// six faces are the images.
-    Layered,
-}
-
-/// What a layered task draws into the cube map.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum DrawSet {
-    /// The textured objects around the centre.
-    Objects,
-    /// The skybox alone.
-    Skybox,
-}
-
-#[derive(Clone, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct LayeredSettings {
-    pub draw: DrawSet,
-    /// Instances per draw (6 for the instancing methods).
-    #[serde(default = "one_instance")]
-    pub instances: u32,
-}
-
-fn one_instance() -> u32 {
-    1
-}
+pub use super::method::{DrawSet, Layered, Method, Reflection};
 
 /// Where a shader file comes from.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -141,14 +107,16 @@ pub struct TaskSpec {
     /// The scenes the task is graded in (`grader/scenes/NAME.toml`); it passes when it
     /// passes in every one. The first names the images a student knows (no prefix).
     pub scenes: Vec<String>,
+    /// The building block that draws the task's images, with its settings.
     pub method: Method,
+    /// The name `grade bench` times this task's method under (a layered task drawing the
+    /// objects), as the lab names the cube-map update methods.
+    #[serde(default)]
+    pub bench: Option<String>,
     pub program: ProgramSpec,
     pub surroundings: SurroundingsSpec,
     pub render: RenderSettings,
     pub thresholds: Thresholds,
-    /// For `method = "layered"`.
-    #[serde(default)]
-    pub layered: Option<LayeredSettings>,
     /// The student's outputs graded directly (layered tasks): each is drawn, in every scene,
     /// through a framework fragment shader that writes it as a colour.
     #[serde(default)]
@@ -205,9 +173,16 @@ impl TaskSpec {
         if task.scenes.is_empty() {
             return Err(error("scenes = []: name at least one scene".into()));
         }
-        if !task.varyings.is_empty() && task.method != Method::Layered {
+        if !task.varyings.is_empty() && task.method.layered().is_none() {
             return Err(error(
-                "[[varyings]] are graded through the emulated stages: only for method = \"layered\"".into(),
+                "[[varyings]] are graded through the emulated stages: only for `kind = \"layered\"`".into(),
+            ));
+        }
+        if task.bench.is_some()
+            && task.method.layered().is_none_or(|l| l.draw != DrawSet::Objects)
+        {
+            return Err(error(
+                "bench: the benchmark times layered methods drawing the objects (`draw = \"objects\"`)".into(),
             ));
         }
         for check in &task.varyings {

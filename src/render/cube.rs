@@ -15,6 +15,8 @@
 use glam::{Mat4, Vec3};
 
 pub const FACE_COUNT: usize = 6;
+/// Names of the cube faces in wgpu's layer order, for reports.
+pub const FACE_NAMES: [&str; FACE_COUNT] = ["+X", "-X", "+Y", "-Y", "+Z", "-Z"];
 pub const NEAR: f32 = 0.05;
 pub const FAR: f32 = 100.0;
 

@@ -8,7 +8,7 @@ use std::path::Path;
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use wgpu::util::DeviceExt;
 
-use crate::compare::FloatImage;
+use crate::image::FloatImage;
 
 use super::device::Gpu;
 use super::mesh::Mesh;

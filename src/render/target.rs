@@ -4,7 +4,7 @@
 //! float, so NaN and Inf written by a shader survive to the CPU where the comparison sees
 //! them (an 8-bit target would hide them).
 
-use crate::compare::FloatImage;
+use crate::image::FloatImage;
 
 use super::device::Gpu;
 

@@ -5,7 +5,7 @@
 //! ramp along s, stripes along t whose count is the face number plus two, and a white
 //! marker square near the (s, t) = (0, 0) corner.
 
-use crate::compare::FloatImage;
+use crate::image::FloatImage;
 
 /// Linear RGB base colours of the six faces, in GL order +X -X +Y -Y +Z -Z.
 const FACE_HUES: [[f32; 3]; 6] = [

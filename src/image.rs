@@ -6,7 +6,7 @@ use std::sync::OnceLock;
 ///
 /// The fields are public so that read-back code can fill `pixels` directly; an image
 /// whose `pixels.len()` is not `width * height` is treated as malformed by
-/// [`compare`](super::compare), which reports it as a size mismatch instead of panicking.
+/// [`compare`](crate::compare), which reports it as a size mismatch instead of panicking.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FloatImage {
     pub width: u32,

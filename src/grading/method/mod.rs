@@ -1,0 +1,154 @@
+//! The building blocks a task composes, one module per method: its settings (what a task
+//! file writes under `[method]`), the work it shares across gradings of a scene, how it
+//! builds the program under test, how it draws a scene's images, and their names.
+//!
+//! A task file names its method with `kind` and the method's own keys beside it; an unknown
+//! kind or key is refused when the task loads. Grading and the study reach a method only
+//! through [`GradingMethod`] and [`UnderTest`].
+
+pub mod layered;
+pub mod reflection;
+
+use std::path::Path;
+
+use crate::render::emulate::EmissionReport;
+use crate::render::BindError;
+
+use super::outcome::{ImageKind, Problem, Timings};
+use super::run::{Grader, Prepared};
+use super::task::{RenderSettings, TaskSpec};
+
+pub use layered::{DrawSet, Layered};
+pub use reflection::Reflection;
+
+/// A task's method and its settings (`[method]` in the task file).
+#[derive(Clone, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Method {
+    Reflection(Reflection),
+    Layered(Layered),
+}
+
+impl Method {
+    pub fn implementation(&self) -> &dyn GradingMethod {
+        match self {
+            Method::Reflection(method) => method,
+            Method::Layered(method) => method,
+        }
+    }
+
+    /// The settings of a layered method, where it is one.
+    pub fn layered(&self) -> Option<&Layered> {
+        match self {
+            Method::Layered(layered) => Some(layered),
+            Method::Reflection(_) => None,
+        }
+    }
+}
+
+/// One set's images as a method draws them: the camera or face name, its kind, the image.
+pub type Images = Vec<(String, ImageKind, crate::compare::FloatImage)>;
+
+/// What a program under test drew in one scene.
+pub struct SceneImages {
+    /// One list per image set of the scene, in the order of [`super::sets::ImageSet::of`].
+    pub sets: Vec<Images>,
+    /// What the emulated stages saw the program emit, where they ran.
+    pub emission: Option<EmissionReport>,
+    /// The method's own time (timed scenes of the layered methods).
+    pub method_ms: Option<f64>,
+}
+
+/// What a method does for a grading.
+pub trait GradingMethod {
+    /// Work a scene needs for every grading of this method, done once per session (after
+    /// the scene and the surroundings are on the device); `timed` for the first scene, in
+    /// which a method's speed is compared.
+    fn prepare(
+        &self,
+        grader: &Grader,
+        task: &TaskSpec,
+        prepared: &mut Prepared,
+        timed: bool,
+    ) -> Result<(), Problem>;
+
+    /// Builds the task's program, with the student's files from `student_dir`.
+    fn build(
+        &self,
+        grader: &Grader,
+        task: &TaskSpec,
+        label: &str,
+        student_dir: &Path,
+    ) -> Result<Box<dyn UnderTest>, Problem>;
+
+    /// The names and kinds of one set's images in `scene`, in the order they are drawn.
+    fn image_names(
+        &self,
+        grader: &Grader,
+        scene: &str,
+    ) -> Result<Vec<(String, ImageKind)>, Problem>;
+
+    /// The size of the main views it draws, where it draws any.
+    fn view_size(&self, render: &RenderSettings) -> Option<u32>;
+}
+
+/// A built program under test.
+pub trait UnderTest {
+    /// Draws every image set of one prepared scene.
+    fn render_scene(
+        &self,
+        grader: &Grader,
+        task: &TaskSpec,
+        prepared: &Prepared,
+        timed: bool,
+        timings: &mut Timings,
+    ) -> Result<SceneImages, BindError>;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Deserialize, Debug)]
+    struct File {
+        method: Method,
+    }
+
+    fn parse(text: &str) -> Result<Method, String> {
+        toml::from_str::<File>(text)
+            .map(|f| f.method)
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn a_method_carries_its_settings() {
+        assert_eq!(
+            parse("[method]\nkind = \"reflection\"").unwrap(),
+            Method::Reflection(Reflection {})
+        );
+        assert_eq!(
+            parse("method = { kind = \"layered\", draw = \"skybox\", instances = 6 }").unwrap(),
+            Method::Layered(Layered {
+                draw: DrawSet::Skybox,
+                instances: 6
+            })
+        );
+        let layered = parse("method = { kind = \"layered\", draw = \"objects\" }").unwrap();
+        assert_eq!(layered.layered().unwrap().instances, 1);
+    }
+
+    #[test]
+    fn a_bad_method_is_refused_with_its_key() {
+        let unknown = parse("method = { kind = \"raytraced\" }").unwrap_err();
+        assert!(unknown.contains("raytraced"), "{unknown}");
+        let missing = parse("method = { kind = \"layered\" }").unwrap_err();
+        assert!(missing.contains("draw"), "{missing}");
+        let extra = parse("method = { kind = \"reflection\", draw = \"objects\" }").unwrap_err();
+        assert!(extra.contains("draw"), "{extra}");
+        let typo = parse("method = { kind = \"layered\", draw = \"objects\", instance = 6 }")
+            .unwrap_err();
+        assert!(typo.contains("instance"), "{typo}");
+        let old = parse("method = \"layered\"").unwrap_err();
+        assert!(old.contains("method"), "{old}");
+    }
+}
