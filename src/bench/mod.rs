@@ -306,7 +306,10 @@ fn build(
         }
         _ => Err(BenchError::Shader {
             path: data.root.join("tasks").display().to_string(),
-            message: format!("method {}: a program of vertex, optional geometry and fragment shaders", method.name),
+            message: format!(
+                "method {}: a program of vertex, optional geometry and fragment shaders",
+                method.name
+            ),
         }),
     }
 }
@@ -371,7 +374,13 @@ pub fn run(
         .samples
         .iter()
         .flat_map(|&samples| methods.iter().map(move |m| (samples, m)))
-        .map(|(samples, m)| Ok((m.name.clone(), samples, build(gpu, data, shaders, m, samples)?)))
+        .map(|(samples, m)| {
+            Ok((
+                m.name.clone(),
+                samples,
+                build(gpu, data, shaders, m, samples)?,
+            ))
+        })
         .collect::<Result<Vec<_>, BenchError>>()?;
     let texture = upload(gpu, "bench texture", &[bench_texture()]).create_view(&Default::default());
     let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {

@@ -72,8 +72,8 @@
 mod diagnose;
 mod metrics;
 
-pub use diagnose::{diagnose_face, FaceDiagnosis, Symmetry};
 pub use crate::image::{FloatImage, INF_RGBA8, NAN_RGBA8};
+pub use diagnose::{diagnose_face, FaceDiagnosis, Symmetry};
 pub use metrics::{
     compare, coverage_differs, matches, Comparison, Criterion, FaceStats, Thresholds, Verdict,
     DIFFERENCE_GAIN, FLIP_MIN_SIZE, FLIP_PIXELS_PER_DEGREE,

@@ -12,16 +12,14 @@ use crate::frontend::{self, FrontendError, InputLimits, ParsedShader, Stage};
 use crate::render::cube::{FACE_COUNT, FACE_NAMES};
 use crate::render::emulate::{EmissionReport, Tuning};
 use crate::render::passes::Surroundings;
-use crate::render::{
-    BackendChoice, BindError, DeviceError, Gpu, GpuScene, Program, ProgramError,
-};
+use crate::render::{BackendChoice, BindError, DeviceError, Gpu, GpuScene, Program, ProgramError};
 
 use super::data::GraderData;
 use super::golden;
+use super::method::UnderTest;
 use super::mistakes::{self, Mistake, NamedMistake};
 use super::outcome::*;
 use super::sets::{self, ImageSet};
-use super::method::UnderTest;
 use super::task::{ProgramSpec, ShaderRef, TaskSpec};
 
 /// Where the expected images come from.
@@ -754,13 +752,15 @@ impl Grader {
         };
         timings.expected_ms = ms(expecting);
         let actual = match (&prepared, &built) {
-            (Ok(prepared), Some(built)) => match self.render(task, prepared, built.as_ref(), &mut timings) {
-                Ok(rendering) => Some(rendering),
-                Err(error) => {
-                    problems.push(Problem::new(ProblemKind::Binding, None, error.to_string()));
-                    None
+            (Ok(prepared), Some(built)) => {
+                match self.render(task, prepared, built.as_ref(), &mut timings) {
+                    Ok(rendering) => Some(rendering),
+                    Err(error) => {
+                        problems.push(Problem::new(ProblemKind::Binding, None, error.to_string()));
+                        None
+                    }
                 }
-            },
+            }
             _ => None,
         };
         timings.method_ms = actual.as_ref().and_then(|a| a.method_ms);

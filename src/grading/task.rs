@@ -179,7 +179,10 @@ impl TaskSpec {
             ));
         }
         if task.bench.is_some()
-            && task.method.layered().is_none_or(|l| l.draw != DrawSet::Objects)
+            && task
+                .method
+                .layered()
+                .is_none_or(|l| l.draw != DrawSet::Objects)
         {
             return Err(error(
                 "bench: the benchmark times layered methods drawing the objects (`draw = \"objects\"`)".into(),

@@ -77,15 +77,14 @@ impl GradingMethod for Layered {
         student_dir: &Path,
     ) -> Result<Box<dyn UnderTest>, Problem> {
         let parsed = grader.parse_program(&task.program, student_dir)?;
-        let (vertex, geometry, fragment) = match parsed.as_slice() {
-            [vertex, geometry, fragment] => (vertex, Some(geometry), fragment),
-            [vertex, fragment] => (vertex, None, fragment),
-            _ => {
-                return Err(internal(
+        let (vertex, geometry, fragment) =
+            match parsed.as_slice() {
+                [vertex, geometry, fragment] => (vertex, Some(geometry), fragment),
+                [vertex, fragment] => (vertex, None, fragment),
+                _ => return Err(internal(
                     "a layered program has a vertex, an optional geometry and a fragment shader",
-                ))
-            }
-        };
+                )),
+            };
         let checks = varying_checks(grader, task, student_dir)?;
         let checks: Vec<&ParsedShader> = checks.iter().collect();
         let build = |checks: &[&ParsedShader]| {
@@ -175,7 +174,10 @@ fn six_pass_set(
     target: &Target,
 ) -> Result<(), BindError> {
     let scene = &prepared.scene;
-    let mut encoder = grader.gpu.device.create_command_encoder(&Default::default());
+    let mut encoder = grader
+        .gpu
+        .device
+        .create_command_encoder(&Default::default());
     for face in 0..FACE_COUNT {
         let camera = face_camera(face, scene.cube_center());
         let draws: Vec<Draw> = match draw_set {

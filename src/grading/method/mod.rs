@@ -145,8 +145,8 @@ mod tests {
         assert!(missing.contains("draw"), "{missing}");
         let extra = parse("method = { kind = \"reflection\", draw = \"objects\" }").unwrap_err();
         assert!(extra.contains("draw"), "{extra}");
-        let typo = parse("method = { kind = \"layered\", draw = \"objects\", instance = 6 }")
-            .unwrap_err();
+        let typo =
+            parse("method = { kind = \"layered\", draw = \"objects\", instance = 6 }").unwrap_err();
         assert!(typo.contains("instance"), "{typo}");
         let old = parse("method = \"layered\"").unwrap_err();
         assert!(old.contains("method"), "{old}");

@@ -1,36 +1,69 @@
-//! The second pass: the edits that turn the lab's OpenGL GLSL into GLSL naga reads.
-//!
-//! Every edit is spliced into the original text (see [`super::splice`]); nothing is
-//! re-printed from the AST except the handful of global declarations that must change
-//! shape, and each of those is anchored to the student's own declaration.
+//! The function bodies and parameters: built-ins renamed to what the stage has, samplers
+//! passed as a texture and a sampler, interface-block members and geometry-shader inputs
+//! reached through the globals they became, `main` renamed where the stage is emulated,
+//! and a fallback `return` where a non-void function can run off its end.
 
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeSet, HashMap};
 use std::ops::Range;
 
 use glsl_lang::ast::{self, ExprData, ExternalDeclarationData, FunIdentifierData};
 use glsl_lang::visitor::{Host, Visit, Visitor};
 
-use super::bindings;
-use super::declarations::{span_of, BindingInsert, Declarations, Direction, Refusal, VersionLine};
-use super::geometry::GeometryLayout;
-use super::splice::{Origin, Spliced, Splicer};
-use super::stage::Stage;
-use super::types::{GlslType, SamplerType};
+use super::{sampler_variable, Rewriter, RESERVED_PREFIX, STUDENT_MAIN};
+use crate::frontend::declarations::{span_of, Declarations, Refusal};
+use crate::frontend::splice::{Origin, Splicer};
+use crate::frontend::stage::Stage;
+use crate::frontend::types::{GlslType, SamplerType};
 
-/// Locations and bindings decided by linking, by name; anything not named here is
-/// assigned in declaration order.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct LinkPlan {
-    pub input_locations: HashMap<String, u32>,
-    pub output_locations: HashMap<String, u32>,
-    /// Outputs whose interpolation the next stage decides: GLSL 4.40+ lets the two stages
-    /// differ (the fragment shader's qualifier applies), wgpu wants them equal.
-    pub output_interpolation: HashMap<String, Vec<&'static str>>,
-    /// Inputs the previous stage does not write and this stage never reads: GL links
-    /// them (they stay undefined); they become plain globals, since wgpu would not.
-    pub unlinked_inputs: BTreeSet<String>,
-    pub block_bindings: HashMap<String, u32>,
-    pub texture_units: HashMap<String, u32>,
+impl Rewriter<'_, '_> {
+    pub(super) fn bodies(&mut self) {
+        let parts = self.parts;
+        let text = parts.text;
+        let emulated = self.form.is_emulated();
+        let context = BodyContext::new(parts.declarations, parts.stage, text, emulated);
+        let gs_input_length = self.gs_input_length();
+        let mut walker = BodyWalker {
+            splicer: &mut self.splicer,
+            text,
+            context: &context,
+            parameter_samplers: HashMap::new(),
+            refusals: Vec::new(),
+            builtins: BTreeSet::new(),
+            gs_input_length,
+        };
+        for external in &parts.unit.0 {
+            match &external.content {
+                ExternalDeclarationData::FunctionDefinition(definition) => {
+                    walker.parameter_samplers.clear();
+                    walker.prototype(&definition.prototype);
+                    if emulated && definition.prototype.name.as_str() == "main" {
+                        walker
+                            .splicer
+                            .rewrite(span_of(&definition.prototype.name.span), STUDENT_MAIN);
+                    }
+                    definition.statement.visit(&mut walker);
+                    if let Some(fallback) = fallback_return(definition, text) {
+                        let body = span_of(&definition.statement.span);
+                        walker.splicer.insert(
+                            body.end.saturating_sub(1),
+                            format!(" return {fallback}; "),
+                            Origin::Synthetic,
+                        );
+                    }
+                }
+                ExternalDeclarationData::Declaration(declaration) => {
+                    if let ast::DeclarationData::FunctionPrototype(prototype) = &declaration.content
+                    {
+                        walker.parameter_samplers.clear();
+                        walker.prototype(prototype);
+                    }
+                }
+                ExternalDeclarationData::Preprocessor(_) => {}
+            }
+        }
+        self.refusals.append(&mut walker.refusals);
+        self.resolved.builtins = std::mem::take(&mut walker.builtins);
+    }
 }
 
 /// What a non-void function returns where it runs off its end. GLSL allows a path without
@@ -57,550 +90,6 @@ fn fallback_return(definition: &ast::FunctionDefinition, text: &str) -> Option<S
         return None;
     }
     Some(format!("{}(0)", &text[span_of(&ty.ty.span)]))
-}
-
-/// Which form the generated code takes.
-#[derive(Clone, Debug, PartialEq, Eq, Default)]
-pub enum StageForm {
-    /// The stage as wgpu runs it. A geometry shader, which wgpu cannot run, becomes a
-    /// compute shader whose `EmitVertex()`/`EndPrimitive()` do nothing: enough for naga to
-    /// type-check the student's code.
-    #[default]
-    Native,
-    /// A vertex or geometry shader run as a compute shader by the renderer's emulated
-    /// stages: inputs and outputs become private globals, `prelude` (written by the
-    /// renderer) declares the buffers and the generated functions, the student's `main` is
-    /// renamed to [`STUDENT_MAIN`], and `epilogue` holds the real `main`. With `unroll`,
-    /// the module compiled has its constant loops unrolled ([`super::unroll`]).
-    Emulated {
-        prelude: String,
-        epilogue: String,
-        unroll: bool,
-    },
-}
-
-impl StageForm {
-    pub fn is_emulated(&self) -> bool {
-        matches!(self, StageForm::Emulated { .. })
-    }
-}
-
-/// The name the student's `main` gets in the emulated form.
-pub const STUDENT_MAIN: &str = "_sg_student_main";
-
-/// What the rewrite decided, for reflection.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Resolved {
-    pub input_locations: BTreeMap<String, u32>,
-    pub output_locations: BTreeMap<String, u32>,
-    pub block_bindings: BTreeMap<String, u32>,
-    pub texture_units: BTreeMap<String, u32>,
-    pub loose_block_binding: Option<u32>,
-    pub builtins: BTreeSet<String>,
-}
-
-pub struct Rewrite {
-    pub spliced: Spliced,
-    pub resolved: Resolved,
-}
-
-/// The prefix of every name the rewrite generates; students may not use it.
-pub const RESERVED_PREFIX: &str = "_sg_";
-
-/// The name of the generated block that gathers a stage's loose uniforms.
-pub const LOOSE_BLOCK: &str = "_sg_DefaultUniforms";
-
-pub fn sampler_variable(name: &str) -> String {
-    format!("_sg_{name}_sampler")
-}
-
-/// Hands out the smallest numbers not yet used (texture units, bindings, locations).
-pub struct FreeNumbers {
-    used: BTreeSet<u32>,
-    next: u32,
-}
-
-impl FreeNumbers {
-    pub fn new(used: impl IntoIterator<Item = u32>) -> Self {
-        FreeNumbers {
-            used: used.into_iter().collect(),
-            next: 0,
-        }
-    }
-
-    pub fn take(&mut self) -> u32 {
-        while self.used.contains(&self.next) {
-            self.next += 1;
-        }
-        self.used.insert(self.next);
-        self.next
-    }
-}
-
-/// Assigns each name a location: the student's own, then the link plan's, then the next
-/// free one in declaration order.
-pub fn assign_locations<'v>(
-    varyings: impl Iterator<Item = &'v super::declarations::Varying>,
-    plan: &HashMap<String, u32>,
-) -> BTreeMap<String, u32> {
-    let varyings: Vec<_> = varyings.collect();
-    let mut assigned = BTreeMap::new();
-    let mut used = BTreeSet::new();
-    for v in &varyings {
-        if let Some(location) = v.location.or_else(|| plan.get(&v.key).copied()) {
-            assigned.insert(v.key.clone(), location);
-            used.insert(location);
-        }
-    }
-    let mut free = FreeNumbers::new(used);
-    for v in &varyings {
-        if assigned.contains_key(&v.key) {
-            continue;
-        }
-        assigned.insert(v.key.clone(), free.take());
-    }
-    assigned
-}
-
-/// The parsed shader the rewrite works on.
-pub struct ShaderParts<'a> {
-    pub text: &'a str,
-    pub unit: &'a ast::TranslationUnit,
-    pub declarations: &'a Declarations,
-    pub version: &'a VersionLine,
-    pub stage: Stage,
-    pub geometry: Option<&'a GeometryLayout>,
-}
-
-pub fn rewrite(
-    shader: &ShaderParts<'_>,
-    plan: &LinkPlan,
-    form: &StageForm,
-) -> Result<Rewrite, Vec<Refusal>> {
-    let ShaderParts {
-        text,
-        unit,
-        declarations,
-        version,
-        stage,
-        geometry,
-    } = *shader;
-    let mut splicer = Splicer::new(text);
-    let mut resolved = Resolved::default();
-    let mut refusals = Vec::new();
-
-    // The version line: naga reads 440, 450 and 460 core; the lab's 330 to 430 core code
-    // means the same thing for everything the lab uses.
-    if !matches!(version.number, Some(450 | 460))
-        || version.profile.as_deref().is_some_and(|p| p != "core")
-    {
-        splicer.rewrite(version.range.clone(), " 450 core");
-    }
-
-    // Texture units and uniform-block bindings.
-    let mut free_units = FreeNumbers::new(
-        declarations
-            .samplers
-            .iter()
-            .filter_map(|s| s.unit)
-            .chain(plan.texture_units.values().copied()),
-    );
-    for sampler in &declarations.samplers {
-        let unit = sampler
-            .unit
-            .or_else(|| plan.texture_units.get(&sampler.name).copied())
-            .unwrap_or_else(|| free_units.take());
-        if unit >= bindings::MAX_TEXTURE_UNITS {
-            refusals.push(Refusal {
-                range: sampler.name_range.clone(),
-                message: format!(
-                    "texture unit {unit} is over the grader's {} units",
-                    bindings::MAX_TEXTURE_UNITS
-                ),
-                note: None,
-            });
-        }
-        if !sampler.array_text.is_empty() {
-            refusals.push(Refusal {
-                range: sampler.name_range.clone(),
-                message: "arrays of samplers are not supported".into(),
-                note: Some("declare one sampler per texture".into()),
-            });
-        }
-        resolved.texture_units.insert(sampler.name.clone(), unit);
-    }
-    let mut free_bindings = FreeNumbers::new(
-        declarations
-            .uniform_blocks
-            .iter()
-            .filter_map(|b| b.binding)
-            .chain(plan.block_bindings.values().copied()),
-    );
-    for block in &declarations.uniform_blocks {
-        let binding = match block.binding {
-            Some(b) => b,
-            None => {
-                let b = plan
-                    .block_bindings
-                    .get(&block.name)
-                    .copied()
-                    .unwrap_or_else(|| free_bindings.take());
-                let insert = format!("binding = {b}");
-                match block.binding_insert {
-                    BindingInsert::AfterLayoutParen(at) => splicer.insert(
-                        at,
-                        format!("{insert}, "),
-                        Origin::Rewrite(block.declaration.clone()),
-                    ),
-                    BindingInsert::AtStart(at) => splicer.insert(
-                        at,
-                        format!("layout({insert}) "),
-                        Origin::Rewrite(block.declaration.clone()),
-                    ),
-                }
-                b
-            }
-        };
-        if binding >= bindings::MAX_BLOCK_BINDINGS {
-            refusals.push(Refusal {
-                range: block.declaration.clone(),
-                message: format!(
-                    "uniform block binding {binding} is over the grader's {} bindings",
-                    bindings::MAX_BLOCK_BINDINGS
-                ),
-                note: None,
-            });
-        }
-        resolved.block_bindings.insert(block.name.clone(), binding);
-    }
-
-    // Loose uniforms, gathered into one std140 block where the first of them stood.
-    let loose_binding = bindings::loose_block_binding(stage);
-    let mut loose_by_declaration: BTreeMap<usize, Vec<&super::declarations::LooseUniform>> =
-        BTreeMap::new();
-    for uniform in &declarations.loose_uniforms {
-        loose_by_declaration
-            .entry(uniform.declaration.start)
-            .or_default()
-            .push(uniform);
-    }
-    let mut first_loose = true;
-    for uniforms in loose_by_declaration.values() {
-        let declaration = uniforms[0].declaration.clone();
-        let mut pieces = Vec::new();
-        if first_loose {
-            pieces.push((
-                format!(
-                    "layout(std140, set = 0, binding = {loose_binding}) uniform {LOOSE_BLOCK} {{ "
-                ),
-                Origin::Synthetic,
-            ));
-        }
-        for uniform in uniforms {
-            let ty = uniform
-                .ty
-                .host_shareable_bool()
-                .unwrap_or(&uniform.type_text);
-            pieces.push((
-                format!("{ty} {}{}; ", uniform.name, uniform.array_text),
-                Origin::Rewrite(declaration.clone()),
-            ));
-        }
-        if first_loose {
-            // The rest of the loose uniforms join this block: the block is closed after the
-            // last of them, so its members keep the students' declaration order.
-            let rest: Vec<_> = declarations
-                .loose_uniforms
-                .iter()
-                .filter(|u| u.declaration.start != declaration.start)
-                .collect();
-            for uniform in &rest {
-                let ty = uniform
-                    .ty
-                    .host_shareable_bool()
-                    .unwrap_or(&uniform.type_text);
-                pieces.push((
-                    format!("{ty} {}{}; ", uniform.name, uniform.array_text),
-                    Origin::Rewrite(uniform.declaration.clone()),
-                ));
-            }
-            pieces.push(("};".into(), Origin::Synthetic));
-            pieces.push((
-                newlines_in(&text[declaration.clone()]),
-                Origin::Rewrite(declaration.clone()),
-            ));
-            splicer.replace_pieces(declaration, pieces);
-            first_loose = false;
-        } else {
-            splicer.delete(declaration);
-        }
-    }
-    if !declarations.loose_uniforms.is_empty() {
-        resolved.loose_block_binding = Some(loose_binding);
-    }
-
-    // Combined samplers, split into a texture and a sampler.
-    let mut sampler_declarations: BTreeMap<usize, Vec<&super::declarations::SamplerUniform>> =
-        BTreeMap::new();
-    for sampler in &declarations.samplers {
-        sampler_declarations
-            .entry(sampler.declaration.start)
-            .or_default()
-            .push(sampler);
-    }
-    for samplers in sampler_declarations.values() {
-        let declaration = samplers[0].declaration.clone();
-        let mut replacement = String::new();
-        for sampler in samplers {
-            let unit = resolved.texture_units[&sampler.name];
-            replacement.push_str(&format!(
-                "layout(set = 0, binding = {}) uniform {} {}; layout(set = 0, binding = {}) uniform {} {}; ",
-                bindings::texture_binding(unit),
-                sampler.ty.texture,
-                sampler.name,
-                bindings::sampler_binding(unit),
-                sampler.ty.sampler(),
-                sampler_variable(&sampler.name),
-            ));
-        }
-        replacement.push_str(&newlines_in(&text[declaration.clone()]));
-        splicer.rewrite(declaration, replacement.trim_start().to_owned());
-    }
-
-    // In and out variables.
-    let inputs = assign_locations(declarations.varyings(Direction::In), &plan.input_locations);
-    let outputs = assign_locations(
-        declarations.varyings(Direction::Out),
-        &plan.output_locations,
-    );
-    // Varyings become private globals wherever the stage runs as compute.
-    let emulated = stage == Stage::Geometry || (stage == Stage::Vertex && form.is_emulated());
-    let needs_flat = |direction: Direction| match stage {
-        Stage::Vertex => direction == Direction::Out,
-        Stage::Fragment => direction == Direction::In,
-        _ => false,
-    };
-    let declare = |v: &super::declarations::Varying, location: Option<u32>| -> String {
-        if v.direction == Direction::In && plan.unlinked_inputs.contains(&v.key) {
-            return format!("{} {}{}; ", v.type_text, v.variable, v.array_text);
-        }
-        let mut words = Vec::new();
-        if let Some(location) = location {
-            words.push(format!("layout(location = {location})"));
-        }
-        let mut interpolation: Vec<&str> = match plan.output_interpolation.get(&v.key) {
-            Some(next_stage) if v.direction == Direction::Out => next_stage.clone(),
-            _ => v.interpolation.clone(),
-        };
-        if v.ty.is_integer() && needs_flat(v.direction) && !interpolation.contains(&"flat") {
-            // GL lets a vertex shader output an integer without `flat`; naga insists on it.
-            interpolation.retain(|q| *q != "smooth" && *q != "noperspective");
-            interpolation.push("flat");
-        }
-        words.extend(interpolation.iter().map(|s| s.to_string()));
-        words.push(if v.direction == Direction::In {
-            "in".into()
-        } else {
-            "out".into()
-        });
-        words.push(v.type_text.clone());
-        format!("{} {}{}; ", words.join(" "), v.variable, v.array_text)
-    };
-    let mut geometry_globals = Vec::new();
-    let gs_input_length = geometry.map_or(1, |g| g.input.vertex_count());
-    let handle_members = |splicer: &mut Splicer,
-                          declaration: Range<usize>,
-                          members: &[usize],
-                          geometry_globals: &mut Vec<(String, Origin)>| {
-        if emulated {
-            for &index in members {
-                let v = &declarations.varyings[index];
-                let array = if v.direction == Direction::In && stage == Stage::Geometry {
-                    format!("[{gs_input_length}]")
-                } else {
-                    v.array_text.clone()
-                };
-                geometry_globals.push((
-                    format!("{} {}{}; ", v.type_text, v.variable, array),
-                    Origin::Rewrite(v.range.clone()),
-                ));
-            }
-            splicer.delete(declaration);
-            return;
-        }
-        let mut pieces = Vec::new();
-        let mut cursor = declaration.start;
-        for &index in members {
-            let v = &declarations.varyings[index];
-            let location = if v.direction == Direction::In {
-                inputs.get(&v.key)
-            } else {
-                outputs.get(&v.key)
-            };
-            // Keep the line breaks that stood before this member so later lines keep their numbers.
-            let gap_end = v.range.start.clamp(cursor, declaration.end);
-            pieces.push((
-                newlines_in(&text[cursor..gap_end]),
-                Origin::Rewrite(declaration.clone()),
-            ));
-            pieces.push((
-                declare(v, location.copied()),
-                Origin::Rewrite(v.range.clone()),
-            ));
-            cursor = gap_end;
-        }
-        pieces.push((
-            newlines_in(&text[cursor..declaration.end]),
-            Origin::Rewrite(declaration.clone()),
-        ));
-        splicer.replace_pieces(declaration, pieces);
-    };
-    for group in &declarations.varying_declarations {
-        handle_members(
-            &mut splicer,
-            group.declaration.clone(),
-            &group.members,
-            &mut geometry_globals,
-        );
-    }
-    for block in &declarations.interface_blocks {
-        handle_members(
-            &mut splicer,
-            block.declaration.clone(),
-            &block.members,
-            &mut geometry_globals,
-        );
-    }
-    resolved.input_locations = if emulated { BTreeMap::new() } else { inputs };
-    resolved.output_locations = if emulated { BTreeMap::new() } else { outputs };
-
-    for range in &declarations.per_vertex_redeclarations {
-        splicer.delete(range.clone());
-    }
-    if emulated {
-        for layout in &declarations.layouts {
-            if layout.direction.is_some() {
-                splicer.delete(layout.declaration.clone());
-            }
-        }
-    }
-
-    // Function bodies and parameters.
-    let context = BodyContext::new(declarations, stage, text, form.is_emulated());
-    let mut walker = BodyWalker {
-        splicer: &mut splicer,
-        text,
-        context: &context,
-        parameter_samplers: HashMap::new(),
-        refusals: Vec::new(),
-        builtins: BTreeSet::new(),
-        gs_input_length,
-    };
-    for external in &unit.0 {
-        match &external.content {
-            ExternalDeclarationData::FunctionDefinition(definition) => {
-                walker.parameter_samplers.clear();
-                walker.prototype(&definition.prototype);
-                if form.is_emulated() && definition.prototype.name.as_str() == "main" {
-                    walker
-                        .splicer
-                        .rewrite(span_of(&definition.prototype.name.span), STUDENT_MAIN);
-                }
-                definition.statement.visit(&mut walker);
-                if let Some(fallback) = fallback_return(definition, text) {
-                    let body = span_of(&definition.statement.span);
-                    walker.splicer.insert(
-                        body.end.saturating_sub(1),
-                        format!(" return {fallback}; "),
-                        Origin::Synthetic,
-                    );
-                }
-            }
-            ExternalDeclarationData::Declaration(declaration) => {
-                if let ast::DeclarationData::FunctionPrototype(prototype) = &declaration.content {
-                    walker.parameter_samplers.clear();
-                    walker.prototype(prototype);
-                }
-            }
-            ExternalDeclarationData::Preprocessor(_) => {}
-        }
-    }
-    refusals.append(&mut walker.refusals);
-    resolved.builtins = std::mem::take(&mut walker.builtins);
-
-    // Generated declarations go just before the student's first global declaration.
-    let mut prelude: Vec<(String, Origin)> = Vec::new();
-    match stage {
-        Stage::Vertex if form.is_emulated() => {
-            prelude.push((
-                "vec4 _sg_gl_Position = vec4(0.0); float _sg_gl_PointSize = 1.0; int _sg_gl_Layer = 0; int _sg_gl_ViewportIndex = 0; uint _sg_vertex_index = 0u; uint _sg_instance_index = 0u; ".into(),
-                Origin::Synthetic,
-            ));
-            prelude.append(&mut geometry_globals);
-            if let StageForm::Emulated {
-                prelude: generated, ..
-            } = form
-            {
-                prelude.push((generated.clone(), Origin::Synthetic));
-            }
-        }
-        Stage::Vertex => {
-            if resolved.builtins.contains("gl_Layer") {
-                prelude.push(("int _sg_gl_Layer = 0; ".into(), Origin::Synthetic));
-            }
-            if resolved.builtins.contains("gl_ViewportIndex") {
-                prelude.push(("int _sg_gl_ViewportIndex = 0; ".into(), Origin::Synthetic));
-            }
-        }
-        Stage::Geometry => {
-            if !form.is_emulated() {
-                prelude.push(("layout(local_size_x = 1) in; ".into(), Origin::Synthetic));
-            }
-            prelude.push((
-                format!(
-                    "vec4 _sg_gl_in_Position[{n}]; float _sg_gl_in_PointSize[{n}]; int _sg_gl_PrimitiveIDIn = 0; int _sg_gl_InvocationID = 0; vec4 _sg_gl_Position; float _sg_gl_PointSize; int _sg_gl_Layer = 0; int _sg_gl_ViewportIndex = 0; int _sg_gl_PrimitiveID = 0; ",
-                    n = gs_input_length
-                ),
-                Origin::Synthetic,
-            ));
-            prelude.append(&mut geometry_globals);
-            match form {
-                StageForm::Native => prelude.push((
-                    "void _sg_EmitVertex() {} void _sg_EndPrimitive() {} ".into(),
-                    Origin::Synthetic,
-                )),
-                StageForm::Emulated {
-                    prelude: generated, ..
-                } => prelude.push((generated.clone(), Origin::Synthetic)),
-            }
-        }
-        Stage::Fragment | Stage::Compute => {}
-    }
-    if !prelude.is_empty() {
-        let at = declarations.first_declaration.unwrap_or(text.len());
-        splicer.replace_pieces(at..at, prelude);
-    }
-    if let StageForm::Emulated { epilogue, .. } = form {
-        splicer.insert(text.len(), format!("\n{epilogue}"), Origin::Synthetic);
-    }
-
-    if !refusals.is_empty() {
-        return Err(refusals);
-    }
-    let spliced = splicer.finish().map_err(|conflict| {
-        vec![Refusal {
-            range: conflict.second.clone(),
-            message: format!(
-                "internal error: the grader's rewrite collided with itself ({conflict})"
-            ),
-            note: Some("this is a bug in shadergrade, not in your shader; please report it".into()),
-        }]
-    })?;
-    Ok(Rewrite { spliced, resolved })
-}
-
-fn newlines_in(text: &str) -> String {
-    text.chars().filter(|&c| c == '\n').collect()
 }
 
 /// Names the body rewrite looks for, gathered once per shader.
@@ -655,7 +144,7 @@ impl<'d> BodyContext<'d> {
                 .collect(),
             instances,
             functions: &declarations.functions,
-            layer_extension: super::declarations::find_extensions(text)
+            layer_extension: crate::frontend::declarations::find_extensions(text)
                 .iter()
                 .any(|e| LAYER_EXTENSIONS.contains(&e.as_str())),
             emulated,
