@@ -9,5 +9,7 @@ pub mod compare;
 pub mod frontend;
 pub mod grading;
 pub mod image;
+pub mod plot;
 pub mod render;
 pub mod report;
+pub mod study;

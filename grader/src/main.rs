@@ -836,8 +836,8 @@ fn known_mistakes_for_kit(data: &GraderData) -> Result<()> {
 }
 
 fn study(args: &StudyArgs) -> Result<Outcome> {
-    use shadergrade::grading::study;
     use shadergrade::render::target::SAMPLE_COUNTS;
+    use shadergrade::study;
     if let Some(n) = args.samples.iter().find(|n| !SAMPLE_COUNTS.contains(n)) {
         anyhow::bail!("--samples {n}: WebGPU draws with 1 or 4 samples per pixel");
     }

@@ -193,6 +193,8 @@ fn gradescope_results(out: &Path, records: &[&Record]) -> serde_json::Value {
     })
 }
 
+/// Writes every export of the batch: grades.csv, grades-long.csv, per submission
+/// Gradescope's and PrairieLearn's results.json, junit.xml and the class overview.
 pub fn write_all(
     config: &BatchConfig,
     records: &[Record],
@@ -200,9 +202,36 @@ pub fn write_all(
 ) -> Result<(), BatchError> {
     let out = &config.out;
     let grouped = by_submission(records);
-    let task_names: Vec<String> = config.tasks.iter().map(|t| t.name.clone()).collect();
+    grades_csv(config, &grouped, notes)?;
+    grades_long_csv(out, records)?;
+    for (id, records) in &grouped {
+        let gradescope = gradescope_results(out, records);
+        atomic_write(
+            &out.join("gradescope").join(id).join("results.json"),
+            serde_json::to_string_pretty(&gradescope)
+                .unwrap_or_default()
+                .as_bytes(),
+        )?;
+        atomic_write(
+            &out.join("prairielearn").join(id).join("results.json"),
+            prairielearn_results(out, records).as_bytes(),
+        )?;
+    }
+    junit_xml(out, &grouped)?;
+    class_overview(config, &grouped, notes)
+}
 
-    // grades.csv: one row per submission.
+fn task_names(config: &BatchConfig) -> Vec<String> {
+    config.tasks.iter().map(|t| t.name.clone()).collect()
+}
+
+/// grades.csv: one row per submission.
+fn grades_csv(
+    config: &BatchConfig,
+    grouped: &BTreeMap<&str, Vec<&Record>>,
+    notes: &BTreeMap<String, (String, Vec<FileNote>)>,
+) -> Result<(), BatchError> {
+    let task_names = task_names(config);
     let mut rows = vec![{
         let mut header = vec![
             "submission".to_owned(),
@@ -238,9 +267,11 @@ pub fn write_all(
         row.push(reasons.join("; "));
         rows.push(row);
     }
-    atomic_write(&out.join("grades.csv"), &csv_bytes(rows)?)?;
+    atomic_write(&config.out.join("grades.csv"), &csv_bytes(rows)?)
+}
 
-    // grades-long.csv: one row per submission, task and image.
+/// grades-long.csv: one row per submission, task and image.
+fn grades_long_csv(out: &Path, records: &[Record]) -> Result<(), BatchError> {
     let mut rows = vec![[
         "submission",
         "task",
@@ -305,66 +336,59 @@ pub fn write_all(
             ]);
         }
     }
-    atomic_write(&out.join("grades-long.csv"), &csv_bytes(rows)?)?;
+    atomic_write(&out.join("grades-long.csv"), &csv_bytes(rows)?)
+}
 
-    // Per submission: Gradescope and PrairieLearn.
-    for (id, records) in &grouped {
-        let gradescope = gradescope_results(out, records);
-        let summary: Vec<String> = records
-            .iter()
-            .map(|r| {
-                format!(
-                    "{}: {:.1}/{:.1} {}",
-                    r.task, r.points, r.max_points, r.reason
-                )
-            })
-            .collect();
-        atomic_write(
-            &out.join("gradescope").join(id).join("results.json"),
-            serde_json::to_string_pretty(&gradescope)
-                .unwrap_or_default()
-                .as_bytes(),
-        )?;
-
-        let total: f32 = records.iter().map(|r| r.points).sum();
-        let max: f32 = records.iter().map(|r| r.max_points).sum();
-        let mut images = Vec::new();
-        for record in records {
-            if let Some(url) = contact_sheet(out, record) {
-                images.push(serde_json::json!({ "label": format!("{}: your images", record.task), "url": url }));
-            }
+/// PrairieLearn's results.json of one submission.
+fn prairielearn_results(out: &Path, records: &[&Record]) -> String {
+    let summary: Vec<String> = records
+        .iter()
+        .map(|r| {
+            format!(
+                "{}: {:.1}/{:.1} {}",
+                r.task, r.points, r.max_points, r.reason
+            )
+        })
+        .collect();
+    let total: f32 = records.iter().map(|r| r.points).sum();
+    let max: f32 = records.iter().map(|r| r.max_points).sum();
+    let mut images = Vec::new();
+    for record in records {
+        if let Some(url) = contact_sheet(out, record) {
+            images.push(
+                serde_json::json!({ "label": format!("{}: your images", record.task), "url": url }),
+            );
         }
-        let pl_tests: Vec<_> = records
-            .iter()
-            .map(|r| {
-                serde_json::json!({
-                    "name": r.task, "description": r.reason, "points": r.points, "max_points": r.max_points,
-                    "message": r.reason, "output": r.images.iter().map(|i| format!("{}: {}", i.name, i.reason)).collect::<Vec<_>>().join("\n"),
-                })
-            })
-            .collect();
-        let mut prairielearn = serde_json::json!({
-            "gradable": true, "score": if max > 0.0 { total / max } else { 0.0 }, "format_errors": {},
-            "message": summary.join("\n"), "output": summary.join("\n"), "tests": pl_tests, "images": images,
-        });
-        // PrairieLearn refuses results over 1 MB: drop pictures until it fits.
-        let mut text = serde_json::to_string(&prairielearn).unwrap_or_default();
-        while text.len() >= 1_000_000 {
-            let Some(list) = prairielearn["images"].as_array_mut() else {
-                break;
-            };
-            if list.pop().is_none() {
-                break;
-            }
-            text = serde_json::to_string(&prairielearn).unwrap_or_default();
-        }
-        atomic_write(
-            &out.join("prairielearn").join(id).join("results.json"),
-            text.as_bytes(),
-        )?;
     }
+    let pl_tests: Vec<_> = records
+        .iter()
+        .map(|r| {
+            serde_json::json!({
+                "name": r.task, "description": r.reason, "points": r.points, "max_points": r.max_points,
+                "message": r.reason, "output": r.images.iter().map(|i| format!("{}: {}", i.name, i.reason)).collect::<Vec<_>>().join("\n"),
+            })
+        })
+        .collect();
+    let mut prairielearn = serde_json::json!({
+        "gradable": true, "score": if max > 0.0 { total / max } else { 0.0 }, "format_errors": {},
+        "message": summary.join("\n"), "output": summary.join("\n"), "tests": pl_tests, "images": images,
+    });
+    // PrairieLearn refuses results over 1 MB: drop pictures until it fits.
+    let mut text = serde_json::to_string(&prairielearn).unwrap_or_default();
+    while text.len() >= 1_000_000 {
+        let Some(list) = prairielearn["images"].as_array_mut() else {
+            break;
+        };
+        if list.pop().is_none() {
+            break;
+        }
+        text = serde_json::to_string(&prairielearn).unwrap_or_default();
+    }
+    text
+}
 
-    // junit.xml: one test case per task and image.
+/// junit.xml: one test case per task and image.
+fn junit_xml(out: &Path, grouped: &BTreeMap<&str, Vec<&Record>>) -> Result<(), BatchError> {
     let mut xml = String::from(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"shadergrade\">\n",
     );
@@ -431,9 +455,16 @@ pub fn write_all(
         xml.push_str("  </testsuite>\n");
     }
     xml.push_str("</testsuites>\n");
-    atomic_write(&out.join("junit.xml"), xml.as_bytes())?;
+    atomic_write(&out.join("junit.xml"), xml.as_bytes())
+}
 
-    // The HTML class overview.
+/// index.html: the class overview.
+fn class_overview(
+    config: &BatchConfig,
+    grouped: &BTreeMap<&str, Vec<&Record>>,
+    notes: &BTreeMap<String, (String, Vec<FileNote>)>,
+) -> Result<(), BatchError> {
+    let task_names = task_names(config);
     let rows: Vec<serde_json::Value> = notes
         .iter()
         .map(|(id, (name, file_notes))| {
@@ -472,8 +503,8 @@ pub fn write_all(
             })
         })
         .map_err(|e| BatchError::Write {
-            path: "index.html".into(),
+            path: config.out.join("index.html").display().to_string(),
             source: std::io::Error::other(e.to_string()),
         })?;
-    atomic_write(&out.join("index.html"), page.as_bytes())
+    atomic_write(&config.out.join("index.html"), page.as_bytes())
 }

@@ -16,7 +16,7 @@ use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::{Arc, Mutex};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use crate::grading::{TaskResult, TaskSpec};
@@ -463,18 +463,67 @@ pub fn run(
     config: &BatchConfig,
     progress: &mut (dyn FnMut(Progress<'_>) + Send),
 ) -> Result<Vec<Record>, BatchError> {
-    let write_error = |path: &Path| {
-        let path = path.display().to_string();
-        move |source| BatchError::Write { path, source }
-    };
     let work = config.out.join(".work");
     std::fs::create_dir_all(&work).map_err(write_error(&work))?;
     let _lock = lock::OutLock::acquire(&config.out)?;
-    let staging = work.join("staging");
-    let _ = std::fs::remove_dir_all(&staging);
+    let submissions = discover_submissions(config, &work.join("staging"))?;
+    let (mut records, journal) = Journal::resume(config)?;
+    let done: BTreeSet<(String, String)> = records
+        .iter()
+        .map(|r| (r.id.clone(), r.task.clone()))
+        .collect();
+    let (queue, immediate) = plan_jobs(config, &submissions, &done);
+    progress(Progress::Started {
+        total: submissions.len() * config.tasks.len(),
+        skipped: done.len(),
+    });
+    for record in immediate {
+        if !journal.append(&record) {
+            break;
+        }
+        progress(Progress::Finished(&record));
+        records.push(record);
+    }
+    let finished = grade_queue(config, queue, &journal, progress);
+    if let Some(error) = journal.error.into_inner().expect("the error lock") {
+        return Err(error);
+    }
+    records.extend(finished);
+    let order: BTreeMap<&str, usize> = config
+        .tasks
+        .iter()
+        .enumerate()
+        .map(|(i, t)| (t.name.as_str(), i))
+        .collect();
+    records.sort_by(|a, b| {
+        (&a.id, order.get(a.task.as_str())).cmp(&(&b.id, order.get(b.task.as_str())))
+    });
+    // The journal keeps every task a run graded; the exports and the totals cover the
+    // tasks of this run only, so `total` and `max_total` count the same tasks.
+    records.retain(|r| order.contains_key(r.task.as_str()));
+    let notes: BTreeMap<String, (String, Vec<FileNote>)> = submissions
+        .iter()
+        .map(|s| (s.id.clone(), (s.name.clone(), s.notes.clone())))
+        .collect();
+    export::write_all(config, &records, &notes)?;
+    Ok(records)
+}
+
+fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> BatchError {
+    let path = path.display().to_string();
+    move |source| BatchError::Write { path, source }
+}
+
+/// The class's submissions, staged under `staging`, with each task's file names matched
+/// whatever their letter case.
+fn discover_submissions(
+    config: &BatchConfig,
+    staging: &Path,
+) -> Result<Vec<submission::Submission>, BatchError> {
+    let _ = std::fs::remove_dir_all(staging);
     let mut submissions = submission::discover(
         &config.class,
-        &staging,
+        staging,
         config.max_file_bytes,
         Some(&config.out),
     )?;
@@ -485,40 +534,91 @@ pub fn run(
             }
         }
     }
-    let results_path = config.out.join("results.jsonl");
-    // A resumed run keeps the verdicts on the students' work; a record that ended for
-    // another reason (a crashed worker, an error of the grader's) is graded again.
-    let mut records: Vec<Record> = if config.resume {
-        read_records(&results_path)
-            .into_iter()
-            .filter(|r| r.status.is_verdict())
-            .collect()
-    } else {
-        Vec::new()
-    };
-    // Start the journal anew with the records kept, so that a line torn by a kill does not
-    // swallow the next one appended after it.
-    let mut kept = String::new();
-    for record in &records {
-        kept.push_str(&serde_json::to_string(record).expect("records serialise"));
-        kept.push('\n');
-    }
-    std::fs::write(&results_path, kept).map_err(write_error(&results_path))?;
-    let done: BTreeSet<(String, String)> = records
-        .iter()
-        .map(|r| (r.id.clone(), r.task.clone()))
-        .collect();
-    let journal = Arc::new(Mutex::new(
-        std::fs::OpenOptions::new()
+    Ok(submissions)
+}
+
+/// `results.jsonl`, appended to by every worker thread. A line that cannot be written
+/// stops the batch: a grade only on screen is a grade lost. The first failure is kept.
+struct Journal {
+    path: PathBuf,
+    file: Mutex<std::fs::File>,
+    error: Mutex<Option<BatchError>>,
+}
+
+impl Journal {
+    /// Opens the journal for this run, with the records kept from an earlier one.
+    fn resume(config: &BatchConfig) -> Result<(Vec<Record>, Journal), BatchError> {
+        let path = config.out.join("results.jsonl");
+        // A resumed run keeps the verdicts on the students' work; a record that ended for
+        // another reason (a crashed worker, an error of the grader's) is graded again.
+        let records: Vec<Record> = if config.resume {
+            read_records(&path)
+                .into_iter()
+                .filter(|r| r.status.is_verdict())
+                .collect()
+        } else {
+            Vec::new()
+        };
+        // Start the journal anew with the records kept, so that a line torn by a kill does
+        // not swallow the next one appended after it.
+        let mut kept = String::new();
+        for record in &records {
+            kept.push_str(&serde_json::to_string(record).expect("records serialise"));
+            kept.push('\n');
+        }
+        std::fs::write(&path, kept).map_err(write_error(&path))?;
+        let file = std::fs::OpenOptions::new()
             .append(true)
             .create(true)
-            .open(&results_path)
-            .map_err(write_error(&results_path))?,
-    ));
+            .open(&path)
+            .map_err(write_error(&path))?;
+        let journal = Journal {
+            path,
+            file: Mutex::new(file),
+            error: Mutex::new(None),
+        };
+        Ok((records, journal))
+    }
+
+    /// Appends one record; false (the error kept) where it could not be written.
+    fn append(&self, record: &Record) -> bool {
+        let mut file = self.file.lock().expect("the journal lock");
+        // One line per record, flushed at once: a killed batch keeps every finished line.
+        let written = writeln!(
+            file,
+            "{}",
+            serde_json::to_string(record).expect("records serialise")
+        )
+        .and_then(|_| file.flush())
+        .and_then(|_| file.sync_data());
+        match written {
+            Ok(()) => true,
+            Err(source) => {
+                let mut first = self.error.lock().expect("the error lock");
+                first.get_or_insert(BatchError::Write {
+                    path: self.path.display().to_string(),
+                    source,
+                });
+                false
+            }
+        }
+    }
+
+    fn failed(&self) -> bool {
+        self.error.lock().expect("the error lock").is_some()
+    }
+}
+
+/// The jobs left to grade, and the records written without a worker (a refused folder, a
+/// missing file).
+fn plan_jobs(
+    config: &BatchConfig,
+    submissions: &[submission::Submission],
+    done: &BTreeSet<(String, String)>,
+) -> (VecDeque<Job>, Vec<Record>) {
     let mut queue = VecDeque::new();
     let mut immediate = Vec::new();
-    let total = submissions.len() * config.tasks.len();
-    for submission in &submissions {
+    for submission in submissions {
         for task in &config.tasks {
             if done.contains(&(submission.id.clone(), task.name.clone())) {
                 continue;
@@ -545,115 +645,71 @@ pub fn run(
             }
         }
     }
-    progress(Progress::Started {
-        total,
-        skipped: done.len(),
-    });
-    // A line that cannot be written stops the batch: a grade only on screen is a grade
-    // lost. The first failure is kept and returned.
-    let journal_error: Mutex<Option<BatchError>> = Mutex::new(None);
-    let append = |record: &Record| -> bool {
-        let mut file = journal.lock().expect("the journal lock");
-        // One line per record, flushed at once: a killed batch keeps every finished line.
-        let written = writeln!(
-            file,
-            "{}",
-            serde_json::to_string(record).expect("records serialise")
-        )
-        .and_then(|_| file.flush())
-        .and_then(|_| file.sync_data());
-        match written {
-            Ok(()) => true,
-            Err(source) => {
-                let mut first = journal_error.lock().expect("the error lock");
-                first.get_or_insert(BatchError::Write {
-                    path: results_path.display().to_string(),
-                    source,
-                });
-                false
-            }
-        }
-    };
-    for record in immediate {
-        if !append(&record) {
-            break;
-        }
-        progress(Progress::Finished(&record));
-        records.push(record);
-    }
-    let queue = Arc::new(Mutex::new(queue));
-    let finished: Arc<Mutex<Vec<Record>>> = Arc::new(Mutex::new(Vec::new()));
+    (queue, immediate)
+}
+
+/// Grades the queue on `config.jobs` threads, each with a worker process of its own;
+/// returns the records in the order they finished.
+fn grade_queue(
+    config: &BatchConfig,
+    queue: VecDeque<Job>,
+    journal: &Journal,
+    progress: &mut (dyn FnMut(Progress<'_>) + Send),
+) -> Vec<Record> {
+    let queue = Mutex::new(queue);
+    let finished: Mutex<Vec<Record>> = Mutex::new(Vec::new());
     let progress = Mutex::new(progress);
     std::thread::scope(|scope| {
         for _ in 0..config.jobs.max(1) {
             scope.spawn(|| {
                 let mut worker: Option<Worker> = None;
-                loop {
-                    if journal_error.lock().expect("the error lock").is_some() {
-                        break;
-                    }
+                while !journal.failed() {
                     let Some(job) = queue.lock().expect("the queue lock").pop_front() else {
                         break;
                     };
-                    let mut record = run_job(config, &mut worker, &job);
-                    annotate(&mut record, &job);
-                    if !record.status.is_verdict() {
-                        // Not the student's doing (a worker killed from outside, say): once
-                        // more, in a fresh worker.
-                        if let Some(dead) = worker.take() {
-                            dead.stop();
-                        }
-                        let first = record.reason.clone();
-                        record = run_job(config, &mut worker, &job);
-                        if !record.status.is_verdict() {
-                            record.reason =
-                                format!("{} (and on the first try: {first})", record.reason);
-                        }
-                    }
-                    if !append(&record) {
+                    let record = grade_with_retry(config, &mut worker, &job);
+                    if !journal.append(&record) {
                         break;
                     }
                     (progress.lock().expect("the progress lock"))(Progress::Finished(&record));
                     finished.lock().expect("the results lock").push(record);
                 }
                 if let Some(worker) = worker {
-                    // Closing its input ends a worker; kill it should it not notice.
-                    drop(worker.input);
-                    let mut child = worker.child;
-                    let deadline = Instant::now() + Duration::from_secs(5);
-                    while Instant::now() < deadline && matches!(child.try_wait(), Ok(None)) {
-                        std::thread::sleep(Duration::from_millis(10));
-                    }
-                    let _ = child.kill();
-                    let _ = child.wait();
+                    close(worker);
                 }
             });
         }
     });
-    if let Some(error) = journal_error.into_inner().expect("the error lock") {
-        return Err(error);
+    finished.into_inner().unwrap_or_default()
+}
+
+/// One job; where it ended for a reason that is not the student's doing (a worker killed
+/// from outside, say), once more in a fresh worker.
+fn grade_with_retry(config: &BatchConfig, worker: &mut Option<Worker>, job: &Job) -> Record {
+    let mut record = run_job(config, worker, job);
+    if !record.status.is_verdict() {
+        if let Some(dead) = worker.take() {
+            dead.stop();
+        }
+        let first = record.reason.clone();
+        record = run_job(config, worker, job);
+        if !record.status.is_verdict() {
+            record.reason = format!("{} (and on the first try: {first})", record.reason);
+        }
     }
-    records.extend(
-        Arc::try_unwrap(finished)
-            .map(|m| m.into_inner().unwrap_or_default())
-            .unwrap_or_default(),
-    );
-    let order: BTreeMap<&str, usize> = config
-        .tasks
-        .iter()
-        .enumerate()
-        .map(|(i, t)| (t.name.as_str(), i))
-        .collect();
-    records.sort_by(|a, b| {
-        (&a.id, order.get(a.task.as_str())).cmp(&(&b.id, order.get(b.task.as_str())))
-    });
-    // The journal keeps every task a run graded; the exports and the totals cover the
-    // tasks of this run only, so `total` and `max_total` count the same tasks.
-    records.retain(|r| order.contains_key(r.task.as_str()));
-    let notes: BTreeMap<String, (String, Vec<FileNote>)> = submissions
-        .iter()
-        .map(|s| (s.id.clone(), (s.name.clone(), s.notes.clone())))
-        .collect();
-    export::write_all(config, &records, &notes)?;
-    Ok(records)
+    // After the retry too: a record graded on the second try keeps the folder's notes.
+    annotate(&mut record, job);
+    record
+}
+
+/// Closing its input ends a worker; it is killed should it not notice.
+fn close(worker: Worker) {
+    drop(worker.input);
+    let mut child = worker.child;
+    let deadline = Instant::now() + Duration::from_secs(5);
+    while Instant::now() < deadline && matches!(child.try_wait(), Ok(None)) {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
 }

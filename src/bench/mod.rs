@@ -361,6 +361,63 @@ fn encode_update<'a>(
     Ok(())
 }
 
+/// Records one update into an encoder, a clock hearing where each stage ends.
+type Update<'a> =
+    dyn Fn(&mut wgpu::CommandEncoder, Option<&mut StageClock>) -> Result<(), BenchError> + 'a;
+
+/// One update, submitted and waited for: its wall time and, where the device has
+/// in-encoder timestamps, its GPU time, in milliseconds.
+fn timed_update(
+    gpu: &Gpu,
+    timestamps: bool,
+    update: &Update<'_>,
+) -> Result<(f64, Option<f64>), BenchError> {
+    let queries = timestamps.then(|| {
+        gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: None,
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        })
+    });
+    let started = Instant::now();
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    if let Some(queries) = &queries {
+        encoder.write_timestamp(queries, 0);
+    }
+    update(&mut encoder, None)?;
+    let resolved = queries.as_ref().map(|queries| {
+        encoder.write_timestamp(queries, 1);
+        let resolve = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: None,
+            size: 16,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let read = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: None,
+            size: 16,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.resolve_query_set(queries, 0..2, &resolve, 0);
+        encoder.copy_buffer_to_buffer(&resolve, 0, &read, 0, 16);
+        read
+    });
+    gpu.queue.submit([encoder.finish()]);
+    gpu.wait();
+    let elapsed = started.elapsed().as_secs_f64() * 1000.0;
+    let gpu_ms = resolved.and_then(|read| {
+        let slice = read.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        gpu.wait();
+        let data = slice.get_mapped_range().ok()?;
+        let stamps: &[u64] = bytemuck::cast_slice(&data);
+        let ticks = stamps[1].saturating_sub(stamps[0]);
+        Some(ticks as f64 * f64::from(gpu.queue.get_timestamp_period()) / 1e6)
+    });
+    Ok((elapsed, gpu_ms))
+}
+
 /// Runs the benchmark; `progress` hears one line per measurement.
 pub fn run(
     gpu: &Gpu,
@@ -435,49 +492,7 @@ pub fn run(
                     )
                 };
                 for iteration in 0..=config.runs {
-                    let queries = timestamps.then(|| {
-                        gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
-                            label: None,
-                            ty: wgpu::QueryType::Timestamp,
-                            count: 2,
-                        })
-                    });
-                    let started = Instant::now();
-                    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-                    if let Some(queries) = &queries {
-                        encoder.write_timestamp(queries, 0);
-                    }
-                    update(&mut encoder, None)?;
-                    let resolved = queries.as_ref().map(|queries| {
-                        encoder.write_timestamp(queries, 1);
-                        let resolve = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-                            label: None,
-                            size: 16,
-                            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                            mapped_at_creation: false,
-                        });
-                        let read = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-                            label: None,
-                            size: 16,
-                            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                            mapped_at_creation: false,
-                        });
-                        encoder.resolve_query_set(queries, 0..2, &resolve, 0);
-                        encoder.copy_buffer_to_buffer(&resolve, 0, &read, 0, 16);
-                        read
-                    });
-                    gpu.queue.submit([encoder.finish()]);
-                    gpu.wait();
-                    let elapsed = started.elapsed().as_secs_f64() * 1000.0;
-                    let gpu_ms = resolved.and_then(|read| {
-                        let slice = read.slice(..);
-                        slice.map_async(wgpu::MapMode::Read, |_| {});
-                        gpu.wait();
-                        let data = slice.get_mapped_range().ok()?;
-                        let stamps: &[u64] = bytemuck::cast_slice(&data);
-                        let ticks = stamps[1].saturating_sub(stamps[0]);
-                        Some(ticks as f64 * f64::from(gpu.queue.get_timestamp_period()) / 1e6)
-                    });
+                    let (elapsed, gpu_ms) = timed_update(gpu, timestamps, &update)?;
                     // Iteration 0 warms the driver up and is not counted.
                     if iteration > 0 {
                         wall.push(elapsed);

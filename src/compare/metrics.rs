@@ -247,8 +247,63 @@ pub(crate) fn evaluate(
     thresholds: &Thresholds,
     mode: Mode,
 ) -> Evaluation {
+    let mut stats = unmeasured_stats(actual);
+
+    if size_mismatch(actual, expected) {
+        let outputs = (mode == Mode::Full).then(|| mismatch_outputs(expected));
+        return Evaluation { stats, outputs };
+    }
+
+    let w = actual.width as usize;
+    let h = actual.height as usize;
+
+    // Both images are copied into RGB triples with every non-finite pixel replaced by NaN.
+    // A NaN never compares as within tolerance, so non-finite pixels can neither match nor
+    // be matched in the search below without any extra test in its inner loop.
+    let a = to_rgb_nan(actual);
+    let e = to_rgb_nan(expected);
+
+    let direct = direct_errors(&a, &e);
+    stats.max_abs_error = direct.max;
+    stats.mean_abs_error = if direct.finite_count == 0 {
+        0.0
+    } else {
+        (direct.sum / (3.0 * direct.finite_count as f64)) as f32
+    };
+
+    let search = search_bad_pixels(&a, &e, &direct, w, h, thresholds, mode);
+    stats.bad_pixels = search.bad_count;
+    stats.bad_share = share(search.bad_count, direct.finite_count);
+    if !search.share_failed {
+        stats.largest_bad_cluster = largest_cluster(&search.bad, w, h);
+    }
+
+    let earlier_pass = judge_before_flip(&stats, thresholds).is_none();
+    let perceptual = thresholds.max_flip_mean.is_finite();
+    if perceptual && (mode == Mode::Full || earlier_pass) {
+        if let Some(mean) = flip_mean(&a, &e, &direct.finite, actual.width, actual.height) {
+            stats.flip_mean = mean;
+            stats.flip_evaluated = true;
+        }
+    }
+
+    let outputs = (mode == Mode::Full).then(|| {
+        full_outputs(
+            actual,
+            expected,
+            thresholds.pixel_error,
+            &direct,
+            search.bad,
+        )
+    });
+    Evaluation { stats, outputs }
+}
+
+/// The statistics before any comparison: the actual image's size and non-finite counts,
+/// and zero for the rest (all that a size mismatch reports).
+fn unmeasured_stats(actual: &FloatImage) -> FaceStats {
     let (nan_count, inf_count) = count_non_finite(actual);
-    let mut stats = FaceStats {
+    FaceStats {
         width: actual.width,
         height: actual.height,
         nan_count,
@@ -260,44 +315,51 @@ pub(crate) fn evaluate(
         largest_bad_cluster: 0,
         flip_mean: 0.0,
         flip_evaluated: false,
-    };
-
-    if size_mismatch(actual, expected) {
-        let outputs = (mode == Mode::Full).then(|| {
-            let n = if expected.is_consistent() {
-                expected.pixels.len()
-            } else {
-                0
-            };
-            Outputs {
-                difference: FloatImage {
-                    width: expected.width,
-                    height: expected.height,
-                    pixels: vec![BAD_RGBA; n],
-                },
-                bad_mask: vec![true; n],
-            }
-        });
-        return Evaluation { stats, outputs };
     }
+}
 
-    let w = actual.width as usize;
-    let h = actual.height as usize;
-    let t = thresholds.pixel_error;
+/// The outputs on a size mismatch, at the expected image's size (empty if that image is
+/// inconsistent): no pixel could be matched, so every pixel is bad.
+fn mismatch_outputs(expected: &FloatImage) -> Outputs {
+    let n = if expected.is_consistent() {
+        expected.pixels.len()
+    } else {
+        0
+    };
+    Outputs {
+        difference: FloatImage {
+            width: expected.width,
+            height: expected.height,
+            pixels: vec![BAD_RGBA; n],
+        },
+        bad_mask: vec![true; n],
+    }
+}
 
-    // Both images are copied into RGB triples with every non-finite pixel replaced by NaN.
-    // A NaN never compares as within tolerance, so non-finite pixels can neither match nor
-    // be matched in the search below without any extra test in its inner loop.
-    let a = to_rgb_nan(actual);
-    let e = to_rgb_nan(expected);
+/// What the first pass of [`evaluate`] measures per pixel, and the sums over the pixels
+/// finite in both images that the error statistics come from.
+struct DirectErrors {
+    /// The largest |actual - expected| over RGB channels, per pixel (0 where non-finite).
+    err: Vec<f32>,
+    /// Whether a pixel is finite in both images.
+    finite: Vec<bool>,
+    /// The sum of |actual - expected| over every channel of the finite pixels, in order.
+    sum: f64,
+    /// The largest of `err`.
+    max: f32,
+    /// How many pixels are finite in both images.
+    finite_count: u64,
+}
 
-    // First pass: direct per-pixel error, and which pixels need the neighbourhood search.
-    let mut err = vec![0.0f32; w * h];
-    let mut finite = vec![false; w * h];
+/// First pass: direct per-pixel error, and which pixels need the neighbourhood search.
+fn direct_errors(a: &[[f32; 3]], e: &[[f32; 3]]) -> DirectErrors {
+    let len = a.len();
+    let mut err = vec![0.0f32; len];
+    let mut finite = vec![false; len];
     let mut sum = 0.0f64;
     let mut max = 0.0f32;
     let mut finite_count = 0u64;
-    for i in 0..w * h {
+    for i in 0..len {
         let (p, q) = (a[i], e[i]);
         if p[0].is_nan() || q[0].is_nan() {
             continue;
@@ -314,16 +376,40 @@ pub(crate) fn evaluate(
         finite[i] = true;
         finite_count += 1;
     }
-    stats.max_abs_error = max;
-    stats.mean_abs_error = if finite_count == 0 {
-        0.0
-    } else {
-        (sum / (3.0 * finite_count as f64)) as f32
-    };
+    DirectErrors {
+        err,
+        finite,
+        sum,
+        max,
+        finite_count,
+    }
+}
 
-    // Second pass: position tolerance, only for pixels whose direct error is too large.
-    // A pixel that matches directly matches both ways with the window's centre, so the
-    // search cost is proportional to the number of mismatching pixels, not the image.
+/// What the second pass of [`evaluate`] found.
+struct BadPixels {
+    /// Row-major: whether a pixel is bad after position tolerance.
+    bad: Vec<bool>,
+    /// How many entries of `bad` are set.
+    bad_count: u64,
+    /// Whether the search stopped early because the share criterion was certain to fail
+    /// (verdict-only mode), leaving `bad` incomplete.
+    share_failed: bool,
+}
+
+/// Second pass: position tolerance, only for pixels whose direct error is too large.
+/// A pixel that matches directly matches both ways with the window's centre, so the
+/// search cost is proportional to the number of mismatching pixels, not the image.
+fn search_bad_pixels(
+    a: &[[f32; 3]],
+    e: &[[f32; 3]],
+    direct: &DirectErrors,
+    w: usize,
+    h: usize,
+    thresholds: &Thresholds,
+    mode: Mode,
+) -> BadPixels {
+    let (err, finite) = (&direct.err, &direct.finite);
+    let t = thresholds.pixel_error;
     let n = thresholds.position_tolerance_px as usize;
     let mut bad = vec![false; w * h];
     let mut bad_count = 0u64;
@@ -343,14 +429,14 @@ pub(crate) fn evaluate(
             }
             let (x0, x1) = (x.saturating_sub(n), (x + n).min(w - 1));
             let is_bad = n == 0
-                || !window_has_match(a[i], &e, w, x0, x1, y0, y1, t)
-                || !window_has_match(e[i], &a, w, x0, x1, y0, y1, t);
+                || !window_has_match(a[i], e, w, x0, x1, y0, y1, t)
+                || !window_has_match(e[i], a, w, x0, x1, y0, y1, t);
             if is_bad {
                 bad[i] = true;
                 bad_count += 1;
                 if mode == Mode::VerdictOnly
                     && exceeds(
-                        share(bad_count, finite_count) as f64,
+                        share(bad_count, direct.finite_count) as f64,
                         thresholds.max_bad_share as f64,
                     )
                 {
@@ -360,55 +446,54 @@ pub(crate) fn evaluate(
             }
         }
     }
-    stats.bad_pixels = bad_count;
-    stats.bad_share = share(bad_count, finite_count);
-    if !share_failed {
-        stats.largest_bad_cluster = largest_cluster(&bad, w, h);
+    BadPixels {
+        bad,
+        bad_count,
+        share_failed,
     }
+}
 
-    let earlier_pass = judge_before_flip(&stats, thresholds).is_none();
-    let perceptual = thresholds.max_flip_mean.is_finite();
-    if perceptual && (mode == Mode::Full || earlier_pass) {
-        if let Some(mean) = flip_mean(&a, &e, &finite, actual.width, actual.height) {
-            stats.flip_mean = mean;
-            stats.flip_evaluated = true;
-        }
-    }
-
-    let outputs = (mode == Mode::Full).then(|| {
-        let scale = DIFFERENCE_GAIN / t.max(1.0 / 255.0);
-        let pixels = (0..w * h)
-            .map(|i| {
-                if bad[i] {
-                    BAD_RGBA
-                } else if finite[i] {
-                    let g = (err[i] * scale).min(1.0);
-                    [g, g, g, 1.0]
+/// The difference image and the bad-pixel mask a full evaluation reports, from the two
+/// passes' results (`t` is the pixel-error threshold, which scales the grey).
+fn full_outputs(
+    actual: &FloatImage,
+    expected: &FloatImage,
+    t: f32,
+    direct: &DirectErrors,
+    bad: Vec<bool>,
+) -> Outputs {
+    let (err, finite) = (&direct.err, &direct.finite);
+    let scale = DIFFERENCE_GAIN / t.max(1.0 / 255.0);
+    let pixels = (0..bad.len())
+        .map(|i| {
+            if bad[i] {
+                BAD_RGBA
+            } else if finite[i] {
+                let g = (err[i] * scale).min(1.0);
+                [g, g, g, 1.0]
+            } else {
+                // The actual image's own fault is shown first; a non-finite pixel in
+                // the reference only shows where the actual pixel is finite.
+                let which = match classify(actual.pixels[i]) {
+                    Finiteness::Finite => classify(expected.pixels[i]),
+                    f => f,
+                };
+                if which == Finiteness::Inf {
+                    INF_RGBA
                 } else {
-                    // The actual image's own fault is shown first; a non-finite pixel in
-                    // the reference only shows where the actual pixel is finite.
-                    let which = match classify(actual.pixels[i]) {
-                        Finiteness::Finite => classify(expected.pixels[i]),
-                        f => f,
-                    };
-                    if which == Finiteness::Inf {
-                        INF_RGBA
-                    } else {
-                        NAN_RGBA
-                    }
+                    NAN_RGBA
                 }
-            })
-            .collect();
-        Outputs {
-            difference: FloatImage {
-                width: actual.width,
-                height: actual.height,
-                pixels,
-            },
-            bad_mask: bad,
-        }
-    });
-    Evaluation { stats, outputs }
+            }
+        })
+        .collect();
+    Outputs {
+        difference: FloatImage {
+            width: actual.width,
+            height: actual.height,
+            pixels,
+        },
+        bad_mask: bad,
+    }
 }
 
 /// The share of bad pixels as reported, computed in one place so that the early exit in

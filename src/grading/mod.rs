@@ -9,7 +9,6 @@ pub mod mistakes;
 pub mod outcome;
 pub mod run;
 pub mod sets;
-pub mod study;
 pub mod task;
 
 pub use data::GraderData;

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use crate::compare::{self, FloatImage};
 use crate::frontend::{self, FrontendError, InputLimits, ParsedShader, Stage};
-use crate::render::cube::{FACE_COUNT, FACE_NAMES};
+use crate::render::cube::FACE_NAMES;
 use crate::render::emulate::{EmissionReport, Tuning};
 use crate::render::passes::Surroundings;
 use crate::render::{BackendChoice, BindError, DeviceError, Gpu, GpuScene, Program, ProgramError};
@@ -1204,17 +1204,14 @@ fn emission_notes(
         })
     };
     if let Some(expected) = expected {
-        for face in 0..FACE_COUNT {
+        for (face, name) in FACE_NAMES.iter().enumerate() {
             let (actual, wanted) = (
                 emission.triangles_per_layer[face],
                 expected.triangles_per_layer[face],
             );
             if actual != wanted {
                 note(
-                    format!(
-                        "face {}: {actual} triangles, the reference draws {wanted}",
-                        FACE_NAMES[face]
-                    ),
+                    format!("face {name}: {actual} triangles, the reference draws {wanted}"),
                     (None, None),
                 );
             }

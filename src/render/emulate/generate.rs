@@ -226,9 +226,31 @@ pub fn geometry_stage(
     inspect: bool,
     fused: bool,
 ) -> (String, String) {
-    let invocations = layout.invocations;
-    let max_vertices = layout.max_vertices;
-    let max_triangles = layout.max_triangles();
+    let prelude = geometry_prelude(declarations, layout, record, inspect);
+    let epilogue = geometry_epilogue(declarations, layout, upstream, fused);
+    (prelude, epilogue)
+}
+
+/// GLSL snippets of the registers that hold a strip's last three vertex records, one
+/// `vec4` per record word, split out so that [`geometry_emit`] reads as the `EmitVertex()`
+/// it generates.
+struct StripRegisters {
+    /// The declarations of the three records (`_sg_r0_*`, `_sg_r1_*`, `_sg_r2_*`).
+    declarations: String,
+    /// `_sg_store`'s parameters after the vertex index.
+    params: String,
+    /// `_sg_store`'s body: each word to its place in the vertex records.
+    store_body: String,
+    /// The arguments that pass r0, r1 and r2 to `_sg_store`.
+    args: [String; 3],
+    /// The stage's outputs into r0.
+    fill: String,
+    /// r1 into r2 and r0 into r1, once a vertex is emitted.
+    shift: String,
+}
+
+/// The [registers](StripRegisters) of a geometry stage whose outputs `record` keeps.
+fn strip_registers(declarations: &Declarations, record: &Record) -> StripRegisters {
     let words = output_vec4s(declarations, record);
     let wide = words.len();
     // The record of the vertex just emitted (r0) and of the two before it in the strip (r1,
@@ -260,6 +282,25 @@ pub fn geometry_stage(
     let shift: String = (0..wide)
         .map(|k| format!("_sg_r2_{k} = _sg_r1_{k}; _sg_r1_{k} = _sg_r0_{k}; "))
         .collect();
+    StripRegisters {
+        declarations: format!("{}{}{}", ring("r0"), ring("r1"), ring("r2")),
+        params,
+        store_body,
+        args: [args("r0"), args("r1"), args("r2")],
+        fill,
+        shift,
+    }
+}
+
+/// The geometry stage's prelude: its bindings and globals, then the functions that stand
+/// in for `EmitVertex()` and `EndPrimitive()` (from [`geometry_emit`]).
+fn geometry_prelude(
+    declarations: &Declarations,
+    layout: &GeometryLayout,
+    record: &Record,
+    inspect: bool,
+) -> String {
+    let registers = strip_registers(declarations, record);
     // An inspected update keeps every emitted vertex's layer, for the report.
     let (layers_buffer, layer_store) = if inspect {
         (
@@ -269,7 +310,7 @@ pub fn geometry_stage(
     } else {
         ("", "")
     };
-    let prelude = format!(
+    let globals = format!(
         "layout(local_size_x = {WORKGROUP}) in; \
          layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
          layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }}; \
@@ -282,9 +323,31 @@ pub fn geometry_stage(
          uint _sg_slot = 0u; uint _sg_column = 0u; uint _sg_rows = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; uint _sg_tri_base = 0u; uvec3 _sg_layer_counts = uvec3(0u); \
          uint _sg_outside1 = 0u; uint _sg_outside2 = 0u; \
          bool _sg_written1 = false; bool _sg_written2 = false; \
-         {r0}{r1}{r2} \
-         {OUTCODE} \
-         void _sg_store(uint vertex, {params}) {{ {store_body}}} \
+         {ring} \
+         {OUTCODE} ",
+        ring = registers.declarations,
+        write_all = u32::from(inspect),
+        layers_buffer = layers_buffer,
+    );
+    globals + &geometry_emit(layout, &registers, layer_store)
+}
+
+/// GLSL of `_sg_store`, `_sg_EmitVertex()` and `_sg_EndPrimitive()`: what the student's
+/// `EmitVertex()` and `EndPrimitive()` call, with the strip kept in `registers` and
+/// `layer_store` (empty unless inspected) keeping each vertex's layer.
+fn geometry_emit(layout: &GeometryLayout, registers: &StripRegisters, layer_store: &str) -> String {
+    let StripRegisters {
+        params,
+        store_body,
+        args: [a0, a1, a2],
+        fill,
+        shift,
+        ..
+    } = registers;
+    let max_vertices = layout.max_vertices;
+    let max_triangles = layout.max_triangles();
+    format!(
+        "void _sg_store(uint vertex, {params}) {{ {store_body}}} \
          void _sg_EmitVertex() {{ \
            if (_sg_emitted >= {max_vertices}u) {{ _sg_dropped += 1u; return; }} \
            uint _sg_vertex = _sg_emitted * _sg_rows + _sg_column; \
@@ -315,18 +378,13 @@ pub fn geometry_stage(
            _sg_outside2 = _sg_outside1; _sg_outside1 = _sg_outside; \
          }} \
          void _sg_EndPrimitive() {{ _sg_strip = 0u; }} ",
-        r0 = ring("r0"),
-        r1 = ring("r1"),
-        r2 = ring("r2"),
-        a0 = args("r0"),
-        a1 = args("r1"),
-        a2 = args("r2"),
-        write_all = u32::from(inspect),
         count_layer = packed_layer_count("uint(_sg_gl_Layer)"),
-        layers_buffer = layers_buffer,
-        layer_store = layer_store,
-    );
-    let corners = layout.input.vertex_count();
+    )
+}
+
+/// GLSL that copies each input the student's geometry shader declares from the upstream
+/// record's words (`_sg_in_words`) into its array, at corner `_sg_k`.
+fn geometry_input_loads(declarations: &Declarations, upstream: &Record) -> String {
     let mut loads = String::new();
     for input in declarations.varyings(Direction::In) {
         if let Some(field) = upstream.field(&input.key) {
@@ -337,6 +395,21 @@ pub fn geometry_stage(
             ));
         }
     }
+    loads
+}
+
+/// The geometry stage's `main`: a thread loads its primitive's inputs, then runs its GS
+/// invocation (or with `fused`, every invocation of its primitive) and stores the counts.
+fn geometry_epilogue(
+    declarations: &Declarations,
+    layout: &GeometryLayout,
+    upstream: &Record,
+    fused: bool,
+) -> String {
+    let invocations = layout.invocations;
+    let max_triangles = layout.max_triangles();
+    let corners = layout.input.vertex_count();
+    let loads = geometry_input_loads(declarations, upstream);
     // With `fused`, one thread runs every GS invocation of its primitive in turn, so the
     // inputs are loaded once, not once per invocation. The loop's bound is a uniform, so
     // that no tuning unrolls it: unrolled, the student's `main` would be inlined once per
@@ -364,7 +437,7 @@ pub fn geometry_stage(
             "_sg_first_id",
         )
     };
-    let epilogue = format!(
+    format!(
         "void main() {{
     uint _sg_thread = gl_GlobalInvocationID.x;
     uint _sg_group_stored = 0u;
@@ -415,8 +488,7 @@ pub fn geometry_stage(
         invocations = layout.invocations,
         upstream_stride4 = upstream.stride / 4,
         position4 = POSITION_OFFSET / 4,
-    );
-    (prelude, epilogue)
+    )
 }
 
 /// Primitives each thread of primitive assembly walks: its triangles that can cover a pixel

@@ -6,13 +6,16 @@
 //! failures. The cheapest setting that catches every bug with no false failure is the one
 //! a task's defaults should use.
 
+mod plot;
+
 use std::path::Path;
 use std::time::Instant;
 
-use super::corpus;
-use super::run::{Expected, Grader};
-use super::task::TaskSpec;
-use super::Status;
+pub use plot::plot;
+
+use crate::grading::corpus;
+use crate::grading::task::TaskSpec;
+use crate::grading::{Expected, Grader, Status};
 
 /// The settings a study tries: every combination of a cube size, a sample count and a
 /// tolerance preset.
@@ -287,166 +290,6 @@ pub fn summary(rows: &[StudyRow]) -> String {
         ));
     }
     out
-}
-
-/// The study's plot, all tasks together: on the left the errors (seeded bugs missed plus
-/// correct solutions failed) against cube size, one line per preset and sample count; on
-/// the right the mean time per grading against cube size, one line per sample count (the
-/// default preset). Together they show the trade: the cheapest size whose errors are zero.
-pub fn plot(rows: &[StudyRow], path: &Path) -> Result<bool, Box<dyn std::error::Error>> {
-    use crate::bench::plot::{dotted_line, legend};
-    use plotters::prelude::*;
-    let labelled = crate::bench::plot::register_font();
-    let root = BitMapBackend::new(path, (1000, 420)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (left, right) = root.split_horizontally(520);
-    let distinct = |f: fn(&StudyRow) -> u32| -> Vec<u32> {
-        let mut v: Vec<u32> = rows.iter().map(f).collect();
-        v.sort_unstable();
-        v.dedup();
-        v
-    };
-    let sizes = distinct(|r| r.cube_size);
-    let sample_counts = distinct(|r| r.samples);
-    let (low, high) = (
-        f64::from(*sizes.first().unwrap_or(&64)),
-        f64::from(*sizes.last().unwrap_or(&1024)),
-    );
-    // Sums over tasks for one setting, or None where the study did not run it.
-    let total = |size: u32, samples: u32, preset: &str| -> Option<(usize, f64, usize)> {
-        let part: Vec<&StudyRow> = rows
-            .iter()
-            .filter(|r| r.cube_size == size && r.samples == samples && r.preset == preset)
-            .collect();
-        if part.is_empty() {
-            return None;
-        }
-        let errors = part
-            .iter()
-            .map(|r| r.bugs - r.bugs_caught + r.false_failures)
-            .sum();
-        let cases: usize = part.iter().map(|r| r.bugs + r.correct).sum();
-        let ms = part
-            .iter()
-            .map(|r| r.ms_per_grading * (r.bugs + r.correct) as f64)
-            .sum::<f64>()
-            / cases.max(1) as f64;
-        Some((errors, ms, cases))
-    };
-    let colors = [
-        RGBColor(214, 39, 40),
-        RGBColor(30, 30, 30),
-        RGBColor(31, 119, 180),
-    ];
-    let sizes_axis = |builder: &mut ChartBuilder<'_, '_, BitMapBackend<'_>>, caption: &str| {
-        builder
-            .margin(16)
-            .x_label_area_size(if labelled { 40 } else { 8 })
-            .y_label_area_size(if labelled { 50 } else { 8 });
-        if labelled {
-            builder.caption(caption, ("sans-serif", 15));
-        }
-    };
-    let mut max_errors = 1;
-    for (preset, _) in PRESETS {
-        for &size in &sizes {
-            for &samples in &sample_counts {
-                if let Some((errors, _, _)) = total(size, samples, preset) {
-                    max_errors = max_errors.max(errors);
-                }
-            }
-        }
-    }
-    let mut builder = ChartBuilder::on(&left);
-    sizes_axis(&mut builder, "errors: bugs missed + false failures");
-    let mut chart = builder.build_cartesian_2d(
-        (low * 0.8..high * 1.25).log_scale(),
-        -0.2..(max_errors as f64 + 0.5),
-    )?;
-    let mut mesh = chart.configure_mesh();
-    if labelled {
-        mesh.x_desc("cube face size")
-            .y_desc("errors")
-            .x_labels(5)
-            .y_labels(max_errors + 2)
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"));
-    } else {
-        mesh.disable_x_axis().disable_y_axis();
-    }
-    mesh.draw()?;
-    for (index, (preset, _)) in PRESETS.iter().enumerate() {
-        for &samples in &sample_counts {
-            let points: Vec<(f64, f64)> = sizes
-                .iter()
-                .filter_map(|&size| {
-                    total(size, samples, preset).map(|(e, _, _)| (f64::from(size), e as f64))
-                })
-                .collect();
-            if points.is_empty() {
-                continue;
-            }
-            let color = colors[index % colors.len()];
-            let width = if samples > 1 { 4 } else { 2 };
-            let label = labelled.then(|| {
-                format!(
-                    "{preset}, {samples} sample{}",
-                    if samples > 1 { "s" } else { "" }
-                )
-            });
-            dotted_line(&mut chart, points, color, width, label)?;
-        }
-    }
-    if labelled {
-        legend(&mut chart, SeriesLabelPosition::UpperRight, 12)?;
-    }
-    let times: Vec<(u32, u32, f64)> = sizes
-        .iter()
-        .flat_map(|&size| {
-            sample_counts
-                .iter()
-                .filter_map(move |&n| total(size, n, "default").map(|(_, ms, _)| (size, n, ms)))
-        })
-        .collect();
-    let max_ms = times.iter().map(|t| t.2).fold(1.0, f64::max);
-    let min_ms = times
-        .iter()
-        .map(|t| t.2)
-        .fold(f64::INFINITY, f64::min)
-        .max(0.1);
-    let mut builder = ChartBuilder::on(&right);
-    sizes_axis(&mut builder, "mean time per grading (default preset)");
-    let mut chart = builder.build_cartesian_2d(
-        (low * 0.8..high * 1.25).log_scale(),
-        (min_ms * 0.7..max_ms * 1.4).log_scale(),
-    )?;
-    let mut mesh = chart.configure_mesh();
-    if labelled {
-        mesh.x_desc("cube face size")
-            .y_desc("ms")
-            .x_labels(5)
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"));
-    } else {
-        mesh.disable_x_axis().disable_y_axis();
-    }
-    mesh.draw()?;
-    for &samples in &sample_counts {
-        let points: Vec<(f64, f64)> = times
-            .iter()
-            .filter(|t| t.1 == samples)
-            .map(|t| (f64::from(t.0), t.2))
-            .collect();
-        let color = if samples > 1 { colors[2] } else { colors[1] };
-        let label =
-            labelled.then(|| format!("{samples} sample{}", if samples > 1 { "s" } else { "" }));
-        dotted_line(&mut chart, points, color, 2, label)?;
-    }
-    if labelled {
-        legend(&mut chart, SeriesLabelPosition::UpperLeft, 12)?;
-    }
-    root.present()?;
-    Ok(labelled)
 }
 
 #[cfg(test)]
