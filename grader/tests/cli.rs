@@ -73,7 +73,14 @@ fn task_exit_codes() {
     // A first `grade all` on the skeletons: one line per task, then how to see a pass.
     let all = grade(&["all"]);
     let lines: Vec<String> = stdout(&all).lines().map(str::to_owned).collect();
-    assert_eq!(lines.len(), 9 + 2, "{lines:#?}");
+    let tasks = std::fs::read_dir(root().join("grader/tasks"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "toml"))
+        })
+        .count();
+    assert_eq!(lines.len(), tasks + 2, "{lines:#?}");
     assert!(
         lines
             .last()

@@ -192,7 +192,7 @@ pub fn record_from_result(
         crate::grading::Status::Failed => RecordStatus::Failed,
         crate::grading::Status::Error => RecordStatus::Error,
     };
-    let students_problem = result.problems.iter().any(|p| p.kind.is_students());
+    let credited = crate::grading::outcome::images_earn_points(result.status, &result.problems);
     let image_points = rubric.image_points(task, result.images.iter().map(|i| i.name.as_str()));
     let images: Vec<ImageRecord> = result
         .images
@@ -201,7 +201,7 @@ pub fn record_from_result(
         .map(|(image, &max)| ImageRecord {
             name: image.name.clone(),
             passed: image.verdict.passed,
-            points: if image.verdict.passed && !students_problem && status != RecordStatus::Error {
+            points: if image.verdict.passed && credited {
                 max
             } else {
                 0.0

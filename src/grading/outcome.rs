@@ -97,6 +97,14 @@ pub fn file_stem(name: &str) -> String {
         .collect()
 }
 
+/// Whether the images a grading drew earn their points: not where the grader could not
+/// grade, and not where the student's code has a problem of its own (a compile error, an
+/// untouched skeleton, an undefined layer: then nothing it drew is credited). The one rule
+/// `grade` and `grade batch` both apply.
+pub fn images_earn_points(status: Status, problems: &[Problem]) -> bool {
+    status != Status::Error && !problems.iter().any(|p| p.kind.is_students())
+}
+
 /// One compared image.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct ImageResult {

@@ -911,6 +911,8 @@ fn compare_images(
 /// The verdict, the points and the summary of a grading. A problem of the grader's makes it
 /// ungradable; a problem of the student's fails it with nothing credited; otherwise each
 /// passing image earns its share of the points.
+/// The verdict of a grading from its problems and compared images: the status, the points
+/// and the one-line summary. Pure, so that its rules are tested on their own.
 fn verdict(task: &TaskSpec, problems: &[Problem], images: &[ImageResult]) -> (Status, f32, String) {
     let students_problem = problems.iter().any(|p| p.kind.is_students());
     let graders_problem = problems.iter().any(|p| !p.kind.is_students());
@@ -923,9 +925,8 @@ fn verdict(task: &TaskSpec, problems: &[Problem], images: &[ImageResult]) -> (St
     } else {
         Status::Passed
     };
-    // Partial credit by default: the share of images that pass, unless the student's
-    // code has a problem of its own (then nothing it drew is credited).
-    let points = if status == Status::Error || students_problem || images.is_empty() {
+    // Partial credit by default: the share of images that pass.
+    let points = if !images_earn_points(status, problems) || images.is_empty() {
         0.0
     } else {
         task.points * passed_images as f32 / images.len() as f32
@@ -1266,4 +1267,97 @@ pub fn max_abs_error(a: &FloatImage, b: &FloatImage) -> f32 {
         .zip(&b.pixels)
         .map(|(p, q)| (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0, f32::max))
         .fold(0.0, f32::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compare::{compare, Thresholds};
+
+    fn task() -> TaskSpec {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("grader/tasks/task1.toml");
+        TaskSpec::load(&path).unwrap()
+    }
+
+    /// An image compared for real: passing (the same picture) or failing (black for white).
+    fn image(name: &str, passes: bool, thresholds: &Thresholds) -> ImageResult {
+        let expected = FloatImage::new(16, 16, [1.0, 1.0, 1.0, 1.0]);
+        let actual = if passes {
+            expected.clone()
+        } else {
+            FloatImage::new(16, 16, [0.0, 0.0, 0.0, 1.0])
+        };
+        let comparison = compare(&actual, &expected, thresholds);
+        ImageResult {
+            set: "lab".into(),
+            name: name.into(),
+            kind: ImageKind::View,
+            stats: comparison.stats,
+            verdict: comparison.verdict,
+            diagnosis: None,
+            files: ImageFiles::default(),
+        }
+    }
+
+    #[test]
+    fn every_image_passing_is_full_points() {
+        let task = task();
+        let images = [
+            image("front", true, &task.thresholds),
+            image("above", true, &task.thresholds),
+        ];
+        let (status, points, summary) = verdict(&task, &[], &images);
+        assert_eq!((status, points), (Status::Passed, task.points));
+        assert_eq!(summary, "passed: all 2 images match");
+    }
+
+    #[test]
+    fn partial_credit_is_the_share_of_images_that_pass() {
+        let task = task();
+        let th = &task.thresholds;
+        let images = [
+            image("front", true, th),
+            image("above", false, th),
+            image("grazing", false, th),
+            image("x", true, th),
+        ];
+        let (status, points, summary) = verdict(&task, &[], &images);
+        assert_eq!((status, points), (Status::Failed, task.points / 2.0));
+        assert!(
+            summary.starts_with("failed: 2 of 4 images differ"),
+            "{summary}"
+        );
+    }
+
+    #[test]
+    fn a_students_problem_earns_nothing_whatever_was_drawn() {
+        let task = task();
+        let images = [image("front", true, &task.thresholds)];
+        let problem = Problem::new(ProblemKind::Undefined, Some("a.glsl"), "undefined layer");
+        let problems = [problem];
+        let (status, points, summary) = verdict(&task, &problems, &images);
+        assert_eq!((status, points), (Status::Failed, 0.0));
+        assert_eq!(summary, "failed: undefined layer");
+        assert!(!images_earn_points(status, &problems));
+    }
+
+    #[test]
+    fn the_graders_problem_is_an_error_of_no_points() {
+        let task = task();
+        let images = [image("front", true, &task.thresholds)];
+        let problems = [
+            Problem::new(ProblemKind::Compile, Some("a.glsl"), "syntax error"),
+            Problem::new(ProblemKind::Device, None, "lost the device"),
+        ];
+        let (status, points, summary) = verdict(&task, &problems, &images);
+        assert_eq!((status, points), (Status::Error, 0.0));
+        assert_eq!(summary, "could not grade: lost the device");
+    }
+
+    #[test]
+    fn no_images_is_no_points() {
+        let task = task();
+        let (status, points, _) = verdict(&task, &[], &[]);
+        assert_eq!((status, points), (Status::Failed, 0.0));
+    }
 }

@@ -30,6 +30,31 @@ impl Mesh {
         self.indices.len() / 3
     }
 
+    /// A cloud of `count` points within `radius` of the origin, each index one point: spread
+    /// over the sphere by the golden angle, at radii from 0.35 to 1 times `radius`. A
+    /// formula, not a random generator, so that any renderer can rebuild it (the native
+    /// check does).
+    pub fn points(count: u32, radius: f32) -> Mesh {
+        let mut mesh = Mesh::default();
+        for i in 0..count {
+            let y = 1.0 - 2.0 * (i as f32 + 0.5) / count as f32;
+            let ring = (1.0 - y * y).max(0.0).sqrt();
+            let phi = i as f32 * 2.399_963;
+            let spread = radius * (0.35 + 0.65 * (i as f32 * 0.754_877_7).fract());
+            mesh.vertices.push(Vertex {
+                position: [
+                    spread * ring * phi.cos(),
+                    spread * y,
+                    spread * ring * phi.sin(),
+                ],
+                normal: [0.0, 0.0, 1.0],
+                tex_coord: [0.0, 0.0],
+            });
+            mesh.indices.push(i);
+        }
+        mesh
+    }
+
     /// A UV sphere of radius 1 with `segments` around and `rings` from pole to pole.
     pub fn sphere(segments: u32, rings: u32) -> Mesh {
         let (segments, rings) = (segments.max(3), rings.max(2));

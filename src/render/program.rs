@@ -98,6 +98,12 @@ pub enum BindError {
         program_samples: u32,
         target_samples: u32,
     },
+    #[error("`{program}` takes primitives of {program_corners} vertices (3: triangles, 1: points), but the mesh has {mesh_corners}")]
+    Primitives {
+        program: String,
+        program_corners: u32,
+        mesh_corners: u32,
+    },
     #[error(
         "`{program}` draws into one target per fragment shader ({fragments}), not into {targets}"
     )]

@@ -36,6 +36,12 @@ pub enum MeshSpec {
         #[serde(default = "default_rings")]
         sides: u32,
     },
+    /// A particle cloud: `count` points, drawn only by a program whose geometry shader
+    /// takes `points` ([`Mesh::points`]).
+    Points {
+        count: u32,
+        radius: f32,
+    },
 }
 
 fn default_segments() -> u32 {
@@ -65,6 +71,15 @@ impl MeshSpec {
                 segments,
                 sides,
             } => Mesh::torus(major, minor, segments, sides),
+            MeshSpec::Points { count, radius } => Mesh::points(count, radius),
+        }
+    }
+
+    /// The indices per primitive: 1 for a point cloud, else 3 (triangles).
+    pub fn corners(&self) -> u32 {
+        match self {
+            MeshSpec::Points { .. } => 1,
+            _ => 3,
         }
     }
 }
@@ -239,10 +254,19 @@ impl SceneSpec {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
-        toml::from_str(&text).map_err(|e| SceneError::Read {
+        let error = |message: String| SceneError::Read {
             path: path.display().to_string(),
-            message: e.to_string(),
-        })
+            message,
+        };
+        let spec: SceneSpec = toml::from_str(&text).map_err(|e| error(e.to_string()))?;
+        // The framework's programs draw the surroundings as triangles.
+        if let Some(object) = spec.objects.iter().find(|o| o.mesh.corners() != 3) {
+            return Err(error(format!(
+                "object `{}`: a point cloud can only be the central object, drawn by a geometry shader that takes points",
+                object.name
+            )));
+        }
+        Ok(spec)
     }
 }
 
@@ -252,6 +276,8 @@ pub struct GpuMesh {
     pub vertex_count: u32,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
+    /// Indices per primitive: 3 for triangles, 1 for points.
+    pub corners: u32,
 }
 
 impl GpuMesh {
@@ -273,6 +299,15 @@ impl GpuMesh {
                 }),
             index_count: mesh.indices.len() as u32,
             vertex_count: mesh.vertices.len() as u32,
+            corners: 3,
+        }
+    }
+
+    /// A point cloud's mesh: each index one point.
+    pub fn points(gpu: &Gpu, label: &str, mesh: &Mesh) -> GpuMesh {
+        GpuMesh {
+            corners: 1,
+            ..GpuMesh::new(gpu, label, mesh)
         }
     }
 }
@@ -343,8 +378,11 @@ impl GpuScene {
             };
             GpuObject {
                 spec: spec.clone(),
-                triangles: mesh.triangle_count(),
-                mesh: GpuMesh::new(gpu, &spec.name, &mesh),
+                triangles: mesh.indices.len() / spec.mesh.corners() as usize,
+                mesh: match spec.mesh.corners() {
+                    1 => GpuMesh::points(gpu, &spec.name, &mesh),
+                    _ => GpuMesh::new(gpu, &spec.name, &mesh),
+                },
                 texture,
                 values: spec.values(),
             }

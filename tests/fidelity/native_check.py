@@ -3,7 +3,8 @@
 It rebuilds each scene a task names (scenes = [...] in grader/tasks/T.toml; grader/scenes/NAME.toml:
 meshes, checker textures, procedural skybox, cube cameras at the scene's cube_center), links each case's
 student files with the framework shaders as the task says, and renders what the grader renders, in every
-scene: task1: the scene's main views, with the scene's six-pass cube map as environment_map; the layered
+scene: task1: the scene's main views, with the scene's six-pass cube map as environment_map; billboards
+(emulated_views): the main views, the program drawing the central object (points) alone; the layered
 tasks: the six faces of one layered draw set, then, for each [[varyings]] entry, the six faces of the same
 layered draw with the fragment shader replaced by the framework file that writes that varying as a colour.
 All with REAL geometry shaders and gl_Layer. Images are named as the grader names them: the first scene's
@@ -125,8 +126,25 @@ def torus(major, minor, segments, sides):
     return np.array(v, "f4"), np.array(idx, "u4")
 
 
+def points(count, radius):
+    """A particle cloud (Mesh::points): in f32 as the grader computes it, so that each point's
+    radius, whose formula takes a fractional part, lands where the grader's does."""
+    f = np.float32
+    v = []
+    for i in range(count):
+        y = f(1.0) - f(2.0) * (f(i) + f(0.5)) / f(count)
+        ring = np.sqrt(max(f(0.0), f(1.0) - y * y))
+        phi = f(i) * f(2.399963)
+        t = f(i) * f(0.7548777)
+        spread = f(radius) * (f(0.35) + f(0.65) * (t - np.trunc(t)))
+        v.append([spread * ring * np.cos(phi), spread * y, spread * ring * np.sin(phi), 0, 0, 1, 0, 0])
+    return np.array(v, "f4"), np.arange(count, dtype="u4")
+
+
 def build_mesh(spec):
     kind = spec["kind"]
+    if kind == "points":
+        return points(spec["count"], spec["radius"])
     if kind == "sphere":
         return sphere(spec.get("segments", 32), spec.get("rings", 16))
     if kind == "cube":
@@ -227,15 +245,17 @@ setup_sampler(BLANK_TEX)
 
 
 class Mesh:
-    def __init__(self, verts, idx):
+    def __init__(self, verts, idx, mode=moderngl.TRIANGLES):
         self.vbo = ctx.buffer(verts.tobytes())
         self.ibo = ctx.buffer(idx.tobytes())
         self.count = len(idx)
+        self.mode = mode
 
 
 class Obj:
     def __init__(self, spec):
-        self.mesh = Mesh(*build_mesh(spec["mesh"]))
+        points = spec["mesh"]["kind"] == "points"
+        self.mesh = Mesh(*build_mesh(spec["mesh"]), moderngl.POINTS if points else moderngl.TRIANGLES)
         m = model_matrix(spec)
         self.model_ubo = ctx.buffer(mat_bytes(m, np.linalg.inv(m).T))
         self.material = spec.get("material_color", [1, 1, 1])
@@ -272,8 +292,8 @@ class Scene:
         self.centre = np.array(self.spec.get("cube_center", [0, 0, 0]), float)
         self.face_views = [look_at(self.centre, self.centre + np.array(f), u) for f, u in FACE_CAMERAS]
         self.cube_ubo = ctx.buffer(mat_bytes(CUBE_PROJ, *self.face_views) + vec3_bytes(self.centre))
-        self.sky_tex = sky_texture(self.spec["skybox"]["size"])
-        self.objects = [Obj(o) for o in self.spec["objects"]]
+        self.sky_tex = sky_texture(self.spec.get("skybox", {}).get("size", 8))
+        self.objects = [Obj(o) for o in self.spec.get("objects", [])]
         self.central = Obj(self.spec["central"])
         self.cameras = self.spec["cameras"]
         self.env = {}  # cube size -> the six-pass cube map (task 1's environment_map)
@@ -333,7 +353,7 @@ def draw(sc, prog, mesh, camera_ubo=None, obj=None, instances=1, env_tex=None):
         else:
             fmt.append(f"{n * 4}x")
     vao = ctx.vertex_array(prog, [(mesh.vbo, " ".join(fmt), *names)], index_buffer=mesh.ibo, index_element_size=4)
-    vao.render(moderngl.TRIANGLES, instances=instances)
+    vao.render(mesh.mode, instances=instances)
     vao.release()
 
 
@@ -451,12 +471,26 @@ def reflection_views(task, sc, prog):
     return images
 
 
+def emulated_views(task, sc, prog):
+    """The scene's main views, the program (a real geometry shader) drawing the central object alone."""
+    size = task["render"]["view_size"]
+    color, fbo = single_target(size)
+    images = []
+    for cam in sc.cameras:
+        view = look_at(cam["eye"], cam["target"], cam.get("up", [0, 1, 0]))
+        ubo = camera_ubo(perspective(math.radians(cam.get("fov_degrees", 50.0)), 1.0), view, cam["eye"])
+        begin(fbo, size)
+        draw(sc, prog, sc.central.mesh, ubo, sc.central)
+        images.append((cam["name"], read(color, size)[0]))
+    return images
+
+
 def layered_faces(task, sc, prog):
     size = task["render"]["cube_size"]
     color, fbo = layered_target(size)
     begin(fbo, size)
-    instances = task["layered"]["instances"]
-    if task["layered"]["draw"] == "skybox":
+    instances = task["method"]["instances"]
+    if task["method"]["draw"] == "skybox":
         draw(sc, prog, SKY_MESH, instances=instances)
     else:
         for o in sc.objects:
@@ -471,8 +505,11 @@ def render(task, folder):
     images = []
     for index, scene_name in enumerate(task["scenes"]):
         sc = scene(scene_name)
-        if task["method"] == "reflection":
+        if task["method"]["kind"] == "reflection":
             images += [(image_name(task, index, None, n), im) for n, im in reflection_views(task, sc, program(files))]
+            continue
+        if task["method"]["kind"] == "emulated_views":
+            images += [(image_name(task, index, None, n), im) for n, im in emulated_views(task, sc, program(files))]
             continue
         images += [(image_name(task, index, None, n), im) for n, im in layered_faces(task, sc, program(files))]
         for check in task.get("varyings", []):
@@ -487,7 +524,7 @@ def six_pass(task, sc):
     faces = []
     for f in range(6):
         color, _, cam = surroundings_pass(sc, size, f)
-        if task["layered"]["draw"] == "skybox":
+        if task["method"]["draw"] == "skybox":
             draw(sc, program(SKYBOX_PROG), SKY_MESH, cam)
         else:
             for o in sc.objects:
@@ -554,7 +591,7 @@ def check_task(name):
     task = tomllib.loads((ROOT / "grader/tasks" / f"{name}.toml").read_text())
     th = task["thresholds"]
     reference = dict(render(task, ROOT / "reference_shaders"))
-    if task["method"] == "layered":
+    if task["method"]["kind"] == "layered":
         for index, scene_name in enumerate(task["scenes"]):
             for f, s in enumerate(six_pass(task, scene(scene_name))):
                 face = image_name(task, index, None, FACE_NAMES[f])
@@ -584,7 +621,7 @@ def check_task(name):
 
 
 if __name__ == "__main__":
-    names = sys.argv[1:] or ["task1", "task2", "task2-skybox", "task3", "task3-skybox", "task4", "task4-skybox", "task5", "task5-skybox"]
+    names = sys.argv[1:] or ["task1", "task2", "task2-skybox", "task3", "task3-skybox", "task4", "task4-skybox", "task5", "task5-skybox", "billboards"]
     total = sum(check_task(n) for n in names)
     print(f"{total} case(s) with an unexpected verdict")
     sys.exit(1 if total else 0)

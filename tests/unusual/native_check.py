@@ -435,7 +435,7 @@ def task_files(task, folder):
 def render(task, folder):
     files = task_files(task, folder)
     prog = program(files)
-    if task["method"] == "reflection":
+    if task["method"]["kind"] == "reflection":
         size = task["render"]["view_size"]
         env = environment(task["render"]["cube_size"])
         color, fbo = single_target(size)
@@ -453,8 +453,8 @@ def render(task, folder):
     size = task["render"]["cube_size"]
     color, fbo = layered_target(size)
     begin(fbo, size)
-    instances = task["layered"]["instances"]
-    if task["layered"]["draw"] == "skybox":
+    instances = task["method"]["instances"]
+    if task["method"]["draw"] == "skybox":
         draw(prog, SKY_MESH, instances=instances)
     else:
         for o in OBJECTS:
@@ -471,7 +471,7 @@ def six_pass(task):
     for f in range(6):
         begin(fbo, size)
         cam = camera_ubo(CUBE_PROJ, FACE_VIEWS[f], CENTRE)
-        if task["layered"]["draw"] == "skybox":
+        if task["method"]["draw"] == "skybox":
             draw(program(SKYBOX_PROG), SKY_MESH, cam)
         else:
             for o in OBJECTS:
@@ -550,7 +550,7 @@ def check_task(name, show_log=False):
     task = tomllib.loads((ROOT / "grader/tasks" / f"{name}.toml").read_text())
     th = task["thresholds"]
     reference = render(task, ROOT / "reference_shaders")
-    if task["method"] == "layered":
+    if task["method"]["kind"] == "layered":
         for f, (r, s) in enumerate(zip(reference, six_pass(task))):
             ok, why = compare(r, s, th)
             if not ok:

@@ -6,6 +6,7 @@
 //! kind or key is refused when the task loads. Grading and the study reach a method only
 //! through [`GradingMethod`] and [`UnderTest`].
 
+pub mod emulated_views;
 pub mod layered;
 pub mod reflection;
 
@@ -18,6 +19,7 @@ use super::outcome::{ImageKind, Problem, Timings};
 use super::run::{Grader, Prepared};
 use super::task::{RenderSettings, TaskSpec};
 
+pub use emulated_views::EmulatedViews;
 pub use layered::{DrawSet, Layered};
 pub use reflection::Reflection;
 
@@ -27,6 +29,7 @@ pub use reflection::Reflection;
 pub enum Method {
     Reflection(Reflection),
     Layered(Layered),
+    EmulatedViews(EmulatedViews),
 }
 
 impl Method {
@@ -34,6 +37,7 @@ impl Method {
         match self {
             Method::Reflection(method) => method,
             Method::Layered(method) => method,
+            Method::EmulatedViews(method) => method,
         }
     }
 
@@ -41,7 +45,7 @@ impl Method {
     pub fn layered(&self) -> Option<&Layered> {
         match self {
             Method::Layered(layered) => Some(layered),
-            Method::Reflection(_) => None,
+            Method::Reflection(_) | Method::EmulatedViews(_) => None,
         }
     }
 }

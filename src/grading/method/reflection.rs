@@ -53,19 +53,27 @@ impl GradingMethod for Reflection {
         grader: &Grader,
         scene: &str,
     ) -> Result<Vec<(String, ImageKind)>, Problem> {
-        Ok(grader
-            .data
-            .scene(scene)
-            .map_err(|e| internal(e.to_string()))?
-            .cameras
-            .iter()
-            .map(|c| (c.name.clone(), ImageKind::View))
-            .collect())
+        camera_names(grader, scene)
     }
 
     fn view_size(&self, render: &RenderSettings) -> Option<u32> {
         Some(render.view_size)
     }
+}
+
+/// The main views of `scene`, by its cameras' names.
+pub(super) fn camera_names(
+    grader: &Grader,
+    scene: &str,
+) -> Result<Vec<(String, ImageKind)>, Problem> {
+    Ok(grader
+        .data
+        .scene(scene)
+        .map_err(|e| internal(e.to_string()))?
+        .cameras
+        .iter()
+        .map(|c| (c.name.clone(), ImageKind::View))
+        .collect())
 }
 
 /// The program under test, drawing the central object in each main view.

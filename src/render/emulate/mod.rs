@@ -565,11 +565,14 @@ fn geometry_part(
         .geometry
         .clone()
         .expect("a parsed geometry shader has a layout");
-    if layout.input != InputPrimitive::Triangles {
+    if !matches!(
+        layout.input,
+        InputPrimitive::Triangles | InputPrimitive::Points
+    ) {
         return Err(unsupported(
             &geometry.file,
             format!(
-                "the scenes draw triangles, but this geometry shader takes {:?}",
+                "the scenes draw triangles and points, but this geometry shader takes {:?}",
                 layout.input
             )
             .to_lowercase(),
@@ -886,6 +889,13 @@ impl EmulatedProgram {
         }
     }
 
+    /// Indices per input primitive: the geometry shader's input (1 for `points`), else 3.
+    fn corners(&self) -> u32 {
+        self.geometry
+            .as_ref()
+            .map_or(3, |(_, layout, _)| layout.input.vertex_count())
+    }
+
     /// Slot groups for `primitives` input primitives (per instance).
     fn groups(&self, primitives: u64, inspect: bool) -> u64 {
         match &self.geometry {
@@ -1076,6 +1086,13 @@ impl EmulatedProgram {
             .max_storage_buffer_binding_size
             .min(gpu.limits.max_buffer_size);
         for draw in draws {
+            if draw.mesh.corners != self.corners() {
+                return Err(BindError::Primitives {
+                    program: self.label.clone(),
+                    program_corners: self.corners(),
+                    mesh_corners: draw.mesh.corners,
+                });
+            }
             // Instances are processed in groups whose vertex records fit one binding: each
             // instance's primitives read only that instance's vertices.
             let instance_bytes =
@@ -1096,7 +1113,7 @@ impl EmulatedProgram {
             for instance_base in (0..self.instances).step_by(group as usize) {
                 let instances = group.min(self.instances - instance_base);
                 let vertices = u64::from(draw.mesh.vertex_count) * u64::from(instances);
-                let primitives = u64::from(draw.mesh.index_count / 3);
+                let primitives = u64::from(draw.mesh.index_count / self.corners());
                 let (vertex_records, vertex_codes, vertex_layers) =
                     self.vertex_buffers(gpu, draw, vertices);
                 // 1. The vertex shader, in dispatches the device can take.
@@ -1153,7 +1170,8 @@ impl EmulatedProgram {
         }
         // Layers no pass drew into (no draws, or empty meshes) are still cleared.
         for (target, cleared) in targets.iter().zip(&cleared) {
-            for layer in (0..6u32).filter(|&layer| !cleared[layer as usize]) {
+            let layers = 0..target.layers.min(6);
+            for layer in layers.filter(|&layer| !cleared[layer as usize]) {
                 super::passes::encode_layer(gpu, encoder, target, layer, &[])?;
                 mark(encoder, "clear");
             }
@@ -1685,7 +1703,8 @@ impl EmulatedProgram {
         let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
         let drawn = self.rasters.iter().zip(groups0).zip(targets);
         for (((raster, group0), target), cleared) in drawn.zip(cleared) {
-            for layer in 0..6u32 {
+            // A target of one layer (a main view) takes layer 0's triangles only.
+            for layer in 0..target.layers.min(6) {
                 let load = std::mem::replace(&mut cleared[layer as usize], true);
                 let mut pass = target.begin_layer_pass(encoder, layer, load, "emulated layer");
                 pass.set_pipeline(&raster.pipeline);
