@@ -2,8 +2,8 @@
 
 // Framework shader for the billboards exercise: each quad is drawn as a round particle,
 // the particles' checker texture laid on by the quad's texture coordinates and shaded
-// from the bottom (tex_coord.y = 0) to the top (1), so that a quad turned, flipped or
-// stretched shows.
+// from the bottom (tex_coord.y = 0, dark) to the top (1), so that a quad turned, flipped,
+// stretched or with its texture coordinates swapped shows.
 
 layout(binding = 1) uniform sampler2D object_texture;
 
@@ -17,5 +17,5 @@ void main()
     if (dot(from_centre, from_centre) > 1.0)
         discard;
     vec3 albedo = texture(object_texture, tex_coord).rgb;
-    final_color = vec4(albedo * (0.55 + 0.45 * tex_coord.y), 1.0);
+    final_color = vec4(albedo * (0.3 + 0.7 * tex_coord.y), 1.0);
 }

@@ -400,7 +400,7 @@ fn macros_used_on(file: &SourceFile, line: usize) -> Vec<(String, Range<usize>)>
 /// Compiles one stage on its own. Returns the diagnostics when OpenGL's rules refuse it.
 pub fn check_stage(file: &SourceFile, stage: Stage) -> Result<(), Refused> {
     let compiler = compiler().ok_or(Refused::Unavailable)?;
-    let source = ShaderSource::from(file.text.as_str());
+    let source = ShaderSource::from(as_mesa_reads(file, stage));
     let options = options();
     let input =
         input(&source, stage, &options).map_err(|error| setup_refusal(file, stage, error))?;
@@ -530,6 +530,9 @@ pub fn check_program(stages: &[StageText<'_>]) -> Result<Judged, Refused> {
     }
     match program.link() {
         Ok(()) => Ok(Judged { preprocessed }),
+        Err(error) if only_builtin_blocks_of_other_versions(&error_log(&error), stages) => {
+            Ok(Judged { preprocessed })
+        }
         Err(error) => Err(Refused::Link(link_diagnostics(stages, &error_log(&error)))),
     }
 }
@@ -585,8 +588,12 @@ fn link_diagnostics(stages: &[StageText<'_>], log: &str) -> Diagnostics {
 /// revised ARB_shader_viewport_layer_array) makes `gl_Layer` a member of the vertex
 /// shader's `gl_PerVertex`, so a redeclaration may name it; glslang keeps it outside the
 /// block. The member is blanked in place (same lines and columns) for glslang.
+///
+/// Mesa's preprocessor also joins a line ending in a backslash to the next in every
+/// version, where glslang refuses it before GLSL 4.20: the lines are joined for glslang,
+/// and as many empty lines follow the joined one, so every later line keeps its number.
 fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
-    let mut text = file.text.clone();
+    let mut text = joined_continuations(&file.text);
     if stage != Stage::Vertex {
         return text;
     }
@@ -624,6 +631,64 @@ fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
         from = close;
     }
     text
+}
+
+/// `text` with each backslash-newline removed, and the newlines it removed put back after
+/// the end of the joined line.
+fn joined_continuations(text: &str) -> String {
+    if !text.contains("\\\n") && !text.contains("\\\r\n") {
+        return text.to_owned();
+    }
+    let mut out = String::with_capacity(text.len());
+    let mut owed = 0;
+    let mut rest = text;
+    while let Some(end) = rest.find('\n') {
+        let line = &rest[..end];
+        rest = &rest[end + 1..];
+        let body = line.strip_suffix('\r').unwrap_or(line);
+        if let Some(joined) = body.strip_suffix('\\') {
+            out.push_str(joined);
+            owed += 1;
+            continue;
+        }
+        out.push_str(line);
+        out.push('\n');
+        for _ in 0..owed {
+            out.push('\n');
+        }
+        owed = 0;
+    }
+    out.push_str(rest);
+    for _ in 0..owed {
+        out.push('\n');
+    }
+    out
+}
+
+/// Whether every error of a link log is glslang's comparison of the implicit `gl_PerVertex`
+/// blocks of stages of different versions (a 4.50 vertex shader's has `gl_CullDistance`, a
+/// 4.30 geometry shader's has not). Mesa links such stages, as GLSL lets the stages of one
+/// program have different versions; where a stage redeclares `gl_PerVertex` the
+/// comparison stands.
+fn only_builtin_blocks_of_other_versions(log: &str, stages: &[StageText<'_>]) -> bool {
+    if stages.iter().any(|s| s.file.text.contains("gl_PerVertex")) {
+        return false;
+    }
+    let errors: Vec<LogMessage> = parse_log(log)
+        .into_iter()
+        .filter(|m| m.error && !m.text.contains("compilation errors"))
+        .collect();
+    !errors.is_empty()
+        && errors.iter().all(|m| {
+            m.text.contains("block member has no corresponding member")
+                && !m.details.is_empty()
+                && m.details.iter().all(|d| {
+                    d.contains("Block: gl_PerVertex")
+                        && d.split("Member: ")
+                            .nth(1)
+                            .is_some_and(|member| member.starts_with("gl_") || member == "n/a")
+                })
+        })
 }
 
 /// Rules of the lab's driver (Mesa) that glslang does not hold a desktop shader to: a

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use super::task::TaskSpec;
 
 #[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 struct Cases {
     case: Vec<Case>,
 }
@@ -15,8 +16,7 @@ struct Cases {
 #[derive(Clone, Debug, serde::Deserialize)]
 pub struct Case {
     pub name: String,
-    /// `fail` for a seeded bug, `pass` for a correct solution.
-    pub expect: String,
+    pub expect: Expect,
     #[serde(default)]
     pub description: String,
     /// What a student whose pictures are this bug's should read: the cause, in the words
@@ -25,9 +25,20 @@ pub struct Case {
     pub hint: Option<String>,
 }
 
+/// A case's verdict, decided before the grader runs on it; any other word is refused when
+/// the corpus is read, so that a typo never turns a bug into a solution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Expect {
+    /// A seeded bug: the task must fail.
+    Fail,
+    /// A correct solution written differently: the task must pass.
+    Pass,
+}
+
 impl Case {
     pub fn is_bug(&self) -> bool {
-        self.expect == "fail"
+        self.expect == Expect::Fail
     }
 }
 
@@ -77,4 +88,26 @@ pub fn stage_case(
         std::fs::copy(source, into.join(file))?;
     }
     Ok(into.to_path_buf())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unknown_expectation_is_refused() {
+        let dir = std::env::temp_dir().join(format!("shadergrade-corpus-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let write = |text: &str| std::fs::write(dir.join("cases.toml"), text).unwrap();
+        write("[[case]]\nname = \"a\"\nexpect = \"fail\"\n[[case]]\nname = \"b\"\nexpect = \"pass\"\n");
+        let read = cases(&dir).unwrap().unwrap();
+        assert!(read[0].is_bug() && !read[1].is_bug());
+        write("[[case]]\nname = \"a\"\nexpect = \"fial\"\n");
+        let error = cases(&dir).unwrap_err().to_string();
+        assert!(
+            error.contains("fial") && error.contains("cases.toml"),
+            "{error}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -1,0 +1,38 @@
+#version 450 core
+// Fidelity case billboards/bug_up_copied_from_right: up is copied from right (the view matrix's first row twice): every quad is a line and nothing is drawn.
+
+layout(points) in;
+layout(triangle_strip, max_vertices = 4) out;
+
+layout(std140, binding = 0) uniform CameraData {
+    mat4 projection;
+    mat4 view;
+    vec3 eye_position;
+};
+
+// Half the width (and height) of a particle's quad, in world units.
+const float half_size = 0.2;
+
+out vec2 tex_coord;
+
+void main()
+{
+    vec3 centre = gl_in[0].gl_Position.xyz;
+    vec3 right = vec3(view[0][0], view[1][0], view[2][0]);
+    vec3 up = vec3(view[0][0], view[1][0], view[2][0]);
+    mat4 view_projection = projection * view;
+
+    tex_coord = vec2(0.0, 0.0);
+    gl_Position = view_projection * vec4(centre + (-right - up) * half_size, 1.0);
+    EmitVertex();
+    tex_coord = vec2(1.0, 0.0);
+    gl_Position = view_projection * vec4(centre + (right - up) * half_size, 1.0);
+    EmitVertex();
+    tex_coord = vec2(0.0, 1.0);
+    gl_Position = view_projection * vec4(centre + (-right + up) * half_size, 1.0);
+    EmitVertex();
+    tex_coord = vec2(1.0, 1.0);
+    gl_Position = view_projection * vec4(centre + (right + up) * half_size, 1.0);
+    EmitVertex();
+    EndPrimitive();
+}
