@@ -161,7 +161,13 @@ fn the_report_is_written_and_pinned() {
     );
     let out = tempdir("report");
     let template = std::fs::read_to_string(grader.data.template("report.html")).unwrap();
-    let page = shadergrade::report::write_task_report(&mut result, &out, &template).unwrap();
+    let page = shadergrade::report::write_task_report(
+        &mut result,
+        &out,
+        &template,
+        shadergrade::report::Pictures::All,
+    )
+    .unwrap();
     let html = std::fs::read_to_string(&page).unwrap();
     for image in &result.images {
         for file in [

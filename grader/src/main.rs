@@ -451,7 +451,7 @@ fn grade_tasks(data: &GraderData, tasks: &[TaskSpec], args: &GradeArgs) -> Resul
             Some(out) => out.join(&task.name),
             None => Path::new("grade-out").join(&task.name),
         };
-        let page = report::write_task_report(&mut result, &dir, &template)?;
+        let page = report::write_task_report(&mut result, &dir, &template, report::Pictures::All)?;
         if !args.json {
             print!("{}", said(&result, &page, args));
         }
@@ -760,7 +760,12 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
         let task = data.task(&job.task)?;
         let started = std::time::Instant::now();
         let mut result = grader.grade(&rubric.apply(&task), &job.shaders, &expected);
-        report::write_task_report(&mut result, &job.report, &template)?;
+        report::write_task_report(
+            &mut result,
+            &job.report,
+            &template,
+            report::Pictures::Failures,
+        )?;
         let record = shadergrade::batch::record_from_result(
             (&job.submission, &job.id),
             &result,

@@ -4,10 +4,13 @@ use std::path::Path;
 
 use crate::compare::FloatImage;
 
-/// Saves a linear float image as an 8-bit sRGB PNG (NaN magenta, Inf cyan).
+/// Saves a linear float image as an 8-bit sRGB PNG (NaN magenta, Inf cyan), compressed
+/// fast: a report writes many small pictures, once each.
 pub fn save_png(path: &Path, image: &FloatImage) -> Result<(), image::ImageError> {
-    image::save_buffer(
-        path,
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+    PngEncoder::new_with_quality(file, CompressionType::Fast, FilterType::Sub).write_image(
         &image.to_rgba8(),
         image.width,
         image.height,

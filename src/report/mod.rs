@@ -35,14 +35,26 @@ pub fn distinct_hints(result: &TaskResult) -> Vec<&str> {
     hints
 }
 
+/// Which pictures a report writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pictures {
+    /// Every image's expected, actual and difference pictures, and each set's cube cross.
+    All,
+    /// A passing image's own picture only (what the student drew), and the cube crosses of
+    /// sets with a failing face: a batch writes a report per student and task, and the
+    /// expected pictures are the same in every one.
+    Failures,
+}
+
 /// Writes the pictures, `report.json` and `index.html` of one task into `dir`; returns the
 /// page's path. `template` is the page's minijinja template.
 pub fn write_task_report(
     result: &mut TaskResult,
     dir: &Path,
     template: &str,
+    pictures: Pictures,
 ) -> Result<PathBuf, ReportError> {
-    write_report(result, dir, template, None)
+    write_report(result, dir, template, None, pictures)
 }
 
 /// [`write_task_report`] for `grade watch`: the page reloads itself when a report with
@@ -55,7 +67,7 @@ pub fn write_live_task_report(
     template: &str,
     stamp: u64,
 ) -> Result<PathBuf, ReportError> {
-    let index = write_report(result, dir, template, Some(stamp))?;
+    let index = write_report(result, dir, template, Some(stamp), Pictures::All)?;
     let written = dir.join(".stamp.js");
     std::fs::write(&written, format!("window.shadergradeStamp = {stamp};\n"))
         .map_err(|e| write_error(&written, e))?;
@@ -69,6 +81,7 @@ fn write_report(
     dir: &Path,
     template: &str,
     live: Option<u64>,
+    choice: Pictures,
 ) -> Result<PathBuf, ReportError> {
     let pictures_dir = dir.join("images");
     std::fs::create_dir_all(&pictures_dir).map_err(|e| write_error(&pictures_dir, e))?;
@@ -90,11 +103,15 @@ fn write_report(
                     .map_err(|e| write_error(&dir.join(&file), e))?;
                 Ok(file)
             };
-        files.expected = save("expected", &pictures.expected)?;
+        let passed = result.images.get(index).is_some_and(|i| i.verdict.passed);
+        let all = choice == Pictures::All || !passed;
+        if all {
+            files.expected = save("expected", &pictures.expected)?;
+        }
         if let Some(actual) = &pictures.actual {
             files.actual = save("actual", actual)?;
         }
-        if let Some(difference) = &pictures.difference {
+        if let (true, Some(difference)) = (all, &pictures.difference) {
             files.difference = save("difference", difference)?;
         }
         if let Some(image) = result.images.get_mut(index) {
@@ -108,7 +125,13 @@ fn write_report(
         }
     }
     let mut crosses = Vec::new();
-    for (set, indices) in faces.iter().filter(|(_, indices)| indices.len() == 6) {
+    let drawn = |indices: &Vec<usize>| {
+        choice == Pictures::All || indices.iter().any(|&i| !result.images[i].verdict.passed)
+    };
+    for (set, indices) in faces
+        .iter()
+        .filter(|(_, indices)| indices.len() == 6 && drawn(indices))
+    {
         let pick = |f: &dyn Fn(
             &crate::grading::outcome::Pictures,
         ) -> Option<&crate::compare::FloatImage>|
