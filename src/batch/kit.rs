@@ -84,57 +84,50 @@ pub fn students(data: &GraderData, out: &Path) -> Result<(), KitError> {
             .map_err(|e| error(&readme, e))?;
     }
     copy_data(data, &out.join("grader"))?;
-    std::fs::write(
-        out.join("README.md"),
-        "# Lab kit\n\nYour shaders are in `student_shaders/`. Grade them with `grade TASK --data grader` (`grade list --data grader` names the tasks).\nThe expected images are the golden images in `grader/goldens/`.\n",
-    )
-    .map_err(|e| error(out, e))
+    let readme = data.template("kit/README.md");
+    std::fs::copy(&readme, out.join("README.md")).map_err(|e| error(&readme, e))?;
+    Ok(())
 }
 
 /// Mesa's CPU drivers and a font for the plots: what the grader needs on a stock image.
 const PACKAGES: &str = "mesa-vulkan-drivers libegl1 libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core";
 
-/// The script both engines run: one submission graded by `grade batch`, its export copied.
+/// A kit file from `grader/templates/kit/`, rendered with `context`.
+fn kit_template(
+    data: &GraderData,
+    name: &str,
+    context: minijinja::Value,
+) -> Result<String, KitError> {
+    let path = data.template(&format!("kit/{name}"));
+    let text = std::fs::read_to_string(&path).map_err(|e| error(&path, e))?;
+    let mut rendered = minijinja::Environment::new()
+        .render_str(&text, context)
+        .map_err(|e| error(&path, e))?;
+    // minijinja drops a template's last newline; a script keeps it.
+    if text.ends_with('\n') && !rendered.ends_with('\n') {
+        rendered.push('\n');
+    }
+    Ok(rendered)
+}
+
+/// The script both engines run (`kit/grade_one.sh`): one submission graded by `grade
+/// batch`, its export copied.
 fn grade_one_script(
-    engine: &str,
-    root_variable: &str,
-    default_root: &str,
+    data: &GraderData,
+    (engine, root_variable, default_root): (&str, &str, &str),
     submission: &str,
     results: &str,
     export: &str,
-) -> String {
-    format!(
-        r#"#!/usr/bin/env bash
-# {engine}: grades {submission} with `grade batch` (the same code path as a local batch)
-# and writes {results}. The roots can be moved for testing:
-# {root_variable} (default {default_root}) and GRADE_KIT (default: this script's folder).
-set -u
-ROOT="${{{root_variable}:-{default_root}}}"
-KIT="${{GRADE_KIT:-$(cd "$(dirname "$0")" && pwd)}}"
-WORK="$(mktemp -d)"
-mkdir -p "$WORK/class/submission" "$ROOT/{results_dir}"
-# cp -R copies symbolic links as links; grade batch refuses them without reading them.
-cp -R "$ROOT/{submission_dir}/." "$WORK/class/submission/" 2>/dev/null || true
-"$KIT/bin/grade" batch "$WORK/class" --out "$WORK/out" --data "$KIT/grader" --goldens \
-    --timeout "${{GRADE_TIMEOUT:-30}}" --jobs "${{GRADE_JOBS:-2}}" > "$WORK/batch.log" 2>&1
-status=$?
-if [ -f "$WORK/out/{export}/submission/results.json" ]; then
-  cp "$WORK/out/{export}/submission/results.json" "$ROOT/{results}"
-else
-  # JSON strings may hold no quote, backslash or control character: they are replaced.
-  message="The grader could not run (exit $status): $(tail -n 3 "$WORK/batch.log" | tr '\n\t"\\' "  '/" | tr -d '\000-\037\177')"
-  {fallback}
-fi
-"#,
-        results_dir = Path::new(results)
-            .parent()
-            .map(|p| p.display().to_string())
-            .unwrap_or_default(),
-        submission_dir = submission,
-        fallback = if engine == "Gradescope" {
-            r#"printf '{"score": 0, "output": "%s", "visibility": "visible", "tests": []}\n' "$message" > "$ROOT/results/results.json""#
-        } else {
-            r#"printf '{"gradable": false, "score": 0, "message": "%s", "tests": []}\n' "$message" > "$ROOT/results/results.json""#
+) -> Result<String, KitError> {
+    let results_dir = Path::new(results)
+        .parent()
+        .map(|p| p.display().to_string())
+        .unwrap_or_default();
+    kit_template(
+        data,
+        "grade_one.sh",
+        minijinja::context! {
+            engine, root_variable, default_root, submission, results, results_dir, export,
         },
     )
 }
@@ -146,22 +139,20 @@ pub fn gradescope(data: &GraderData, binary: &Path, zip_path: &Path) -> Result<(
     std::fs::create_dir_all(staging.join("bin")).map_err(|e| error(&staging, e))?;
     std::fs::copy(binary, staging.join("bin/grade")).map_err(|e| error(binary, e))?;
     copy_data(data, &staging.join("grader"))?;
+    let packages = PACKAGES;
     write_executable(
         &staging.join("setup.sh"),
-        &format!(
-            "#!/usr/bin/env bash\n# Gradescope runs this once when the autograder is built.\nset -eu\napt-get update\nDEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends {PACKAGES}\nchmod +x /autograder/source/bin/grade /autograder/source/run_autograder\n/autograder/source/bin/grade --version\n"
-        ),
+        &kit_template(data, "setup.sh", minijinja::context! { packages })?,
     )?;
     write_executable(
         &staging.join("run_autograder"),
         &grade_one_script(
-            "Gradescope",
-            "AUTOGRADER_ROOT",
-            "/autograder",
+            data,
+            ("Gradescope", "AUTOGRADER_ROOT", "/autograder"),
             "submission",
             "results/results.json",
             "gradescope",
-        ),
+        )?,
     )?;
     zip_folder(&staging, zip_path)?;
     let _ = std::fs::remove_dir_all(&staging);
@@ -176,21 +167,16 @@ pub fn prairielearn(data: &GraderData, binary: &Path, out: &Path) -> Result<(), 
     write_executable(
         &out.join("entrypoint.sh"),
         &grade_one_script(
-            "PrairieLearn",
-            "GRADE_ROOT",
-            "/grade",
+            data,
+            ("PrairieLearn", "GRADE_ROOT", "/grade"),
             "student",
             "results/results.json",
             "prairielearn",
-        ),
+        )?,
     )?;
-    std::fs::write(
-        out.join("Dockerfile"),
-        format!(
-            "# PrairieLearn external grader for shadergrade. Build with `docker build -t shadergrade-grader .`\n# and set \"entrypoint\": \"/grader/entrypoint.sh\" in the question's info.json.\n# Debian 12, as the bundled binary was built against its glibc.\nFROM debian:12-slim\nRUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends {PACKAGES} && rm -rf /var/lib/apt/lists/*\nCOPY bin/grade /grader/bin/grade\nCOPY grader /grader/grader\nCOPY entrypoint.sh /grader/entrypoint.sh\nRUN chmod +x /grader/bin/grade /grader/entrypoint.sh\n"
-        ),
-    )
-    .map_err(|e| error(out, e))
+    let packages = PACKAGES;
+    let dockerfile = kit_template(data, "Dockerfile", minijinja::context! { packages })?;
+    std::fs::write(out.join("Dockerfile"), dockerfile).map_err(|e| error(out, e))
 }
 
 fn zip_folder(folder: &Path, zip_path: &Path) -> Result<(), KitError> {
