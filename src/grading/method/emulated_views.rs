@@ -11,7 +11,7 @@ use crate::render::passes::scene_textures;
 use crate::render::{BindError, Target};
 
 use super::reflection::camera_names;
-use super::{GradingMethod, Images, SceneImages, UnderTest};
+use super::{GradingMethod, SceneImages, UnderTest};
 use crate::grading::outcome::{ImageKind, Problem, Timings};
 use crate::grading::run::{internal, ms, program_problem, Grader, Prepared};
 use crate::grading::task::{RenderSettings, TaskSpec};
@@ -103,16 +103,6 @@ impl UnderTest for Views {
         }
         gpu.wait();
         timings.render_ms += ms(started);
-        let started = Instant::now();
-        let images: Images = targets
-            .into_iter()
-            .map(|(name, target)| (name, ImageKind::View, target.read(gpu).remove(0)))
-            .collect();
-        timings.readback_ms += ms(started);
-        Ok(SceneImages {
-            sets: vec![images],
-            emission: None,
-            method_ms: None,
-        })
+        Ok(super::read_views(gpu, targets, timings))
     }
 }

@@ -63,6 +63,26 @@ pub struct SceneImages {
     pub method_ms: Option<f64>,
 }
 
+/// Reads the main views drawn into `targets` (by camera name), timing the read-back: one
+/// image set.
+fn read_views(
+    gpu: &crate::render::Gpu,
+    targets: Vec<(String, crate::render::Target)>,
+    timings: &mut Timings,
+) -> SceneImages {
+    let started = std::time::Instant::now();
+    let images: Images = targets
+        .into_iter()
+        .map(|(name, target)| (name, ImageKind::View, target.read(gpu).remove(0)))
+        .collect();
+    timings.readback_ms += super::run::ms(started);
+    SceneImages {
+        sets: vec![images],
+        emission: None,
+        method_ms: None,
+    }
+}
+
 /// What a method does for a grading.
 pub trait GradingMethod {
     /// Work a scene needs for every grading of this method, done once per session (after

@@ -8,7 +8,7 @@ use std::time::Instant;
 use crate::render::passes::{encode_layer, scene_textures, six_pass_update, surroundings, Draw};
 use crate::render::{BindError, Program, Target};
 
-use super::{GradingMethod, Images, SceneImages, UnderTest};
+use super::{GradingMethod, SceneImages, UnderTest};
 use crate::grading::outcome::{ImageKind, Problem, Timings};
 use crate::grading::run::{internal, ms, Grader, Prepared};
 use crate::grading::task::{RenderSettings, TaskSpec};
@@ -115,16 +115,6 @@ impl UnderTest for Views {
         gpu.queue.submit([encoder.finish()]);
         gpu.wait();
         timings.render_ms += ms(started);
-        let started = Instant::now();
-        let images: Images = targets
-            .into_iter()
-            .map(|(name, target)| (name, ImageKind::View, target.read(gpu).remove(0)))
-            .collect();
-        timings.readback_ms += ms(started);
-        Ok(SceneImages {
-            sets: vec![images],
-            emission: None,
-            method_ms: None,
-        })
+        Ok(super::read_views(gpu, targets, timings))
     }
 }
