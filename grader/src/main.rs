@@ -134,6 +134,10 @@ struct BenchArgs {
     /// (`docs/native_lab_peer.py`).
     #[arg(long, value_name = "DIR")]
     export_scene: Option<PathBuf>,
+    /// Then run the like-for-like native-GL peer (`docs/native_lab_peer.py`, Python with
+    /// moderngl) on the same scene and faces, and compare each method with it.
+    #[arg(long)]
+    against_native: bool,
 }
 
 #[derive(Args, Clone)]
@@ -574,6 +578,13 @@ fn bench(args: &BenchArgs) -> Result<Outcome> {
         );
         return Ok(Outcome::Passed);
     }
+    if args.against_native
+        && (args.triangles.len() != 1 || args.sizes.len() != 1 || args.samples != [1])
+    {
+        anyhow::bail!(
+            "--against-native compares one scene: give one --triangles and one --size, at one sample"
+        );
+    }
     let data = GraderData::locate(args.common.data.data.as_deref())?;
     let gpu =
         shadergrade::render::Gpu::open(args.common.backend).context("cannot open a GPU device")?;
@@ -595,7 +606,7 @@ fn bench(args: &BenchArgs) -> Result<Outcome> {
             gpu.adapter, config.runs
         );
     }
-    let report = shadergrade::bench::run(&gpu, &data, &args.shaders, &config, &mut |run| {
+    let mut report = shadergrade::bench::run(&gpu, &data, &args.shaders, &config, &mut |run| {
         if text {
             eprintln!(
                 "  {:<22} {:>9} triangles {:>5}px  median {:8.2} ms",
@@ -603,6 +614,16 @@ fn bench(args: &BenchArgs) -> Result<Outcome> {
             );
         }
     })?;
+    if args.against_native {
+        if text {
+            eprintln!("the native peer on the same scene ({} runs)", config.runs);
+        }
+        let scene = (args.triangles[0], args.sizes[0], config.runs);
+        let native = shadergrade::bench::native::run(&data, &args.shaders, scene)?;
+        for run in &mut report.runs {
+            run.native_median_ms = native.get(&run.method).copied();
+        }
+    }
     if let Some(parent) = args.plot.parent() {
         std::fs::create_dir_all(parent)?;
     }

@@ -254,3 +254,20 @@ fn bench_stages_name_each_methods_stages() {
         assert!(run["stages_ms"]["raster"].as_f64().unwrap() > 0.0, "{run}");
     }
 }
+
+/// `grade bench --against-native` compares one scene; several are refused before any work,
+/// with exit 2 and the reason.
+#[test]
+fn against_native_takes_one_scene() {
+    let output = grade(&[
+        "bench",
+        "--triangles",
+        "600",
+        "--triangles",
+        "1200",
+        "--against-native",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("one --triangles"), "{stderr}");
+}

@@ -6,6 +6,7 @@
 //! once to warm up, then `runs` times; the median, minimum and maximum are reported, in
 //! wall time and, where the device has in-encoder timestamps, in GPU time.
 
+pub mod native;
 pub mod plot;
 
 use std::collections::BTreeMap;
@@ -76,6 +77,9 @@ pub struct BenchRun {
     /// primitive assembly draws the vertex shader's records (`frontend::passthrough`).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub geometry_left_out: bool,
+    /// With `--against-native`: the native peer's median on the same scene and faces.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub native_median_ms: Option<f64>,
 }
 
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -95,6 +99,8 @@ pub enum BenchError {
     },
     #[error("cannot read {path}: {message}")]
     Shader { path: String, message: String },
+    #[error("the native peer: {message}")]
+    Native { message: String },
     #[error("cannot read the tasks")]
     Tasks(#[source] Box<crate::grading::data::DataError>),
     #[error("unknown method `{name}`; the methods are {known}")]
@@ -525,6 +531,7 @@ pub fn run(
                         .collect(),
                     emulated: matches!(built, Built::Layered(_)),
                     geometry_left_out: matches!(built, Built::Layered(p) if p.passes_through()),
+                    native_median_ms: None,
                 };
                 progress(&run);
                 runs.push(run);
@@ -578,6 +585,26 @@ impl BenchReport {
                 run.gpu_median_ms.map_or("-".into(), |t| format!("{t:.2}")),
                 six.map_or("-".into(), |s| format!("{:.2}x", run.median_ms / s)),
             ));
+        }
+        let compared: Vec<(&BenchRun, f64)> = self
+            .runs
+            .iter()
+            .filter_map(|r| Some((r, r.native_median_ms?)))
+            .collect();
+        if !compared.is_empty() {
+            out.push_str(&format!(
+                "against native GL (docs/native_lab_peer.py, the same scene and shaders):\n{:<22} {:>11} {:>11} {:>10}\n",
+                "method", "median ms", "native ms", "vs native"
+            ));
+            for (run, native) in compared {
+                out.push_str(&format!(
+                    "{:<22} {:>11.2} {:>11.2} {:>9.2}x\n",
+                    run.method,
+                    run.median_ms,
+                    native,
+                    run.median_ms / native
+                ));
+            }
         }
         if let Some(run) = self.runs.iter().find(|r| r.geometry_left_out) {
             out.push_str(&format!(
