@@ -354,11 +354,10 @@ fn diagnostics_of(file: &SourceFile, stage: Stage, log: &str) -> Diagnostics {
             "OpenGL does not compile this {stage} shader"
         )));
     }
-    let has_version = file.text.lines().any(|l| {
-        l.trim_start()
-            .strip_prefix('#')
-            .is_some_and(|d| d.trim_start().starts_with("version"))
-    });
+    let has_version = file
+        .text
+        .lines()
+        .any(|l| lexer::directive_name(l) == Some("version"));
     if !has_version {
         let note = "the file has no `#version` line, so OpenGL reads it as GLSL 1.10; start it with `#version 450 core`";
         items[0].notes.push(note.to_owned());
@@ -453,16 +452,8 @@ pub struct Judged {
 /// preprocessed text.
 pub fn uses_preprocessor(text: &str) -> bool {
     text.lines().any(|line| {
-        let line = line.trim_start();
-        let Some(directive) = line.strip_prefix('#') else {
-            return false;
-        };
-        let word: String = directive
-            .trim_start()
-            .chars()
-            .take_while(|c| c.is_ascii_alphabetic())
-            .collect();
-        !matches!(word.as_str(), "version" | "extension" | "pragma" | "")
+        lexer::directive_name(line)
+            .is_some_and(|name| !matches!(name, "version" | "extension" | "pragma" | ""))
     }) || text.contains("__LINE__")
         || text.contains("__FILE__")
         || text.contains("__VERSION__")
@@ -699,12 +690,7 @@ fn driver_rules(file: &SourceFile) -> Option<Diagnostic> {
     let text = &file.text;
     let directives = lexer::directives(text);
     let first_code = lexer::tokens(text).first().map(|t| t.range.start);
-    let words = |range: &Range<usize>| -> Vec<&str> {
-        text[range.clone()]
-            .trim_start_matches('#')
-            .split_whitespace()
-            .collect()
-    };
+    let words = |range: &Range<usize>| lexer::directive_words(&text[range.clone()]);
     let Some(version) = directives
         .iter()
         .find(|d| words(d).first() == Some(&"version"))

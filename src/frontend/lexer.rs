@@ -29,6 +29,25 @@ pub fn directives(text: &str) -> Vec<Range<usize>> {
     scan(text).1
 }
 
+/// The name of the directive a line holds (`version` for `  # version 450`, the empty
+/// word for a null directive `#`); None where the line is not a directive. One reading of a
+/// directive's name for every check that looks at lines.
+pub fn directive_name(line: &str) -> Option<&str> {
+    let rest = line.trim_start().strip_prefix('#')?.trim_start();
+    let end = rest
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(rest.len());
+    Some(&rest[..end])
+}
+
+/// The words of a directive's text (as [`directives`] gives it), after its `#`.
+pub fn directive_words(directive: &str) -> Vec<&str> {
+    directive
+        .trim_start_matches(|c: char| c == '#' || c.is_whitespace())
+        .split_whitespace()
+        .collect()
+}
+
 /// One open conditional: whether its current branch is taken, and whether one was.
 struct Branch {
     taken: Option<bool>,
@@ -72,10 +91,7 @@ pub fn directive_activity(text: &str) -> Vec<(Range<usize>, Option<bool>)> {
     let mut open: Vec<Branch> = Vec::new();
     let mut out = Vec::new();
     for range in directives(text) {
-        let words: Vec<&str> = text[range.clone()]
-            .trim_start_matches(|c: char| c == '#' || c.is_whitespace())
-            .split_whitespace()
-            .collect();
+        let words = directive_words(&text[range.clone()]);
         let name = |word: &str| word.split('(').next().unwrap_or(word).to_owned();
         let activity = match words.first().copied() {
             Some("if" | "ifdef" | "ifndef") => {

@@ -22,10 +22,7 @@ pub struct SyntaxError {
 fn without_extension_directives(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for line in text.split_inclusive('\n') {
-        let is_extension = line
-            .trim_start()
-            .strip_prefix('#')
-            .is_some_and(|rest| rest.trim_start().starts_with("extension"));
+        let is_extension = super::lexer::directive_name(line) == Some("extension");
         if is_extension {
             for c in line.chars() {
                 if c == '\n' || c == '\r' {

@@ -50,12 +50,8 @@ pub fn pass_through(shader: &ParsedShader) -> Option<PassThrough> {
     // The AST is glsl-lang's preprocessed text, and naga preprocesses on its own (with
     // other predefined macros): a directive could make the two see different shaders.
     let refused_directive = |line: &str| {
-        line.trim_start().strip_prefix('#').is_some_and(|rest| {
-            let word = rest.trim_start();
-            !["version", "extension", "pragma"]
-                .iter()
-                .any(|allowed| word.starts_with(allowed))
-        })
+        super::lexer::directive_name(line)
+            .is_some_and(|name| !matches!(name, "version" | "extension" | "pragma"))
     };
     if shader.file.text.lines().any(refused_directive) {
         return None;

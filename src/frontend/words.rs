@@ -407,14 +407,12 @@ fn unclosed_if(file: &SourceFile) -> Option<Range<usize>> {
     let mut open: Vec<Range<usize>> = Vec::new();
     for line in 1..=file.text.lines().count() {
         let range = file.line_range(line)?;
-        let directive = file.text[range.clone()].trim_start();
-        let Some(word) = directive.strip_prefix('#').map(|d| d.trim_start()) else {
-            continue;
-        };
-        if word.starts_with("if") {
-            open.push(range);
-        } else if word.starts_with("endif") {
-            open.pop();
+        match super::lexer::directive_name(&file.text[range.clone()]) {
+            Some("if" | "ifdef" | "ifndef") => open.push(range),
+            Some("endif") => {
+                open.pop();
+            }
+            _ => {}
         }
     }
     open.pop()
