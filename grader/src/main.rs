@@ -847,16 +847,11 @@ fn known_mistakes_for_kit(data: &GraderData) -> Result<()> {
         let goldens = grader
             .load_goldens(&task)
             .map_err(|p| anyhow::anyhow!("{}: {}", task.name, p.message))?;
-        let fingerprint = mistakes::fingerprint(&goldens);
         let corpus = corpus.join(&task.name);
-        let current = Some(mistakes::corpus_fingerprint(&corpus));
-        if mistakes::load(&root, &task.name, &fingerprint, current.as_deref())?.is_none() {
-            mistakes::bless(&grader, &task, &reference, &corpus, &root, false)?;
-        }
-        if mistakes::load(&root, &task.name, &fingerprint, current.as_deref())?.is_none() {
+        if !mistakes::ensure_current(&grader, &task, &goldens, (&reference, &corpus), &root)? {
             eprintln!("warning: {}: the goldens are not the reference's rendering here; run `grade bless {}`: the kit names no mistake for it", task.name, task.name);
         }
-        mistakes::keep_only(&root, &task.name, &fingerprint)?;
+        mistakes::keep_only(&root, &task.name, &mistakes::fingerprint(&goldens))?;
     }
     Ok(())
 }

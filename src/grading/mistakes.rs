@@ -269,6 +269,27 @@ pub struct Blessed {
 /// the reference in `reference_dir`) and writes the task's known mistakes under `root`,
 /// replacing those of the same expected images rendered from another corpus; with `prune`,
 /// also removes those rendered beside other expected images.
+/// Makes the known mistakes of `task` beside `expected` current in `root`: rendered from the
+/// reference and the corpus where they are missing or stale. Returns whether they are
+/// current then (not where the reference's rendering is not `expected`, say goldens
+/// blessed on another device).
+pub fn ensure_current(
+    grader: &Grader,
+    task: &TaskSpec,
+    expected: &[Rendered],
+    (reference_dir, corpus_dir): (&Path, &Path),
+    root: &Path,
+) -> Result<bool, MistakeError> {
+    let fingerprint = fingerprint(expected);
+    let corpus = corpus_fingerprint(corpus_dir);
+    let current = || load(root, &task.name, &fingerprint, Some(&corpus)).map(|m| m.is_some());
+    if current()? {
+        return Ok(true);
+    }
+    bless(grader, task, reference_dir, corpus_dir, root, false)?;
+    current()
+}
+
 pub fn bless(
     grader: &Grader,
     task: &TaskSpec,

@@ -456,18 +456,8 @@ impl Grader {
                 message: p.message,
             }
         })?;
-        let fingerprint = mistakes::fingerprint(&expected.images);
-        let current = mistakes::corpus_fingerprint(&corpus);
-        if mistakes::load(
-            &self.goldens_root(),
-            &task.name,
-            &fingerprint,
-            Some(&current),
-        )?
-        .is_none()
-        {
-            mistakes::bless(self, task, reference, &corpus, &self.goldens_root(), false)?;
-        }
+        let root = self.goldens_root();
+        mistakes::ensure_current(self, task, &expected.images, (reference, &corpus), &root)?;
         Ok(())
     }
 
