@@ -1,0 +1,507 @@
+//! The stages the emulation compiles: the vertex shader and the geometry shader as compute
+//! (or primitive assembly in the geometry shader's place), the compaction's passes, and
+//! the pass-through rasteriser in front of each fragment shader.
+
+use std::collections::BTreeMap;
+
+use crate::frontend::declarations::Direction;
+use crate::frontend::geometry::{InputPrimitive, OutputPrimitive};
+use crate::frontend::{
+    CompiledShader, Diagnostic, Diagnostics, FrontendError, ParsedShader, StageForm,
+};
+
+use super::super::device::Gpu;
+use super::super::program::{
+    collect_slots, layout_for, render_pipeline, shader_module, ProgramError, Slot,
+};
+use super::generate::{self, VertexCodes};
+use super::record::Record;
+use super::{Primitives, Tuning};
+
+/// A compute pipeline with the student's resources in group 0.
+pub(super) struct ComputeStage {
+    pub(super) pipeline: wgpu::ComputePipeline,
+    pub(super) layout0: wgpu::BindGroupLayout,
+    pub(super) slots0: BTreeMap<u32, Slot>,
+    pub(super) layout1: wgpu::BindGroupLayout,
+}
+
+/// A generated stage compiled twice: for a plain update, and for an inspected one that
+/// also writes everything the report reads. Whether to write it is a constant of each
+/// variant rather than a uniform: a CPU driver runs both sides of every branch with lanes
+/// masked off, so a store behind a uniform `false` still costs a loop over every lane.
+pub(super) struct Variants {
+    plain: ComputeStage,
+    inspect: ComputeStage,
+}
+
+impl Variants {
+    /// Both variants, the plain one first, from `variant(inspect)`.
+    fn build(
+        mut variant: impl FnMut(bool) -> Result<ComputeStage, ProgramError>,
+    ) -> Result<Variants, ProgramError> {
+        Ok(Variants {
+            plain: variant(false)?,
+            inspect: variant(true)?,
+        })
+    }
+
+    pub(super) fn get(&self, inspect: bool) -> &ComputeStage {
+        if inspect {
+            &self.inspect
+        } else {
+            &self.plain
+        }
+    }
+}
+
+/// Group 1 of the geometry stage and of the compaction passes: two buffers read, three
+/// written, and the dispatch's uniform.
+const TWO_IN_THREE_OUT: [Binding; 6] = [
+    Binding::ReadOnly,
+    Binding::ReadOnly,
+    Binding::ReadWrite,
+    Binding::ReadWrite,
+    Binding::ReadWrite,
+    Binding::Uniform,
+];
+
+/// Group 1 of primitive assembly: vertex codes (or records), mesh indices, triangle slots,
+/// group counts, the dispatch's uniform, and for an inspected update the vertices' layers.
+const ASSEMBLY: [Binding; 6] = [
+    Binding::ReadOnly,
+    Binding::ReadOnly,
+    Binding::ReadWrite,
+    Binding::ReadWrite,
+    Binding::Uniform,
+    Binding::ReadOnly,
+];
+
+/// The kinds of generated bindings of group 1.
+#[derive(Clone, Copy)]
+enum Binding {
+    ReadOnly,
+    ReadWrite,
+    Uniform,
+}
+
+fn generated_layout(
+    gpu: &Gpu,
+    label: &str,
+    bindings: &[Binding],
+    visibility: wgpu::ShaderStages,
+) -> wgpu::BindGroupLayout {
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupLayoutEntry {
+            binding: i as u32,
+            visibility,
+            ty: match b {
+                Binding::ReadOnly | Binding::ReadWrite => wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage {
+                        read_only: matches!(b, Binding::ReadOnly),
+                    },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                Binding::Uniform => wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+            },
+            count: None,
+        })
+        .collect();
+    gpu.device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(label),
+            entries: &entries,
+        })
+}
+
+fn device_error(what: &str, error: Option<wgpu::Error>) -> Result<(), ProgramError> {
+    match error {
+        Some(error) => Err(ProgramError::Device {
+            what: what.to_owned(),
+            message: error.to_string(),
+        }),
+        None => Ok(()),
+    }
+}
+
+impl ComputeStage {
+    /// The stage of a compiled shader of the student's, with its resources in group 0.
+    fn of_shader(
+        gpu: &Gpu,
+        label: &str,
+        shader: &CompiledShader,
+        bindings: &[Binding],
+    ) -> Result<ComputeStage, ProgramError> {
+        ComputeStage::new(gpu, label, Some(shader), &shader.module, bindings)
+    }
+
+    fn new(
+        gpu: &Gpu,
+        label: &str,
+        shader: Option<&CompiledShader>,
+        module: &naga::Module,
+        bindings: &[Binding],
+    ) -> Result<ComputeStage, ProgramError> {
+        let (slots0, stages) = match shader {
+            Some(shader) => collect_slots(&[(&shader.reflection, wgpu::ShaderStages::COMPUTE)]),
+            None => (BTreeMap::new(), BTreeMap::new()),
+        };
+        let layout0 = layout_for(gpu, label, &slots0, &stages);
+        let layout1 = generated_layout(gpu, label, bindings, wgpu::ShaderStages::COMPUTE);
+        let module = shader_module(gpu, label, module)?;
+        let pipeline_layout = gpu
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(&layout0), Some(&layout1)],
+                immediate_size: 0,
+            });
+        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let pipeline = gpu
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+        device_error(
+            &format!("compute pipeline {label}"),
+            pollster::block_on(scope.pop()),
+        )?;
+        Ok(ComputeStage {
+            pipeline,
+            layout0,
+            slots0,
+            layout1,
+        })
+    }
+}
+
+/// Parses generated GLSL (ours, never a student's) into naga IR.
+fn generated_module(
+    stage: naga::ShaderStage,
+    text: &str,
+    what: &str,
+) -> Result<naga::Module, ProgramError> {
+    let module = naga::front::glsl::Frontend::default()
+        .parse(&naga::front::glsl::Options::from(stage), text)
+        .map_err(|e| ProgramError::Device {
+            what: format!("generated {what}"),
+            message: e.emit_to_string(text),
+        })?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        crate::frontend::validation_capabilities(),
+    )
+    .validate(&module)
+    .map_err(|e| ProgramError::Device {
+        what: format!("generated {what}"),
+        message: e.emit_to_string(text),
+    })?;
+    Ok(module)
+}
+
+/// One fragment shader behind the pass-through rasteriser that draws the records.
+pub(super) struct Raster {
+    pub(super) pipeline: wgpu::RenderPipeline,
+    pub(super) layout0: wgpu::BindGroupLayout,
+    pub(super) slots0: BTreeMap<u32, Slot>,
+}
+
+impl Raster {
+    /// The rasteriser of `fragment`, reading `record`s (bound in group 1 by `layout1`).
+    pub(super) fn build(
+        gpu: &Gpu,
+        label: &str,
+        fragment: &ParsedShader,
+        plan: &crate::frontend::LinkPlan,
+        record: &Record,
+        layout1: &wgpu::BindGroupLayout,
+        samples: u32,
+    ) -> Result<(Raster, CompiledShader), ProgramError> {
+        let compiled = fragment.compile(plan, &StageForm::Native)?;
+        let text = generate::raster_shader(record, &compiled.reflection.inputs)
+            .map_err(|message| unsupported(&fragment.file, message))?;
+        let module = generated_module(naga::ShaderStage::Vertex, &text, "rasteriser")?;
+        let (slots0, stages) =
+            collect_slots(&[(&compiled.reflection, wgpu::ShaderStages::FRAGMENT)]);
+        let layout0 = layout_for(gpu, label, &slots0, &stages);
+        let pipeline_layout = gpu
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(&layout0), Some(layout1)],
+                immediate_size: 0,
+            });
+        let vertex = shader_module(gpu, &format!("{label} rasteriser"), &module)?;
+        let pipeline = render_pipeline(
+            gpu,
+            label,
+            &pipeline_layout,
+            &vertex,
+            &[],
+            &compiled,
+            samples,
+        )?;
+        Ok((
+            Raster {
+                pipeline,
+                layout0,
+                slots0,
+            },
+            compiled,
+        ))
+    }
+}
+
+fn unsupported(file: &crate::frontend::SourceFile, message: String) -> ProgramError {
+    ProgramError::Shader(FrontendError::Invalid(Diagnostics {
+        file: file.clone(),
+        items: vec![Diagnostic::error(message)],
+    }))
+}
+
+/// A varying OpenGL passes between stages but the emulated stages cannot carry (a struct
+/// or matrix member): the grader's limitation, not the student's mistake.
+fn cannot_carry(file: &crate::frontend::SourceFile, message: String) -> ProgramError {
+    ProgramError::Shader(FrontendError::Unsupported(Diagnostics {
+        file: file.clone(),
+        items: vec![Diagnostic::error(message)],
+    }))
+}
+
+/// The keys of the varyings a stage reads.
+pub(super) fn reads(shader: &ParsedShader) -> Vec<String> {
+    shader
+        .declarations
+        .varyings(Direction::In)
+        .map(|input| input.key.clone())
+        .collect()
+}
+
+/// How the grader's text goes around a stage that runs as compute.
+fn emulated_form(tuning: Tuning, (prelude, epilogue): (String, String)) -> StageForm {
+    StageForm::Emulated {
+        prelude,
+        epilogue,
+        unroll: tuning.unroll_loops,
+    }
+}
+
+/// The vertex shader as compute, and the record it writes.
+pub(super) struct VertexPart {
+    pub(super) stage: ComputeStage,
+    pub(super) compiled: CompiledShader,
+    pub(super) record: Record,
+    pub(super) codes: VertexCodes,
+    /// One thread runs every instance of its vertex.
+    pub(super) fused: bool,
+}
+
+impl VertexPart {
+    /// `readers`: what the next stage reads; `(instances, has_geometry, layer_from)` as
+    /// [`EmulatedProgram::build`](super::EmulatedProgram::build) has them.
+    pub(super) fn build(
+        gpu: &Gpu,
+        label: &str,
+        vertex: &ParsedShader,
+        (plan, tuning): (&crate::frontend::LinkPlan, Tuning),
+        (instances, has_geometry, layer_from): (u32, bool, Option<&str>),
+        readers: &[String],
+    ) -> Result<VertexPart, ProgramError> {
+        let record = Record::of_read(&vertex.declarations, Direction::Out, |key| {
+            readers.iter().any(|k| k == key)
+        })
+        .map_err(|u| cannot_carry(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
+        // One thread runs every instance of its vertex where they share nothing but their
+        // inputs. Without a geometry stage, primitive assembly reads the vertices' code
+        // words, packed for all instances where one thread runs them all.
+        let fused = instances > 1 && vertex.declarations.private_globals.is_empty();
+        let codes = if has_geometry {
+            VertexCodes::None
+        } else if fused && instances <= generate::PACKED_INSTANCES {
+            VertexCodes::Packed
+        } else {
+            VertexCodes::PerInstance
+        };
+        let fused = fused && codes != VertexCodes::PerInstance;
+        let text = generate::vertex_stage(&vertex.declarations, &record, codes, fused, layer_from);
+        let compiled = vertex.compile(plan, &emulated_form(tuning, text))?;
+        let bindings = [
+            Binding::ReadOnly,
+            Binding::ReadWrite,
+            Binding::Uniform,
+            Binding::ReadWrite,
+            Binding::ReadWrite,
+        ];
+        let stage = ComputeStage::of_shader(
+            gpu,
+            &format!("{label} vertex"),
+            &compiled,
+            &bindings[..if codes == VertexCodes::None { 3 } else { 5 }],
+        )?;
+        Ok(VertexPart {
+            stage,
+            compiled,
+            record,
+            codes,
+            fused,
+        })
+    }
+}
+
+/// The geometry shader as compute, in both variants: [`Primitives::Geometry`], the record it
+/// writes carrying what `fragment_reads` names, and the inspected variant's compiled shader
+/// (for the report).
+pub(super) fn geometry_part(
+    gpu: &Gpu,
+    label: &str,
+    geometry: &ParsedShader,
+    (plan, tuning): (&crate::frontend::LinkPlan, Tuning),
+    vertex_record: &Record,
+    fragment_reads: &[String],
+) -> Result<(Primitives, CompiledShader), ProgramError> {
+    let layout = geometry
+        .geometry
+        .clone()
+        .expect("a parsed geometry shader has a layout");
+    if !matches!(
+        layout.input,
+        InputPrimitive::Triangles | InputPrimitive::Points
+    ) {
+        return Err(unsupported(
+            &geometry.file,
+            format!(
+                "the scenes draw triangles and points, but this geometry shader takes {:?}",
+                layout.input
+            )
+            .to_lowercase(),
+        ));
+    }
+    if layout.output != OutputPrimitive::TriangleStrip {
+        return Err(unsupported(
+            &geometry.file,
+            "the emulated geometry stage rasterises `triangle_strip` output only; points and line strips are not drawn".into(),
+        ));
+    }
+    let record = Record::of_read(&geometry.declarations, Direction::Out, |key| {
+        fragment_reads.iter().any(|k| k == key)
+    })
+    .map_err(|u| cannot_carry(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
+    // Invocations of one primitive run in one thread where nothing but their inputs is
+    // shared between them (see `generate::geometry_stage`).
+    let fused = layout.invocations > 1 && geometry.declarations.private_globals.is_empty();
+    let mut inspected = None;
+    let variant = |inspect: bool| -> Result<ComputeStage, ProgramError> {
+        let text = generate::geometry_stage(
+            &geometry.declarations,
+            &layout,
+            vertex_record,
+            &record,
+            inspect,
+            fused,
+        );
+        let compiled = geometry.compile(plan, &emulated_form(tuning, text))?;
+        // An inspected stage also writes the emitted vertices' layers.
+        let mut bindings = TWO_IN_THREE_OUT.to_vec();
+        if inspect {
+            bindings.push(Binding::ReadWrite);
+        }
+        let stage =
+            ComputeStage::of_shader(gpu, &format!("{label} geometry"), &compiled, &bindings)?;
+        if inspect {
+            inspected = Some(compiled);
+        }
+        Ok(stage)
+    };
+    let variants = Variants::build(variant)?;
+    let inspected = inspected.expect("both variants are built");
+    let primitives = Primitives::Geometry {
+        variants,
+        layout,
+        record,
+        fused,
+    };
+    Ok((primitives, inspected))
+}
+
+/// Primitive assembly straight from the vertex records, in both variants.
+pub(super) fn assembly_part(
+    gpu: &Gpu,
+    label: &str,
+    vertex_record: &Record,
+    codes: VertexCodes,
+) -> Result<Primitives, ProgramError> {
+    let variants = Variants::build(|inspect: bool| -> Result<ComputeStage, ProgramError> {
+        let text = if !inspect && codes == VertexCodes::Packed {
+            generate::packed_assembly_shader()
+        } else {
+            generate::assembly_shader(vertex_record, inspect)
+        };
+        let module = generated_module(naga::ShaderStage::Compute, &text, "primitive assembly")?;
+        ComputeStage::new(
+            gpu,
+            &format!("{label} assembly"),
+            None,
+            &module,
+            &ASSEMBLY[..if inspect { 6 } else { 5 }],
+        )
+    })?;
+    Ok(Primitives::Assembly(variants))
+}
+
+/// The compaction's passes (see `generate::compaction_shader`), which turn a chunk's
+/// triangle slots into each face's run of indices, in GL's order, and its indirect draw.
+pub(super) struct Compaction {
+    /// Counts each thread's triangles per layer by walking its groups' slots (an inspected
+    /// update's, or one whose groups carry no packed per-layer counts).
+    pub(super) count: ComputeStage,
+    /// Turns the counts into offsets and writes each layer's indexed indirect draw.
+    pub(super) scan: ComputeStage,
+    /// Writes each thread's triangles' indices at its offsets in their layers' runs.
+    pub(super) scatter: ComputeStage,
+    /// The count of a plain update, which reads the groups' packed per-layer counts
+    /// instead of their triangles.
+    pub(super) count_packed: ComputeStage,
+}
+
+impl Compaction {
+    /// The four passes, compiled in the order count, scan, scatter, count_packed.
+    pub(super) fn build(gpu: &Gpu, label: &str) -> Result<Compaction, ProgramError> {
+        let stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
+            let module = generated_module(
+                naga::ShaderStage::Compute,
+                &generate::compaction_shader(phase),
+                phase,
+            )?;
+            ComputeStage::new(
+                gpu,
+                &format!("{label} {phase}"),
+                None,
+                &module,
+                &TWO_IN_THREE_OUT,
+            )
+        };
+        Ok(Compaction {
+            count: stage("count")?,
+            scan: stage("scan")?,
+            scatter: stage("scatter")?,
+            count_packed: stage("count_packed")?,
+        })
+    }
+}
+
+/// Group 1 of the rasters: the records they draw.
+pub(super) fn raster_layout(gpu: &Gpu, label: &str) -> wgpu::BindGroupLayout {
+    generated_layout(gpu, label, &[Binding::ReadOnly], wgpu::ShaderStages::VERTEX)
+}
