@@ -104,6 +104,9 @@ pub struct Gpu {
     pub limits: wgpu::Limits,
     pub features: wgpu::Features,
     pub backend: wgpu::Backend,
+    /// The emulation's compaction passes, which depend on nothing of a program: compiled
+    /// once per device and shared by every emulated program on it.
+    pub(crate) compaction: std::sync::OnceLock<std::sync::Arc<super::emulate::Compaction>>,
 }
 
 fn install_hint() -> String {
@@ -228,6 +231,7 @@ impl Gpu {
                 limits,
                 features,
                 backend: info.backend,
+                compaction: std::sync::OnceLock::new(),
             });
         }
         Err(DeviceError::NoAdapter {

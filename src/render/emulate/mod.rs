@@ -41,7 +41,8 @@ use super::scene::GpuMesh;
 use generate::VertexCodes;
 pub use inspect::{EmissionReport, EmittedTriangle, Readback};
 use record::Record;
-use stage::{Compaction, ComputeStage, Raster, Variants, VertexPart};
+pub(crate) use stage::Compaction;
+use stage::{ComputeStage, Raster, Variants, VertexPart};
 
 /// How to build an emulated program: for grading, where a program runs a few updates of
 /// small scenes and compiling it is most of the cost, or for throughput (`grade bench`).
@@ -90,7 +91,7 @@ pub struct EmulatedProgram {
     vertex_codes: VertexCodes,
     /// One vertex-stage thread runs every instance of its vertex.
     vertex_fused: bool,
-    compaction: Compaction,
+    compaction: std::sync::Arc<Compaction>,
     /// The program's fragment shader first, then each check's (see
     /// [`EmulatedProgram::with_checks`]), all reading the same records.
     rasters: Vec<Raster>,
@@ -311,7 +312,7 @@ impl EmulatedProgram {
             primitives,
             vertex_codes: vertex_part.codes,
             vertex_fused: vertex_part.fused,
-            compaction: Compaction::build(gpu, label)?,
+            compaction: Compaction::shared(gpu)?,
             rasters,
             raster_layout1,
             chunk_limit: None,

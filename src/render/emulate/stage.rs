@@ -462,7 +462,7 @@ pub(super) fn assembly_part(
 
 /// The compaction's passes (see `generate::compaction_shader`), which turn a chunk's
 /// triangle slots into each face's run of indices, in GL's order, and its indirect draw.
-pub(super) struct Compaction {
+pub(crate) struct Compaction {
     /// Counts each thread's triangles per layer by walking its groups' slots (an inspected
     /// update's, or one whose groups carry no packed per-layer counts).
     pub(super) count: ComputeStage,
@@ -476,6 +476,15 @@ pub(super) struct Compaction {
 }
 
 impl Compaction {
+    /// The device's compaction, compiled on first use.
+    pub(super) fn shared(gpu: &Gpu) -> Result<std::sync::Arc<Compaction>, ProgramError> {
+        if let Some(shared) = gpu.compaction.get() {
+            return Ok(shared.clone());
+        }
+        let built = std::sync::Arc::new(Compaction::build(gpu, "compaction")?);
+        Ok(gpu.compaction.get_or_init(|| built).clone())
+    }
+
     /// The four passes, compiled in the order count, scan, scatter, count_packed.
     pub(super) fn build(gpu: &Gpu, label: &str) -> Result<Compaction, ProgramError> {
         let stage = |phase: &str| -> Result<ComputeStage, ProgramError> {
