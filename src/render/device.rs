@@ -107,6 +107,10 @@ pub struct Gpu {
     /// The emulation's compaction passes, which depend on nothing of a program: compiled
     /// once per device and shared by every emulated program on it.
     pub(crate) compaction: std::sync::OnceLock<std::sync::Arc<super::emulate::Compaction>>,
+    /// The emulation's scratch buffers by name, shared by every emulated program on the
+    /// device (one queue runs their updates in order), so that memory stays bounded by
+    /// the largest chunk, not by the number of programs.
+    pub(crate) scratch: std::sync::Mutex<std::collections::HashMap<&'static str, wgpu::Buffer>>,
 }
 
 fn install_hint() -> String {
@@ -232,6 +236,7 @@ impl Gpu {
                 features,
                 backend: info.backend,
                 compaction: std::sync::OnceLock::new(),
+                scratch: Default::default(),
             });
         }
         Err(DeviceError::NoAdapter {

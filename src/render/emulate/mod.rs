@@ -28,7 +28,6 @@ mod plan;
 pub mod record;
 mod stage;
 
-use std::cell::RefCell;
 use std::collections::HashMap;
 
 use crate::frontend::declarations::Direction;
@@ -106,9 +105,6 @@ pub struct EmulatedProgram {
     /// runs instead (it draws the same triangles, and the stage it leaves out was most of
     /// the method's cost). An inspected update runs the shader as written, for the report.
     assembled: Option<Box<EmulatedProgram>>,
-    /// Scratch buffers kept between updates: allocating (and zero-filling) hundreds of
-    /// megabytes for every update would cost more than the update.
-    scratch: RefCell<HashMap<&'static str, wgpu::Buffer>>,
 }
 
 /// What makes the triangles between the vertex stage and the compaction: the student's
@@ -317,7 +313,6 @@ impl EmulatedProgram {
             raster_layout1,
             chunk_limit: None,
             assembled: None,
-            scratch: RefCell::new(HashMap::new()),
         })
     }
 }

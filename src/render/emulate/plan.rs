@@ -10,6 +10,9 @@ use super::generate::{self, VertexCodes, WORKGROUP};
 use super::stage::Variants;
 use super::{EmulatedDraw, EmulatedProgram, Primitives};
 
+/// The scratch one chunk of a draw that needs several may take: a 1M-triangle scene's
+/// updates stay within 512 MiB resident (docs/performance.md).
+const SEVERAL_CHUNKS_BYTES: u64 = 64 << 20;
 /// How a group of instances of a draw is cut into chunks of primitives, with the chunk's
 /// scratch buffers (see [`EmulatedProgram::chunk_plan`]).
 pub(super) struct ChunkPlan<'a> {
@@ -164,8 +167,9 @@ impl EmulatedProgram {
             .clamp(1, u64::from(self.instances)) as u32)
     }
 
-    /// A scratch buffer of at least `size` bytes, reused from earlier updates when one is
-    /// big enough. Every scratch buffer can be copied from, for inspection.
+    /// A scratch buffer of at least `size` bytes, reused from earlier updates (of any
+    /// program on the device) when one is big enough. Every scratch buffer can be copied
+    /// from, for inspection.
     fn scratch(
         &self,
         gpu: &Gpu,
@@ -174,7 +178,7 @@ impl EmulatedProgram {
         extra: wgpu::BufferUsages,
     ) -> wgpu::Buffer {
         let size = size.max(16).next_multiple_of(16);
-        let mut cache = self.scratch.borrow_mut();
+        let mut cache = gpu.scratch.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(buffer) = cache.get(label) {
             if buffer.size() >= size {
                 return buffer.clone();
@@ -210,8 +214,16 @@ impl EmulatedProgram {
             }
             Primitives::Assembly(_) => max_threads * u64::from(generate::ASSEMBLY_RANGE),
         };
-        let chunk = self
-            .chunk_primitives(gpu)
+        // A draw that fits one chunk takes it whole (fastest); one that needs several anyway
+        // goes in chunks of at most SEVERAL_CHUNKS_BYTES of scratch, so that a large
+        // scene's memory stays bounded.
+        let one_chunk = self.chunk_primitives(gpu);
+        let per_chunk = if total_primitives > one_chunk && self.chunk_limit.is_none() {
+            (SEVERAL_CHUNKS_BYTES / self.bytes_per_primitive().max(1)).clamp(1, one_chunk)
+        } else {
+            one_chunk
+        };
+        let chunk = per_chunk
             .min(primitives_per_dispatch)
             .min(total_primitives.max(1));
         // Compaction walks groups: geometry-stage threads or invocations, or ranges of
