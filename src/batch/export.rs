@@ -132,12 +132,49 @@ fn contact_sheet(out: &Path, record: &Record) -> Option<String> {
     ))
 }
 
+/// Gradescope's `results.json` (its autograder specification's fields).
+#[derive(serde::Serialize)]
+struct GradescopeResults<'a> {
+    score: f64,
+    tests: Vec<GradescopeTest<'a>>,
+    execution_time: u64,
+    output: String,
+    output_format: &'static str,
+    visibility: &'static str,
+    stdout_visibility: &'static str,
+    extra_data: ExtraData<'a>,
+}
+
+#[derive(serde::Serialize)]
+struct GradescopeTest<'a> {
+    name: String,
+    score: f64,
+    max_score: f64,
+    status: &'static str,
+    output: &'a str,
+    output_format: &'static str,
+    tags: [&'a str; 1],
+    visibility: &'static str,
+}
+
+#[derive(serde::Serialize)]
+struct ExtraData<'a> {
+    submission: &'a str,
+    grader_version: &'static str,
+}
+
+fn passed_word(passed: bool) -> &'static str {
+    if passed {
+        "passed"
+    } else {
+        "failed"
+    }
+}
+
 /// A submission's Gradescope `results.json`: a test per task image (or per task without
 /// images), scores to two decimals that add up to the top-level score, and HTML feedback
 /// with each task's contact sheet.
-fn gradescope_results(out: &Path, records: &[&Record]) -> serde_json::Value {
-    let name = &records[0].submission;
-    let mut tests = Vec::new();
+fn gradescope_results<'a>(out: &Path, records: &[&'a Record]) -> GradescopeResults<'a> {
     // Gradescope shows each test's score as written: two decimals that add up to the
     // top-level score, never 3.3333332538604736.
     let earned: Vec<f32> = records
@@ -152,20 +189,40 @@ fn gradescope_results(out: &Path, records: &[&Record]) -> serde_json::Value {
         .collect();
     let (score, shares) = in_cents(&earned);
     let mut shares = shares.into_iter();
+    let mut tests = Vec::new();
     for record in records {
+        let test =
+            |name: String, max: f32, passed: bool, output: &'a str, score: f64| GradescopeTest {
+                name,
+                score,
+                max_score: cents(max),
+                status: passed_word(passed),
+                output,
+                output_format: "text",
+                tags: [record.task.as_str()],
+                visibility: "visible",
+            };
         if record.images.is_empty() {
-            tests.push(serde_json::json!({
-                "name": record.task, "score": shares.next().unwrap_or(0.0), "max_score": cents(record.max_points),
-                "status": if record.status == RecordStatus::Passed { "passed" } else { "failed" },
-                "output": record.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
-            }));
+            let passed = record.status == RecordStatus::Passed;
+            let score = shares.next().unwrap_or(0.0);
+            tests.push(test(
+                record.task.clone(),
+                record.max_points,
+                passed,
+                &record.reason,
+                score,
+            ));
         }
         for image in &record.images {
-            tests.push(serde_json::json!({
-                "name": format!("{}: {}", record.task, image.name), "score": shares.next().unwrap_or(0.0), "max_score": cents(image.max_points),
-                "status": if image.passed { "passed" } else { "failed" },
-                "output": image.reason, "output_format": "text", "tags": [record.task], "visibility": "visible",
-            }));
+            let name = format!("{}: {}", record.task, image.name);
+            let score = shares.next().unwrap_or(0.0);
+            tests.push(test(
+                name,
+                image.max_points,
+                image.passed,
+                &image.reason,
+                score,
+            ));
         }
     }
     let seconds: f64 = records.iter().map(|r| r.seconds).sum();
@@ -186,11 +243,47 @@ fn gradescope_results(out: &Path, records: &[&Record]) -> serde_json::Value {
             ));
         }
     }
-    serde_json::json!({
-        "score": score, "tests": tests, "execution_time": seconds.round() as u64, "output": html,
-        "output_format": "html", "visibility": "visible", "stdout_visibility": "hidden",
-        "extra_data": { "submission": name, "grader_version": env!("CARGO_PKG_VERSION") },
-    })
+    GradescopeResults {
+        score,
+        tests,
+        execution_time: seconds.round() as u64,
+        output: html,
+        output_format: "html",
+        visibility: "visible",
+        stdout_visibility: "hidden",
+        extra_data: ExtraData {
+            submission: &records[0].submission,
+            grader_version: env!("CARGO_PKG_VERSION"),
+        },
+    }
+}
+
+/// PrairieLearn's `results.json` (its external grader's fields).
+#[derive(serde::Serialize)]
+struct PrairieLearnResults<'a> {
+    gradable: bool,
+    score: f64,
+    format_errors: BTreeMap<String, String>,
+    message: String,
+    output: String,
+    tests: Vec<PrairieLearnTest<'a>>,
+    images: Vec<PrairieLearnImage>,
+}
+
+#[derive(serde::Serialize)]
+struct PrairieLearnTest<'a> {
+    name: &'a str,
+    description: &'a str,
+    points: f64,
+    max_points: f64,
+    message: &'a str,
+    output: String,
+}
+
+#[derive(serde::Serialize)]
+struct PrairieLearnImage {
+    label: String,
+    url: String,
 }
 
 /// Writes every export of the batch: grades.csv, grades-long.csv, per submission
@@ -350,39 +443,47 @@ fn prairielearn_results(out: &Path, records: &[&Record]) -> String {
             )
         })
         .collect();
-    let total: f32 = records.iter().map(|r| r.points).sum();
-    let max: f32 = records.iter().map(|r| r.max_points).sum();
-    let mut images = Vec::new();
-    for record in records {
-        if let Some(url) = contact_sheet(out, record) {
-            images.push(
-                serde_json::json!({ "label": format!("{}: your images", record.task), "url": url }),
-            );
-        }
-    }
-    let pl_tests: Vec<_> = records
+    // Points to the cent, as Gradescope's: a task of 48 images is worth 10, not 9.999999.
+    let total: f64 = records.iter().map(|r| cents(r.points)).sum();
+    let max: f64 = records.iter().map(|r| cents(r.max_points)).sum();
+    let images = records
         .iter()
-        .map(|r| {
-            serde_json::json!({
-                "name": r.task, "description": r.reason, "points": r.points, "max_points": r.max_points,
-                "message": r.reason, "output": r.images.iter().map(|i| format!("{}: {}", i.name, i.reason)).collect::<Vec<_>>().join("\n"),
+        .filter_map(|record| {
+            Some(PrairieLearnImage {
+                label: format!("{}: your images", record.task),
+                url: contact_sheet(out, record)?,
             })
         })
         .collect();
-    let mut prairielearn = serde_json::json!({
-        "gradable": true, "score": if max > 0.0 { total / max } else { 0.0 }, "format_errors": {},
-        "message": summary.join("\n"), "output": summary.join("\n"), "tests": pl_tests, "images": images,
-    });
+    let tests = records
+        .iter()
+        .map(|r| PrairieLearnTest {
+            name: &r.task,
+            description: &r.reason,
+            points: cents(r.points),
+            max_points: cents(r.max_points),
+            message: &r.reason,
+            output: r
+                .images
+                .iter()
+                .map(|i| format!("{}: {}", i.name, i.reason))
+                .collect::<Vec<_>>()
+                .join("\n"),
+        })
+        .collect();
+    let mut results = PrairieLearnResults {
+        gradable: true,
+        score: if max > 0.0 { total / max } else { 0.0 },
+        format_errors: BTreeMap::new(),
+        message: summary.join("\n"),
+        output: summary.join("\n"),
+        tests,
+        images,
+    };
     // PrairieLearn refuses results over 1 MB: drop pictures until it fits.
-    let mut text = serde_json::to_string(&prairielearn).unwrap_or_default();
-    while text.len() >= 1_000_000 {
-        let Some(list) = prairielearn["images"].as_array_mut() else {
-            break;
-        };
-        if list.pop().is_none() {
-            break;
-        }
-        text = serde_json::to_string(&prairielearn).unwrap_or_default();
+    let mut text = serde_json::to_string(&results).unwrap_or_default();
+    while text.len() >= 1_000_000 && results.images.pop().is_some() {
+        text = serde_json::to_string(&results).unwrap_or_default();
     }
     text
 }
