@@ -204,6 +204,19 @@ pub fn methods(data: &GraderData) -> Result<Vec<BenchMethod>, BenchError> {
         program: first.surroundings.object.clone(),
         layered: None,
     }];
+    if let Some(twice) = timed
+        .iter()
+        .enumerate()
+        .find(|(i, t)| timed[..*i].iter().any(|u| u.bench == t.bench))
+    {
+        return Err(BenchError::Shader {
+            path: data.root.join("tasks").display().to_string(),
+            message: format!(
+                "bench = {:?} names two tasks' methods",
+                twice.1.bench.as_deref().unwrap_or_default()
+            ),
+        });
+    }
     methods.extend(timed.iter().filter_map(|task| {
         Some(BenchMethod {
             name: task.bench.clone()?,

@@ -662,7 +662,12 @@ fn joined_continuations(text: &str) -> String {
 /// program have different versions; where a stage redeclares `gl_PerVertex` the
 /// comparison stands.
 fn only_builtin_blocks_of_other_versions(log: &str, stages: &[StageText<'_>]) -> bool {
-    if stages.iter().any(|s| s.file.text.contains("gl_PerVertex")) {
+    let redeclares = |text: &str| {
+        lexer::tokens(text)
+            .iter()
+            .any(|t| &text[t.range.clone()] == "gl_PerVertex")
+    };
+    if stages.iter().any(|s| redeclares(&s.file.text)) {
         return false;
     }
     let errors: Vec<LogMessage> = parse_log(log)

@@ -178,6 +178,17 @@ impl TaskSpec {
                 "[[varyings]] are graded through the emulated stages: only for `kind = \"layered\"`".into(),
             ));
         }
+        if matches!(task.method, Method::EmulatedViews(_)) && task.program.geometry.is_none() {
+            return Err(error(
+                "program.geometry: `kind = \"emulated_views\"` draws through a geometry shader; name one".into(),
+            ));
+        }
+        if task.bench.as_deref() == Some(crate::bench::SIX_PASSES) {
+            return Err(error(format!(
+                "bench = \"{}\" names the baseline every layered method is compared with; choose another name",
+                crate::bench::SIX_PASSES
+            )));
+        }
         if task.bench.is_some()
             && task
                 .method

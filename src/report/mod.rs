@@ -84,6 +84,14 @@ fn write_report(
     choice: Pictures,
 ) -> Result<PathBuf, ReportError> {
     let pictures_dir = dir.join("images");
+    // A report's pictures are this grading's only: an earlier grading's (which may have
+    // failed where this one passes) would still be read, by the contact sheets too.
+    match std::fs::remove_dir_all(&pictures_dir) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(write_error(&pictures_dir, e));
+        }
+        _ => {}
+    }
     std::fs::create_dir_all(&pictures_dir).map_err(|e| write_error(&pictures_dir, e))?;
     let task = result.task.clone();
     // The faces of each set, in the sets' order: one cube cross per set.

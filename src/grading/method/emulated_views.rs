@@ -44,6 +44,18 @@ impl GradingMethod for EmulatedViews {
                 "an emulated-views program has a vertex, a geometry and a fragment shader",
             ));
         };
+        for scene in &task.scenes {
+            let spec = grader
+                .data
+                .scene(scene)
+                .map_err(|e| internal(e.to_string()))?;
+            let central = spec.central.as_ref().ok_or_else(|| {
+                internal(format!(
+                    "scene {scene} has no central object for the program to draw"
+                ))
+            })?;
+            super::check_input(task, geometry, central.mesh.corners())?;
+        }
         let program = EmulatedProgram::new(
             &grader.gpu,
             label,

@@ -85,6 +85,10 @@ impl GradingMethod for Layered {
                     "a layered program has a vertex, an optional geometry and a fragment shader",
                 )),
             };
+        if let Some(geometry) = geometry {
+            // Both draw sets are triangles.
+            super::check_input(task, geometry, 3)?;
+        }
         let checks = varying_checks(grader, task, student_dir)?;
         let checks: Vec<&ParsedShader> = checks.iter().collect();
         let build = |checks: &[&ParsedShader]| {

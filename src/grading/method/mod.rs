@@ -63,6 +63,39 @@ pub struct SceneImages {
     pub method_ms: Option<f64>,
 }
 
+/// A geometry shader whose input primitive is not what the task draws: OpenGL links the
+/// program but refuses every draw with it (`GL_INVALID_OPERATION`), so nothing is drawn.
+/// Said on the student's file, before anything is built.
+fn check_input(
+    task: &TaskSpec,
+    geometry: &crate::frontend::ParsedShader,
+    drawn_corners: u32,
+) -> Result<(), Problem> {
+    let Some(layout) = &geometry.geometry else {
+        return Ok(());
+    };
+    if layout.input.vertex_count() == drawn_corners {
+        return Ok(());
+    }
+    let word = |corners: u32| match corners {
+        1 => "points",
+        2 => "lines",
+        _ => "triangles",
+    };
+    let file = task.program.geometry.as_ref().map(|g| g.file_name());
+    Err(Problem::new(
+        super::outcome::ProblemKind::Binding,
+        file,
+        format!(
+            "this geometry shader takes {} (`layout({}) in`), but the task draws {}: OpenGL refuses to draw with it, so nothing is drawn; declare `layout({}) in`",
+            word(layout.input.vertex_count()),
+            word(layout.input.vertex_count()),
+            word(drawn_corners),
+            word(drawn_corners)
+        ),
+    ))
+}
+
 /// Reads the main views drawn into `targets` (by camera name), timing the read-back: one
 /// image set.
 fn read_views(
