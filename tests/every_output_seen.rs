@@ -142,7 +142,10 @@ fn every_output_a_reference_shader_writes_is_graded() {
         }
     }
     let _ = std::fs::remove_dir_all(&scratch);
-    eprintln!("{tried} output assignments changed, {} unseen", unseen.len());
+    eprintln!(
+        "{tried} output assignments changed, {} unseen",
+        unseen.len()
+    );
     assert!(tried >= 40, "only {tried} output assignments found");
     assert!(
         unseen.is_empty(),

@@ -290,15 +290,98 @@ pub struct Varying {
     pub key: String,
     /// The name the generated code gives the variable.
     pub variable: String,
+    /// The type of one element where the variable is an array.
     pub ty: GlslType,
+    /// The type as written; a block member's own array part is written after it, its
+    /// sizes evaluated (`float[2]` for `float uv[2];`), so that the member's type stays
+    /// whole where the block's instance is an array.
     pub type_text: String,
-    /// The array part after the name, e.g. `[]` for a geometry-shader input.
+    /// The array part after the name, e.g. `[]` for a geometry-shader input (for a block
+    /// member, the instance's).
     pub array_text: String,
+    /// The sizes of every array dimension of the variable, outermost first (a geometry
+    /// shader's per-vertex one included): None where unsized or not a constant.
+    pub lengths: Vec<Option<u32>>,
     pub interpolation: Vec<&'static str>,
     pub location: Option<u32>,
     /// The range this varying stands for in the original (the declarator or block member).
     pub range: Range<usize>,
     pub block: Option<usize>,
+}
+
+/// One declarator of a list of variables (`vec3 a, b[2] = ...;`).
+struct Declarator {
+    name: String,
+    name_range: Range<usize>,
+    /// The array part: the type's, then the declarator's own.
+    array_text: String,
+    initializer: Option<String>,
+    /// The array sizes: the declarator's own dimensions, then the type's.
+    lengths: Vec<Option<u32>>,
+}
+
+/// A struct the shader declares at global scope (`struct Name { ... };`), for laying out
+/// the varyings of its type.
+#[derive(Clone, Debug)]
+pub struct StructDefinition {
+    pub name: String,
+    pub members: Vec<StructMember>,
+    pub declaration: Range<usize>,
+}
+
+/// One member of a [`StructDefinition`].
+#[derive(Clone, Debug)]
+pub struct StructMember {
+    pub name: String,
+    /// The type of one element where the member is an array.
+    pub ty: GlslType,
+    /// As [`Varying::lengths`].
+    pub lengths: Vec<Option<u32>>,
+}
+
+/// The sizes of an array specifier's dimensions, in order: None where unsized or not a
+/// constant.
+fn array_lengths(
+    specifier: Option<&ast::ArraySpecifier>,
+    constants: &Constants,
+) -> Vec<Option<u32>> {
+    specifier.map_or_else(Vec::new, |specifier| {
+        specifier
+            .dimensions
+            .iter()
+            .map(|dimension| match &dimension.content {
+                ast::ArraySpecifierDimensionData::Unsized => None,
+                ast::ArraySpecifierDimensionData::ExplicitlySized(size) => {
+                    const_int(size, constants).and_then(|v| u32::try_from(v).ok())
+                }
+            })
+            .collect()
+    })
+}
+
+/// An array specifier's text with its sizes evaluated where they are constants (`[2]` for
+/// `[ N ]`), so that two stages' texts of the same type are equal.
+fn array_text_evaluated(
+    specifier: Option<&ast::ArraySpecifier>,
+    text: &str,
+    constants: &Constants,
+) -> String {
+    let Some(specifier) = specifier else {
+        return String::new();
+    };
+    specifier
+        .dimensions
+        .iter()
+        .map(|dimension| match &dimension.content {
+            ast::ArraySpecifierDimensionData::Unsized => "[]".to_owned(),
+            ast::ArraySpecifierDimensionData::ExplicitlySized(size) => {
+                match const_int(size, constants) {
+                    Some(value) => format!("[{value}]"),
+                    None => format!("[{}]", text[span_of(&size.span)].trim()),
+                }
+            }
+        })
+        .collect()
 }
 
 /// An `in`/`out` interface block; its members are in [`Declarations::varyings`].
@@ -344,6 +427,8 @@ pub struct Declarations {
     pub varyings: Vec<Varying>,
     pub varying_declarations: Vec<VaryingDeclaration>,
     pub interface_blocks: Vec<InterfaceBlock>,
+    /// The structs declared at global scope, in order.
+    pub structs: Vec<StructDefinition>,
     pub per_vertex_redeclarations: Vec<Range<usize>>,
     pub layouts: Vec<LayoutDeclaration>,
     pub functions: BTreeSet<String>,
@@ -353,7 +438,9 @@ pub struct Declarations {
     pub has_main: bool,
     /// The global integral constants, for layout qualifiers that name them.
     pub constants: Constants,
-    /// Where the first global declaration starts: generated declarations go just before it.
+    /// Where generated declarations go: just before the first global declaration, or,
+    /// where a varying's type is a struct of the shader's, just before the first
+    /// declaration after that struct's (the varying's generated variable names it).
     pub first_declaration: Option<usize>,
     pub refusals: Vec<Refusal>,
 }
@@ -378,7 +465,62 @@ impl Declarations {
                 declarations.first_declaration = Some(range.start);
             }
         }
+        declarations.after_varying_structs(unit);
         declarations
+    }
+
+    /// Moves [`Declarations::first_declaration`] after the definitions of the structs
+    /// that varyings are of (it stays where it is for every other shader).
+    fn after_varying_structs(&mut self, unit: &ast::TranslationUnit) {
+        let Some(end) = self
+            .varyings
+            .iter()
+            .filter_map(|v| match &v.ty {
+                GlslType::Named(name) => self.structs.iter().find(|s| s.name == *name),
+                _ => None,
+            })
+            .map(|s| s.declaration.end)
+            .max()
+        else {
+            return;
+        };
+        let next = unit
+            .0
+            .iter()
+            .map(|external| span_of(&external.span).start)
+            .filter(|&start| start >= end)
+            .min();
+        if let Some(next) = next {
+            self.first_declaration = self.first_declaration.map(|first| first.max(next));
+        }
+    }
+
+    /// Remembers a global `struct Name { ... }` (declared alone or with variables).
+    fn collect_struct(&mut self, specifier: &ast::StructSpecifier, range: Range<usize>) {
+        let Some(name) = &specifier.name else {
+            return;
+        };
+        let mut members = Vec::new();
+        for field in &specifier.fields {
+            let ty = GlslType::from_ast(&field.ty.ty.content);
+            for identifier in &field.identifiers {
+                let mut lengths = array_lengths(identifier.array_spec.as_ref(), &self.constants);
+                lengths.extend(array_lengths(
+                    field.ty.array_specifier.as_ref(),
+                    &self.constants,
+                ));
+                members.push(StructMember {
+                    name: identifier.ident.as_str().to_owned(),
+                    ty: ty.clone(),
+                    lengths,
+                });
+            }
+        }
+        self.structs.push(StructDefinition {
+            name: name.as_str().to_owned(),
+            members,
+            declaration: range,
+        });
     }
 
     fn refuse(&mut self, range: Range<usize>, message: impl Into<String>, note: Option<&str>) {
@@ -494,6 +636,46 @@ impl Declarations {
         }
     }
 
+    /// The declarators of a list of variables, `type_array` and `type_lengths` being the
+    /// array part written on their type (which applies to every one).
+    fn declarators(
+        &self,
+        list: &ast::InitDeclaratorList,
+        text: &str,
+        type_array: &str,
+        type_lengths: &[Option<u32>],
+    ) -> Vec<Declarator> {
+        let head = list
+            .head
+            .name
+            .as_ref()
+            .map(|name| (name, &list.head.array_specifier, &list.head.initializer));
+        let tail = list
+            .tail
+            .iter()
+            .map(|t| (&t.ident.ident, &t.ident.array_spec, &t.initializer));
+        head.into_iter()
+            .chain(tail)
+            .map(|(name, array, initializer)| {
+                let array_text = array
+                    .as_ref()
+                    .map(|a| text[span_of(&a.span)].to_owned())
+                    .unwrap_or_default();
+                let mut lengths = array_lengths(array.as_ref(), &self.constants);
+                lengths.extend(type_lengths.iter().copied());
+                Declarator {
+                    name: name.as_str().to_owned(),
+                    name_range: span_of(&name.span),
+                    array_text: format!("{type_array}{array_text}"),
+                    initializer: initializer
+                        .as_ref()
+                        .map(|i| text[span_of(&i.span)].to_owned()),
+                    lengths,
+                }
+            })
+            .collect()
+    }
+
     fn collect_variables(
         &mut self,
         list: &ast::InitDeclaratorList,
@@ -507,6 +689,10 @@ impl Declarations {
             self.collect_constants(list);
         }
         let type_specifier = &head.ty.ty;
+        if let ast::TypeSpecifierNonArrayData::Struct(specifier) = &type_specifier.ty.content {
+            self.collect_struct(specifier, range.clone());
+        }
+        let type_lengths = array_lengths(type_specifier.array_specifier.as_ref(), &self.constants);
         let ty = GlslType::from_ast(&type_specifier.ty.content);
         let type_text = text[span_of(&type_specifier.ty.span)].to_owned();
         // An array part written on the type (`vec3[4] lights`) applies to every declarator.
@@ -531,45 +717,16 @@ impl Declarations {
             );
             return;
         }
-        let mut declarators: Vec<(String, Range<usize>, String, Option<String>)> = Vec::new();
-        if let Some(name) = &head.name {
-            let array = head
-                .array_specifier
-                .as_ref()
-                .map(|a| text[span_of(&a.span)].to_owned())
-                .unwrap_or_default();
-            let initializer = head
-                .initializer
-                .as_ref()
-                .map(|i| text[span_of(&i.span)].to_owned());
-            declarators.push((
-                name.as_str().to_owned(),
-                span_of(&name.span),
-                format!("{type_array}{array}"),
-                initializer,
-            ));
-        }
-        for tail in &list.tail {
-            let array = tail
-                .ident
-                .array_spec
-                .as_ref()
-                .map(|a| text[span_of(&a.span)].to_owned())
-                .unwrap_or_default();
-            let initializer = tail
-                .initializer
-                .as_ref()
-                .map(|i| text[span_of(&i.span)].to_owned());
-            declarators.push((
-                tail.ident.ident.as_str().to_owned(),
-                span_of(&tail.ident.ident.span),
-                format!("{type_array}{array}"),
-                initializer,
-            ));
-        }
-
+        let declarators = self.declarators(list, text, &type_array, &type_lengths);
         if q.uniform {
-            for (name, name_range, array_text, initializer) in declarators {
+            for Declarator {
+                name,
+                name_range,
+                array_text,
+                initializer,
+                ..
+            } in declarators
+            {
                 match &ty {
                     GlslType::Sampler(sampler) => self.samplers.push(SamplerUniform {
                         name,
@@ -601,13 +758,20 @@ impl Declarations {
             return;
         }
         if let Some(direction) = q.direction {
-            if declarators.iter().any(|(name, ..)| name.starts_with("gl_")) {
+            if declarators.iter().any(|d| d.name.starts_with("gl_")) {
                 // Redeclaring a built-in (e.g. `out vec4 gl_FragColor;`) needs no location.
                 self.per_vertex_redeclarations.push(range);
                 return;
             }
             let mut members = Vec::new();
-            for (name, name_range, array_text, _) in declarators {
+            for Declarator {
+                name,
+                name_range,
+                array_text,
+                lengths,
+                ..
+            } in declarators
+            {
                 members.push(self.varyings.len());
                 self.varyings.push(Varying {
                     direction,
@@ -616,6 +780,7 @@ impl Declarations {
                     ty: ty.clone(),
                     type_text: type_text.clone(),
                     array_text,
+                    lengths,
                     interpolation: q.interpolation.clone(),
                     location: q
                         .layout
@@ -631,7 +796,7 @@ impl Declarations {
             });
         } else if !q.constant && !q.buffer {
             self.private_globals
-                .extend(declarators.into_iter().map(|(name, ..)| name));
+                .extend(declarators.into_iter().map(|d| d.name));
         }
     }
 
@@ -696,12 +861,14 @@ impl Declarations {
             .is_some_and(|i| i.array_spec.is_some());
         // An arrayed block (`out Corners { vec2 corner; } corners[2];`) flattens into arrayed
         // members (`corner[2]`); a geometry shader's input arrays are sized later instead.
-        let instance_array_text = block
+        let instance_array = block
             .identifier
             .as_ref()
-            .and_then(|i| i.array_spec.as_ref())
+            .and_then(|i| i.array_spec.as_ref());
+        let instance_array_text = instance_array
             .map(|a| text[span_of(&a.span)].to_owned())
             .unwrap_or_default();
+        let instance_lengths = array_lengths(instance_array, &self.constants);
         let block_index = self.interface_blocks.len();
         let mut members = Vec::new();
         for field in &block.fields {
@@ -712,12 +879,22 @@ impl Declarations {
             interpolation.extend(field_q.interpolation.iter().copied());
             for identifier in &field.identifiers {
                 let member = identifier.ident.as_str().to_owned();
-                let array_text = identifier
-                    .array_spec
-                    .as_ref()
-                    .map(|a| text[span_of(&a.span)].to_owned())
-                    .unwrap_or_default();
-                let array_text = format!("{instance_array_text}{array_text}");
+                // The member's own array part goes with its type (`float uv[2]` is a
+                // `float[2]`), the instance's after the name.
+                let own_array = format!(
+                    "{}{}",
+                    array_text_evaluated(identifier.array_spec.as_ref(), text, &self.constants),
+                    array_text_evaluated(field.ty.array_specifier.as_ref(), text, &self.constants)
+                );
+                let mut lengths = instance_lengths.clone();
+                lengths.extend(array_lengths(
+                    identifier.array_spec.as_ref(),
+                    &self.constants,
+                ));
+                lengths.extend(array_lengths(
+                    field.ty.array_specifier.as_ref(),
+                    &self.constants,
+                ));
                 let variable = match &instance {
                     Some(instance) => format!("_sg_{instance}_{member}"),
                     None => member.clone(),
@@ -728,8 +905,9 @@ impl Declarations {
                     key: format!("{name}.{member}"),
                     variable,
                     ty: ty.clone(),
-                    type_text: type_text.clone(),
-                    array_text,
+                    type_text: format!("{type_text}{own_array}"),
+                    array_text: instance_array_text.clone(),
+                    lengths,
                     interpolation: interpolation.clone(),
                     location: field_q
                         .layout

@@ -383,16 +383,21 @@ fn geometry_emit(layout: &GeometryLayout, registers: &StripRegisters, layer_stor
 }
 
 /// GLSL that copies each input the student's geometry shader declares from the upstream
-/// record's words (`_sg_in_words`) into its array, at corner `_sg_k`.
+/// record's words (`_sg_in_words`) into its array, at corner `_sg_k`: an array, a matrix
+/// or a struct part by part (element, column or member), into the same place of the
+/// input's element of the same type.
 fn geometry_input_loads(declarations: &Declarations, upstream: &Record) -> String {
     let mut loads = String::new();
     for input in declarations.varyings(Direction::In) {
         if let Some(field) = upstream.field(&input.key) {
-            loads.push_str(&format!(
-                "        {}[_sg_k] = {};\n",
-                input.variable,
-                field.load_vec4("_sg_in_words", "0u")
-            ));
+            for part in &field.parts {
+                loads.push_str(&format!(
+                    "        {}[_sg_k]{} = {};\n",
+                    input.variable,
+                    part.path,
+                    part.load_vec4("_sg_in_words", "0u")
+                ));
+            }
         }
     }
     loads
@@ -645,6 +650,12 @@ pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Resul
                 input.key
             )
         })?;
+        let part = field.whole().ok_or_else(|| {
+            format!(
+                "`{}`: the rasteriser hands the fragment shader only scalars and vectors",
+                input.key
+            )
+        })?;
         let location = input.location.unwrap_or(index as u32);
         let flat = if input.integer { "flat " } else { "" };
         declarations.push_str(&format!(
@@ -653,7 +664,7 @@ pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Resul
         ));
         stores.push_str(&format!(
             "    _sg_out{index} = {};\n",
-            field.load_vec4("_sg_record", "0u")
+            part.load_vec4("_sg_record", "0u")
         ));
     }
     Ok(format!(

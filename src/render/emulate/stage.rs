@@ -271,13 +271,72 @@ fn unsupported(file: &crate::frontend::SourceFile, message: String) -> ProgramEr
     }))
 }
 
-/// A varying OpenGL passes between stages but the emulated stages cannot carry (a struct
-/// or matrix member): the grader's limitation, not the student's mistake.
+/// A varying OpenGL passes between stages but the emulated stages cannot carry (e.g. an
+/// array of arrays, or a struct or matrix for the fragment shader): the grader's
+/// limitation, not the student's mistake.
 fn cannot_carry(file: &crate::frontend::SourceFile, message: String) -> ProgramError {
     ProgramError::Shader(FrontendError::Unsupported(Diagnostics {
         file: file.clone(),
         items: vec![Diagnostic::error(message)],
     }))
+}
+
+/// Refuses a record for the rasteriser with an array, a matrix or a struct in it: the
+/// rasteriser hands the fragment shader its inputs as vertex outputs, scalars and vectors.
+fn to_the_rasteriser(
+    file: &crate::frontend::SourceFile,
+    record: &Record,
+) -> Result<(), ProgramError> {
+    match record.compound() {
+        Some(field) => Err(cannot_carry(
+            file,
+            format!(
+                "`{}`: only scalars and vectors pass from the emulated stages to the fragment shader",
+                field.key
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Refuses a geometry shader's input that is an array of arrays after its name (`in float
+/// uv[][2];`, or a member of `in B { ... } b[][2];`) of a record field: the dimensions past
+/// the per-vertex one have no place in the variable the stage declares for it (a block
+/// member's own go with its type, and pass).
+fn loose_arrays_of_arrays(
+    geometry: &ParsedShader,
+    vertex_record: &Record,
+) -> Result<(), ProgramError> {
+    let input = geometry.declarations.varyings(Direction::In).find(|input| {
+        dimensions(&input.array_text) > 1 && vertex_record.field(&input.key).is_some()
+    });
+    match input {
+        Some(input) => Err(cannot_carry(
+            &geometry.file,
+            format!(
+                "`{}`: arrays of arrays between stages are not supported by the emulated stages (an array member of an input block is)",
+                input.key
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The dimensions of an array part as written (`[][N]` has two).
+fn dimensions(array_text: &str) -> usize {
+    let mut depth = 0usize;
+    let mut count = 0;
+    for c in array_text.chars() {
+        match c {
+            '[' => {
+                count += usize::from(depth == 0);
+                depth += 1;
+            }
+            ']' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    count
 }
 
 /// The keys of the varyings a stage reads.
@@ -323,6 +382,9 @@ impl VertexPart {
             readers.iter().any(|k| k == key)
         })
         .map_err(|u| cannot_carry(&vertex.file, format!("`{}`: {}", u.key, u.reason)))?;
+        if !has_geometry {
+            to_the_rasteriser(&vertex.file, &record)?;
+        }
         // One thread runs every instance of its vertex where they share nothing but their
         // inputs. Without a geometry stage, primitive assembly reads the vertices' code
         // words, packed for all instances where one thread runs them all.
@@ -398,6 +460,8 @@ pub(super) fn geometry_part(
         fragment_reads.iter().any(|k| k == key)
     })
     .map_err(|u| cannot_carry(&geometry.file, format!("`{}`: {}", u.key, u.reason)))?;
+    to_the_rasteriser(&geometry.file, &record)?;
+    loose_arrays_of_arrays(geometry, vertex_record)?;
     // Invocations of one primitive run in one thread where nothing but their inputs is
     // shared between them (see `generate::geometry_stage`).
     let fused = layout.invocations > 1 && geometry.declarations.private_globals.is_empty();
@@ -513,4 +577,17 @@ impl Compaction {
 /// Group 1 of the rasters: the records they draw.
 pub(super) fn raster_layout(gpu: &Gpu, label: &str) -> wgpu::BindGroupLayout {
     generated_layout(gpu, label, &[Binding::ReadOnly], wgpu::ShaderStages::VERTEX)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::dimensions;
+
+    #[test]
+    fn dimensions_are_counted_at_the_top_level() {
+        assert_eq!(dimensions(""), 0);
+        assert_eq!(dimensions("[]"), 1);
+        assert_eq!(dimensions("[][N]"), 2);
+        assert_eq!(dimensions("[sizes[1]]"), 1);
+    }
 }
