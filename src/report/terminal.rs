@@ -32,10 +32,9 @@ pub fn summary(
     let verbose = detail == Detail::Verbose;
     for (index, problem) in result.problems.iter().enumerate() {
         match (&problem.diagnostics, problem.kind) {
-            (
-                Some(diagnostics),
-                ProblemKind::Compile | ProblemKind::Link | ProblemKind::Undefined,
-            ) => out.push_str(&diagnostics.render(color)),
+            // A diagnostic on the student's line says what the message only names (for
+            // the grader's own limitations too: what it cannot translate, and where).
+            (Some(diagnostics), _) => out.push_str(&diagnostics.render(color)),
             // The headline says the first problem already.
             _ if index == 0 && !verbose => {}
             _ => out.push_str(&format!("  {}\n", problem.message)),
