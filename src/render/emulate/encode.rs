@@ -11,6 +11,7 @@ use super::super::device::Gpu;
 use super::super::passes;
 use super::super::program::{bind_group, BindError};
 use super::super::target::Target;
+use super::dispatch::{AssemblyDispatch, CompactionDispatch, GeometryDispatch, VertexDispatch};
 use super::generate::{self, VertexCodes, WORKGROUP};
 use super::inspect::{Readback, ReadbackKind};
 use super::plan::{ChunkPlan, ChunkStage};
@@ -61,13 +62,12 @@ struct Emitted<'b> {
 }
 
 impl EmulatedProgram {
-    fn uniform(gpu: &Gpu, words: &[u32]) -> wgpu::Buffer {
-        let mut padded = words.to_vec();
-        padded.resize(words.len().div_ceil(4) * 4, 0);
+    /// A dispatch's uniform (see [`super::dispatch`]).
+    fn uniform<T: bytemuck::Pod>(gpu: &Gpu, value: &T) -> wgpu::Buffer {
         gpu.device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("emulation dispatch"),
-                contents: bytemuck::cast_slice(&padded),
+                contents: bytemuck::bytes_of(value),
                 usage: wgpu::BufferUsages::UNIFORM,
             })
     }
@@ -309,12 +309,12 @@ impl EmulatedProgram {
             let count = (mesh_vertices - first).min(max_threads);
             let uniform = Self::uniform(
                 gpu,
-                &[
-                    draw.mesh.vertex_count,
-                    instances,
-                    first as u32,
+                &VertexDispatch {
+                    vertex_count: draw.mesh.vertex_count,
+                    instance_count: instances,
+                    first: first as u32,
                     instance_base,
-                ],
+                },
             );
             let mut group = vec![&draw.mesh.vertices];
             group.extend(buffers[0]);
@@ -476,16 +476,15 @@ impl EmulatedProgram {
         let first_invocation = range.first * u64::from(layout.invocations);
         let uniform = Self::uniform(
             gpu,
-            &[
-                range.primitives as u32,
-                range.instances,
-                draw.mesh.vertex_count,
-                first_invocation as u32,
-                (first_invocation + invocations) as u32,
-                0,
-                layout.invocations,
-                0,
-            ],
+            &GeometryDispatch {
+                primitive_count: range.primitives as u32,
+                instance_count: range.instances,
+                vertex_count: draw.mesh.vertex_count,
+                first: first_invocation as u32,
+                total: (first_invocation + invocations) as u32,
+                invocations: layout.invocations,
+                ..Default::default()
+            },
         );
         let group0 = bind_group(
             gpu,
@@ -552,16 +551,14 @@ impl EmulatedProgram {
         let layers = group.layers.as_ref().filter(|_| from_records);
         let uniform = Self::uniform(
             gpu,
-            &[
-                range.primitives as u32,
-                range.instances,
-                draw.mesh.vertex_count,
-                range.first as u32,
-                (range.first + range.count) as u32,
-                0,
-                0,
-                0,
-            ],
+            &AssemblyDispatch {
+                primitive_count: range.primitives as u32,
+                instance_count: range.instances,
+                vertex_count: draw.mesh.vertex_count,
+                first: range.first as u32,
+                total: (range.first + range.count) as u32,
+                ..Default::default()
+            },
         );
         // Vertices, indices, triangle slots, group counts, the range's uniform, then the
         // vertices' layers when from the records.
@@ -602,12 +599,12 @@ impl EmulatedProgram {
         let chunk_threads = groups.div_ceil(u64::from(generate::COMPACTION_RANGE));
         let compaction_uniform = Self::uniform(
             gpu,
-            &[
-                groups as u32,
-                chunk_threads as u32,
-                self.group_size(inspect) as u32,
-                0,
-            ],
+            &CompactionDispatch {
+                group_count: groups as u32,
+                thread_count: chunk_threads as u32,
+                group_size: self.group_size(inspect) as u32,
+                ..Default::default()
+            },
         );
         let mut pass = encoder.begin_compute_pass(&Default::default());
         let compaction = &self.compaction;

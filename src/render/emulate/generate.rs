@@ -10,7 +10,13 @@ use crate::frontend::declarations::{Declarations, Direction};
 use crate::frontend::geometry::GeometryLayout;
 use crate::frontend::reflect::StageVarying;
 
+use super::dispatch::{AssemblyDispatch, CompactionDispatch, GeometryDispatch, VertexDispatch};
 use super::record::{Field, Record, POSITION_OFFSET};
+
+const VERTEX_DISPATCH: &str = VertexDispatch::GLSL;
+const GEOMETRY_DISPATCH: &str = GeometryDispatch::GLSL;
+const ASSEMBLY_DISPATCH: &str = AssemblyDispatch::GLSL;
+const COMPACTION_DISPATCH: &str = CompactionDispatch::GLSL;
 
 pub const WORKGROUP: u32 = 64;
 
@@ -124,7 +130,7 @@ pub fn vertex_stage(
         "layout(local_size_x = {WORKGROUP}) in; \
          layout(std430, set = 1, binding = 0) readonly buffer _sg_MeshVertices {{ vec4 _sg_mesh[]; }}; \
          layout(std430, set = 1, binding = 1) buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
-         layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch {{ uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_instance_base; }}; \
+         {VERTEX_DISPATCH} \
          {codes_buffer}"
     );
     let mut loads = String::new();
@@ -317,7 +323,7 @@ fn geometry_prelude(
          layout(std430, set = 1, binding = 2) buffer _sg_GeometryVertices {{ vec4 _sg_gs_vertices[]; }}; \
          layout(std430, set = 1, binding = 3) buffer _sg_GeometryTriangles {{ uvec4 _sg_gs_triangles[]; }}; \
          layout(std430, set = 1, binding = 4) buffer _sg_GeometryCounts {{ uvec4 _sg_gs_counts[]; }}; \
-         layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch {{ uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_invocations; uint _sg_u3; }}; \
+         {GEOMETRY_DISPATCH} \
          {layers_buffer} \
          const uint _sg_write_all = {write_all}u; \
          uint _sg_slot = 0u; uint _sg_column = 0u; uint _sg_rows = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; uint _sg_tri_base = 0u; uvec3 _sg_layer_counts = uvec3(0u); \
@@ -501,12 +507,12 @@ fn geometry_epilogue(
 /// only those (most of an instanced draw lands outside each instance's face).
 pub const ASSEMBLY_RANGE: u32 = 16;
 
-/// GLSL of primitive assembly's bindings 1 to 4 (both kinds): the mesh's indices, the
-/// triangle slots, the groups' counts and the dispatch's uniform.
-const ASSEMBLY_BINDINGS: &str = "layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices { uint _sg_indices[]; };
+/// GLSL of primitive assembly's bindings 1 to 3 (both kinds): the mesh's indices, the
+/// triangle slots and the groups' counts (binding 4 is the dispatch's uniform).
+const ASSEMBLY_BINDINGS: &str =
+    "layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices { uint _sg_indices[]; };
 layout(std430, set = 1, binding = 2) buffer _sg_Triangles { uvec4 _sg_triangles[]; };
-layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts { uvec4 _sg_group_counts[]; };
-layout(std140, set = 1, binding = 4) uniform _sg_AssemblyDispatch { uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; };";
+layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts { uvec4 _sg_group_counts[]; };";
 
 /// Primitive assembly without a geometry stage (the vertex shader wrote `gl_Layer`): one
 /// triangle per (instance, triangle), the provoking (last) vertex first so that flat values
@@ -543,6 +549,7 @@ layout(std430, set = 1, binding = 5) readonly buffer _sg_VertexLayers { uint _sg
 layout(local_size_x = {WORKGROUP}) in;
 {vertices}
 {ASSEMBLY_BINDINGS}
+{ASSEMBLY_DISPATCH}
 const uint _sg_write_all = {write_all}u;
 {OUTCODE}
 void main() {{
@@ -612,6 +619,7 @@ pub fn packed_assembly_shader() -> String {
 layout(local_size_x = {WORKGROUP}) in;
 layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexCodes {{ uvec2 _sg_vs_codes[]; }};
 {ASSEMBLY_BINDINGS}
+{ASSEMBLY_DISPATCH}
 void main() {{
     uint t = gl_GlobalInvocationID.x;
     uint begin = t * {ASSEMBLY_RANGE}u;
@@ -792,7 +800,7 @@ layout(std430, set = 1, binding = 1) readonly buffer _sg_GroupCounts {{ uvec4 _s
 layout(std430, set = 1, binding = 2) buffer _sg_Counts {{ uint _sg_counts[]; }};
 layout(std430, set = 1, binding = 3) buffer _sg_Indices {{ uint _sg_indices[]; }};
 layout(std430, set = 1, binding = 4) buffer _sg_Arguments {{ uint _sg_args[]; }};
-layout(std140, set = 1, binding = 5) uniform _sg_Compaction {{ uint _sg_group_count; uint _sg_thread_count; uint _sg_group_size; uint _sg_u2; }};
+{COMPACTION_DISPATCH}
 void main() {{
     uint t = gl_GlobalInvocationID.x;
 {body}

@@ -21,6 +21,7 @@
 //! reads an inspected update back into an [`EmissionReport`]; `generate` writes the GLSL
 //! of the generated stages and `record` lays out what a stage hands the next.
 
+mod dispatch;
 mod encode;
 pub mod generate;
 mod inspect;
