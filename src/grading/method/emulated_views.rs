@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use crate::render::emulate::{EmulatedDraw, EmulatedProgram};
+use crate::render::emulate::{EmulatedDraw, EmulatedProgram, Tuning};
 use crate::render::passes::scene_textures;
 use crate::render::{BindError, Target};
 
@@ -64,7 +64,11 @@ impl GradingMethod for EmulatedViews {
             fragment,
             1,
             task.render.samples,
-            grader.tuning,
+            // The views are not layered framebuffers: GL ignores the layer written.
+            Tuning {
+                single_layer: true,
+                ..grader.tuning
+            },
         )
         .map_err(|e| program_problem(e, None))?;
         Ok(Box::new(Views(program)))

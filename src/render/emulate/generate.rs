@@ -229,10 +229,15 @@ pub fn geometry_stage(
     layout: &GeometryLayout,
     upstream: &Record,
     record: &Record,
-    inspect: bool,
-    fused: bool,
+    (inspect, fused, single_layer): (bool, bool, bool),
 ) -> (String, String) {
-    let prelude = geometry_prelude(declarations, layout, record, inspect);
+    // Where the framebuffer is not layered, GL ignores the layer written.
+    let layer = if single_layer {
+        "0u"
+    } else {
+        "uint(_sg_gl_Layer)"
+    };
+    let prelude = geometry_prelude(declarations, layout, record, (inspect, layer));
     let epilogue = geometry_epilogue(declarations, layout, upstream, fused);
     (prelude, epilogue)
 }
@@ -304,17 +309,17 @@ fn geometry_prelude(
     declarations: &Declarations,
     layout: &GeometryLayout,
     record: &Record,
-    inspect: bool,
+    (inspect, layer): (bool, &str),
 ) -> String {
     let registers = strip_registers(declarations, record);
     // An inspected update keeps every emitted vertex's layer, for the report.
     let (layers_buffer, layer_store) = if inspect {
         (
             "layout(std430, set = 1, binding = 6) buffer _sg_GeometryLayers { uint _sg_gs_layers[]; };",
-            "_sg_gs_layers[_sg_vertex] = uint(_sg_gl_Layer);",
+            format!("_sg_gs_layers[_sg_vertex] = {layer};"),
         )
     } else {
-        ("", "")
+        ("", String::new())
     };
     let globals = format!(
         "layout(local_size_x = {WORKGROUP}) in; \
@@ -335,13 +340,17 @@ fn geometry_prelude(
         write_all = u32::from(inspect),
         layers_buffer = layers_buffer,
     );
-    globals + &geometry_emit(layout, &registers, layer_store)
+    globals + &geometry_emit(layout, &registers, (&layer_store, layer))
 }
 
 /// GLSL of `_sg_store`, `_sg_EmitVertex()` and `_sg_EndPrimitive()`: what the student's
 /// `EmitVertex()` and `EndPrimitive()` call, with the strip kept in `registers` and
 /// `layer_store` (empty unless inspected) keeping each vertex's layer.
-fn geometry_emit(layout: &GeometryLayout, registers: &StripRegisters, layer_store: &str) -> String {
+fn geometry_emit(
+    layout: &GeometryLayout,
+    registers: &StripRegisters,
+    (layer_store, layer): (&str, &str),
+) -> String {
     let StripRegisters {
         params,
         store_body,
@@ -373,7 +382,7 @@ fn geometry_emit(layout: &GeometryLayout, registers: &StripRegisters, layer_stor
                if (!_sg_written2) {{ _sg_store(_sg_vertex - 2u * _sg_rows, {a2}); _sg_written2 = true; }} \
              }} \
              if (!_sg_culled || _sg_write_all != 0u) {{ \
-               _sg_gs_triangles[_sg_tri_base + _sg_stored] = uvec4(_sg_vertex, _sg_a, _sg_b, uint(_sg_gl_Layer)); \
+               _sg_gs_triangles[_sg_tri_base + _sg_stored] = uvec4(_sg_vertex, _sg_a, _sg_b, {layer}); \
                _sg_stored += 1u; \
                if (_sg_write_all == 0u) {{ _sg_layer_counts += {count_layer}; }} \
              }} \
@@ -384,7 +393,7 @@ fn geometry_emit(layout: &GeometryLayout, registers: &StripRegisters, layer_stor
            _sg_outside2 = _sg_outside1; _sg_outside1 = _sg_outside; \
          }} \
          void _sg_EndPrimitive() {{ _sg_strip = 0u; }} ",
-        count_layer = packed_layer_count("uint(_sg_gl_Layer)"),
+        count_layer = packed_layer_count(layer),
     )
 }
 

@@ -57,6 +57,10 @@ pub struct Tuning {
     /// triangles on lavapipe, but the program without it is compiled too (~60-90 ms more
     /// for `grade task4`, which times a student's shader as written).
     pub leave_out_pass_through: bool,
+    /// The program draws into framebuffers that are not layered (main views): OpenGL then
+    /// ignores the `gl_Layer` a geometry shader writes, so every emitted triangle goes to
+    /// layer 0.
+    pub single_layer: bool,
 }
 
 impl Tuning {
@@ -65,6 +69,7 @@ impl Tuning {
         Tuning {
             unroll_loops: true,
             leave_out_pass_through: true,
+            single_layer: false,
         }
     }
 }

@@ -472,8 +472,7 @@ pub(super) fn geometry_part(
             &layout,
             vertex_record,
             &record,
-            inspect,
-            fused,
+            (inspect, fused, tuning.single_layer),
         );
         let compiled = geometry.compile(plan, &emulated_form(tuning, text))?;
         // An inspected stage also writes the emitted vertices' layers.
