@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use glam::{Mat4, Vec3};
 
-use crate::frontend::{self, InputLimits, ParsedShader, Stage};
+use crate::frontend::{self, InputLimits, ParsedShader};
 use crate::grading::task::{ProgramSpec, ShaderRef};
 use crate::grading::{GraderData, TaskSpec};
 use crate::render::clock::StageClock;
@@ -262,22 +262,14 @@ fn parse(
     let limits = InputLimits::default();
     let mut files = Vec::new();
     for reference in spec.files() {
-        let (path, student) = match reference {
-            ShaderRef::Framework(file) => (data.framework_shader(file), false),
-            ShaderRef::Student(file) => (shaders.join(file), true),
-        };
-        let error = |message: String| BenchError::Shader {
-            path: path.display().to_string(),
-            message,
-        };
-        let stage =
-            Stage::from_path(&path).ok_or_else(|| error("no stage in the file name".into()))?;
-        let file = frontend::read_source(&path, &limits).map_err(|e| error(e.to_string()))?;
-        files.push(frontend::StageFile {
-            file,
-            stage,
-            student,
-        });
+        let path = data.shader_path(reference, shaders);
+        let student = matches!(reference, ShaderRef::Student(_));
+        let file =
+            frontend::read_stage(&path, student, &limits).map_err(|e| BenchError::Shader {
+                path: path.display().to_string(),
+                message: e.to_string(),
+            })?;
+        files.push(file);
     }
     frontend::parse_program(files, &limits).map_err(|e| BenchError::Shader {
         path: shaders.display().to_string(),

@@ -343,6 +343,22 @@ pub struct StageFile {
     pub student: bool,
 }
 
+/// Reads one file of a program: its stage from its name, its text within `limits`.
+pub fn read_stage(
+    path: &Path,
+    student: bool,
+    limits: &InputLimits,
+) -> Result<StageFile, FrontendError> {
+    let stage = Stage::from_path(path).ok_or_else(|| FrontendError::UnknownStage {
+        path: path.display().to_string(),
+    })?;
+    Ok(StageFile {
+        file: read_source(path, limits)?,
+        stage,
+        student,
+    })
+}
+
 /// Checks a whole program by OpenGL's rules (glslang compiles every stage and links
 /// them), then parses each stage for the rewrite. A refusal by glslang is the student's
 /// error on the student's file; a refusal by the grader's own parser after glslang

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::task::{TaskError, TaskSpec};
+use super::task::{ShaderRef, TaskError, TaskSpec};
 use crate::render::SceneSpec;
 
 #[derive(Clone, Debug)]
@@ -100,6 +100,15 @@ impl GraderData {
 
     pub fn framework_shader(&self, file: &str) -> PathBuf {
         self.root.join("shaders").join(file)
+    }
+
+    /// Where a program's file is read from: the framework's from here, never from
+    /// `student_dir`; the student's from `student_dir`.
+    pub fn shader_path(&self, reference: &ShaderRef, student_dir: &Path) -> PathBuf {
+        match reference {
+            ShaderRef::Framework(file) => self.framework_shader(file),
+            ShaderRef::Student(file) => student_dir.join(file),
+        }
     }
 
     pub fn skeleton(&self, file: &str) -> PathBuf {

@@ -8,7 +8,7 @@ use std::rc::Rc;
 use std::time::Instant;
 
 use crate::compare::{self, FloatImage};
-use crate::frontend::{self, FrontendError, InputLimits, ParsedShader, Stage};
+use crate::frontend::{self, FrontendError, InputLimits, ParsedShader};
 use crate::render::cube::FACE_NAMES;
 use crate::render::emulate::{EmissionReport, Tuning};
 use crate::render::passes::Surroundings;
@@ -175,13 +175,6 @@ impl Grader {
         })
     }
 
-    fn shader_path(&self, reference: &ShaderRef, student_dir: &Path) -> PathBuf {
-        match reference {
-            ShaderRef::Framework(file) => self.data.framework_shader(file),
-            ShaderRef::Student(file) => student_dir.join(file),
-        }
-    }
-
     /// Reads every stage of a program spec, with student files from `student_dir`, and
     /// parses them once OpenGL's rules (glslang) have accepted the program.
     pub(crate) fn parse_program(
@@ -191,7 +184,7 @@ impl Grader {
     ) -> Result<Vec<ParsedShader>, Problem> {
         let mut files = Vec::new();
         for reference in spec.files() {
-            let path = self.shader_path(reference, student_dir);
+            let path = self.data.shader_path(reference, student_dir);
             if !path.is_file() {
                 return Err(Problem::new(
                     ProblemKind::MissingFile,
@@ -203,22 +196,10 @@ impl Grader {
                     ),
                 ));
             }
-            let stage = Stage::from_path(&path).ok_or_else(|| {
-                program_problem(
-                    FrontendError::UnknownStage {
-                        path: path.display().to_string(),
-                    }
-                    .into(),
-                    Some(reference.file_name()),
-                )
-            })?;
-            let file = frontend::read_source(&path, &self.limits)
+            let student = matches!(reference, ShaderRef::Student(_));
+            let file = frontend::read_stage(&path, student, &self.limits)
                 .map_err(|e| program_problem(e.into(), Some(reference.file_name())))?;
-            files.push(frontend::StageFile {
-                file,
-                stage,
-                student: matches!(reference, ShaderRef::Student(_)),
-            });
+            files.push(file);
         }
         frontend::parse_program(files, &self.limits).map_err(|e| program_problem(e.into(), None))
     }
