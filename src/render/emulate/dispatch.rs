@@ -3,7 +3,7 @@
 //! from the same list of fields, so that the two cannot drift apart.
 
 macro_rules! dispatch_block {
-    ($(#[$doc:meta])* $name:ident, $block:literal, binding $binding:literal, [$($field:ident),* $(,)?]) => {
+    ($(#[$doc:meta])* $name:ident, $block:literal, [$($field:ident),* $(,)?]) => {
         $(#[$doc])*
         #[repr(C)]
         #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
@@ -12,15 +12,13 @@ macro_rules! dispatch_block {
         }
 
         impl $name {
-            /// The block as the generated GLSL declares it (each field `_sg_` + its name).
-            pub(super) const GLSL: &'static str = concat!(
-                "layout(std140, set = 1, binding = ",
-                stringify!($binding),
-                ") uniform ",
+            /// The block as the generated GLSL declares it (each field `_sg_` + its name),
+            /// without its layout, which its stage's group gives (see [`super::bindings`]).
+            pub(super) const BLOCK: &'static str = concat!(
                 $block,
                 " { ",
                 $("uint _sg_", stringify!($field), "; ",)*
-                "};"
+                "}"
             );
         }
     };
@@ -29,25 +27,25 @@ macro_rules! dispatch_block {
 dispatch_block!(
     /// One dispatch of the vertex stage: vertices `first..` of the mesh, for the instance
     /// group starting at `instance_base`.
-    VertexDispatch, "_sg_VertexDispatch", binding 2,
+    VertexDispatch, "_sg_VertexDispatch",
     [vertex_count, instance_count, first, instance_base]
 );
 
 dispatch_block!(
     /// One chunk of the geometry stage: invocations `first..total` of its primitives.
-    GeometryDispatch, "_sg_GeometryDispatch", binding 5,
+    GeometryDispatch, "_sg_GeometryDispatch",
     [primitive_count, instance_count, vertex_count, first, total, u1, invocations, u3]
 );
 
 dispatch_block!(
     /// One chunk of primitive assembly: primitives `first..total`.
-    AssemblyDispatch, "_sg_AssemblyDispatch", binding 4,
+    AssemblyDispatch, "_sg_AssemblyDispatch",
     [primitive_count, instance_count, vertex_count, first, total, u1, u2, u3]
 );
 
 dispatch_block!(
     /// The compaction of one chunk: its groups of slots, walked by `thread_count` threads.
-    CompactionDispatch, "_sg_Compaction", binding 5,
+    CompactionDispatch, "_sg_Compaction",
     [group_count, thread_count, group_size, u2]
 );
 
@@ -57,27 +55,27 @@ mod tests {
 
     #[test]
     fn each_block_is_declared_as_its_struct_is_laid_out() {
-        // The blocks as the generated stages declared them by hand before.
+        // The blocks as the generated stages declared them by hand before (less their layouts).
         for (glsl, written) in [
-            (VertexDispatch::GLSL, "layout(std140, set = 1, binding = 2) uniform _sg_VertexDispatch { uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_instance_base; };"),
-            (GeometryDispatch::GLSL, "layout(std140, set = 1, binding = 5) uniform _sg_GeometryDispatch { uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_invocations; uint _sg_u3; };"),
-            (AssemblyDispatch::GLSL, "layout(std140, set = 1, binding = 4) uniform _sg_AssemblyDispatch { uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; };"),
-            (CompactionDispatch::GLSL, "layout(std140, set = 1, binding = 5) uniform _sg_Compaction { uint _sg_group_count; uint _sg_thread_count; uint _sg_group_size; uint _sg_u2; };"),
+            (VertexDispatch::BLOCK, "_sg_VertexDispatch { uint _sg_vertex_count; uint _sg_instance_count; uint _sg_first; uint _sg_instance_base; }"),
+            (GeometryDispatch::BLOCK, "_sg_GeometryDispatch { uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_invocations; uint _sg_u3; }"),
+            (AssemblyDispatch::BLOCK, "_sg_AssemblyDispatch { uint _sg_primitive_count; uint _sg_instance_count; uint _sg_vertex_count; uint _sg_first; uint _sg_total; uint _sg_u1; uint _sg_u2; uint _sg_u3; }"),
+            (CompactionDispatch::BLOCK, "_sg_Compaction { uint _sg_group_count; uint _sg_thread_count; uint _sg_group_size; uint _sg_u2; }"),
         ] {
             assert_eq!(glsl, written);
         }
         for (glsl, bytes) in [
-            (VertexDispatch::GLSL, std::mem::size_of::<VertexDispatch>()),
+            (VertexDispatch::BLOCK, std::mem::size_of::<VertexDispatch>()),
             (
-                GeometryDispatch::GLSL,
+                GeometryDispatch::BLOCK,
                 std::mem::size_of::<GeometryDispatch>(),
             ),
             (
-                AssemblyDispatch::GLSL,
+                AssemblyDispatch::BLOCK,
                 std::mem::size_of::<AssemblyDispatch>(),
             ),
             (
-                CompactionDispatch::GLSL,
+                CompactionDispatch::BLOCK,
                 std::mem::size_of::<CompactionDispatch>(),
             ),
         ] {

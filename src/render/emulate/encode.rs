@@ -11,6 +11,9 @@ use super::super::device::Gpu;
 use super::super::passes;
 use super::super::program::{bind_group, BindError};
 use super::super::target::Target;
+use super::bindings::{
+    self, AssemblyGroup, CompactionGroup, GeometryGroup, RasterGroup, VertexGroup,
+};
 use super::dispatch::{AssemblyDispatch, CompactionDispatch, GeometryDispatch, VertexDispatch};
 use super::generate::{self, VertexCodes, WORKGROUP};
 use super::inspect::{Readback, ReadbackKind};
@@ -70,26 +73,6 @@ impl EmulatedProgram {
                 contents: bytemuck::bytes_of(value),
                 usage: wgpu::BufferUsages::UNIFORM,
             })
-    }
-
-    fn group(
-        gpu: &Gpu,
-        layout: &wgpu::BindGroupLayout,
-        buffers: &[&wgpu::Buffer],
-    ) -> wgpu::BindGroup {
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
-            .iter()
-            .enumerate()
-            .map(|(i, b)| wgpu::BindGroupEntry {
-                binding: i as u32,
-                resource: b.as_entire_binding(),
-            })
-            .collect();
-        gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: None,
-            layout,
-            entries: &entries,
-        })
     }
 
     fn dispatch(
@@ -230,17 +213,16 @@ impl EmulatedProgram {
         let (vertex_records, vertex_codes, vertex_layers) =
             self.vertex_buffers(gpu, draw, vertices);
         // 1. The vertex shader, in dispatches the device can take.
-        let vertex_buffers = [
-            Some(&vertex_records),
-            vertex_codes.as_ref(),
-            vertex_layers.as_ref(),
-        ];
         self.encode_vertices(
             gpu,
             encoder,
             draw,
             (instance_base, instances),
-            vertex_buffers,
+            (
+                &vertex_records,
+                vertex_codes.as_ref(),
+                vertex_layers.as_ref(),
+            ),
         )?;
         mark(encoder, "vertex");
         // 2. The geometry stage (or primitive assembly), compaction and 3. rasterisation,
@@ -289,7 +271,7 @@ impl EmulatedProgram {
         encoder: &mut wgpu::CommandEncoder,
         draw: &EmulatedDraw<'_>,
         (instance_base, instances): (u32, u32),
-        buffers: [Option<&wgpu::Buffer>; 3],
+        (records, codes, layers): (&wgpu::Buffer, Option<&wgpu::Buffer>, Option<&wgpu::Buffer>),
     ) -> Result<(), BindError> {
         let max_threads =
             u64::from(gpu.limits.max_compute_workgroups_per_dimension) * u64::from(WORKGROUP);
@@ -316,11 +298,14 @@ impl EmulatedProgram {
                     instance_base,
                 },
             );
-            let mut group = vec![&draw.mesh.vertices];
-            group.extend(buffers[0]);
-            group.push(&uniform);
-            group.extend(buffers[1..].iter().flatten());
-            let group1 = Self::group(gpu, &self.vertex.layout1, &group);
+            let group = VertexGroup {
+                mesh: &draw.mesh.vertices,
+                records,
+                dispatch: &uniform,
+                codes,
+                layers,
+            };
+            let group1 = bindings::bind(gpu, &self.vertex.layout1, group.numbered());
             let mut pass = encoder.begin_compute_pass(&Default::default());
             pass.set_pipeline(&self.vertex.pipeline);
             pass.set_bind_group(0, &vertex_group0, &[]);
@@ -494,16 +479,16 @@ impl EmulatedProgram {
             &draw.values,
             &draw.textures,
         )?;
-        let mut buffers = vec![
-            vertex_records,
-            &draw.mesh.indices,
-            gs_vertices,
+        let group = GeometryGroup {
+            records: vertex_records,
+            indices: &draw.mesh.indices,
+            vertices: gs_vertices,
             triangles,
-            gs_counts,
-            &uniform,
-        ];
-        buffers.extend(gs_layers);
-        let group1 = Self::group(gpu, &stage.layout1, &buffers);
+            counts: gs_counts,
+            dispatch: &uniform,
+            layers: gs_layers,
+        };
+        let group1 = bindings::bind(gpu, &stage.layout1, group.numbered());
         let mut pass = encoder.begin_compute_pass(&Default::default());
         let threads = invocations / self.invocations_per_thread();
         Self::dispatch(&mut pass, stage, &group0, &group1, threads);
@@ -560,18 +545,16 @@ impl EmulatedProgram {
                 ..Default::default()
             },
         );
-        // Vertices, indices, triangle slots, group counts, the range's uniform, then the
-        // vertices' layers when from the records.
-        let mut buffers = vec![
+        let bound = AssemblyGroup {
             vertices,
-            &draw.mesh.indices,
-            &plan.triangles,
-            &plan.assembly_counts,
-            &uniform,
-        ];
-        buffers.extend(layers);
+            indices: &draw.mesh.indices,
+            triangles: &plan.triangles,
+            group_counts: &plan.assembly_counts,
+            dispatch: &uniform,
+            layers,
+        };
         let stage = variants.get(from_records);
-        let group1 = Self::group(gpu, &stage.layout1, &buffers);
+        let group1 = bindings::bind(gpu, &stage.layout1, bound.numbered());
         let mut pass = encoder.begin_compute_pass(&Default::default());
         Self::dispatch(&mut pass, stage, &group.empty, &group1, threads);
         drop(pass);
@@ -620,18 +603,15 @@ impl EmulatedProgram {
             (&compaction.scatter, chunk_threads),
         ];
         for (stage, phase_threads) in phases {
-            let group1 = Self::group(
-                gpu,
-                &stage.layout1,
-                &[
-                    triangles,
-                    group_counts,
-                    counts,
-                    faces.indices,
-                    faces.arguments,
-                    &compaction_uniform,
-                ],
-            );
+            let group = CompactionGroup {
+                slots: triangles,
+                group_counts,
+                counts,
+                indices: faces.indices,
+                arguments: faces.arguments,
+                dispatch: &compaction_uniform,
+            };
+            let group1 = bindings::bind(gpu, &stage.layout1, group.numbered());
             Self::dispatch(&mut pass, stage, empty, &group1, phase_threads);
         }
     }
@@ -646,7 +626,10 @@ impl EmulatedProgram {
         vertex_source: &wgpu::Buffer,
         faces: Faces<'_>,
     ) {
-        let group1 = Self::group(gpu, &self.raster_layout1, &[vertex_source]);
+        let group = RasterGroup {
+            records: vertex_source,
+        };
+        let group1 = bindings::bind(gpu, &self.raster_layout1, group.numbered());
         let drawn = self.rasters.iter().zip(groups0).zip(targets);
         for (((raster, group0), target), cleared) in drawn.zip(cleared) {
             // A target of one layer (a main view) takes layer 0's triangles only.

@@ -10,13 +10,8 @@ use crate::frontend::declarations::{Declarations, Direction};
 use crate::frontend::geometry::GeometryLayout;
 use crate::frontend::reflect::StageVarying;
 
-use super::dispatch::{AssemblyDispatch, CompactionDispatch, GeometryDispatch, VertexDispatch};
+use super::bindings::{self, AssemblyInput};
 use super::record::{Field, Record, POSITION_OFFSET};
-
-const VERTEX_DISPATCH: &str = VertexDispatch::GLSL;
-const GEOMETRY_DISPATCH: &str = GeometryDispatch::GLSL;
-const ASSEMBLY_DISPATCH: &str = AssemblyDispatch::GLSL;
-const COMPACTION_DISPATCH: &str = CompactionDispatch::GLSL;
 
 pub const WORKGROUP: u32 = 64;
 
@@ -104,21 +99,15 @@ pub fn vertex_stage(
     let code = vertex_code("_sg_gl_Position", layer);
     // With codes, each vertex's layer as written also goes to a buffer of its own, for an
     // inspected update's assembly and report.
-    let layers =
-        "layout(std430, set = 1, binding = 4) buffer _sg_VertexLayers { uint _sg_vs_layers[]; }; ";
     let layer_store = format!("    _sg_vs_layers[_sg_id] = uint({layer});\n");
-    let (codes_buffer, code_store) = match codes {
-        VertexCodes::None => (String::new(), String::new()),
+    let (outcode, code_store) = match codes {
+        VertexCodes::None => ("", String::new()),
         VertexCodes::PerInstance => (
-            format!(
-                "layout(std430, set = 1, binding = 3) buffer _sg_VertexCodes {{ uint _sg_vs_codes[]; }}; {layers}{OUTCODE} "
-            ),
+            OUTCODE,
             format!("    _sg_vs_codes[_sg_id] = {code};\n{layer_store}"),
         ),
         VertexCodes::Packed => (
-            format!(
-                "layout(std430, set = 1, binding = 3) buffer _sg_VertexCodes {{ uvec2 _sg_vs_codes[]; }}; {layers}{OUTCODE} "
-            ),
+            OUTCODE,
             format!(
                 "    uint _sg_code = {code} << (9u * (_sg_i % 3u));
     if (_sg_i < 3u) {{ _sg_packed.x |= _sg_code; }} else {{ _sg_packed.y |= _sg_code; }}
@@ -126,12 +115,10 @@ pub fn vertex_stage(
             ),
         ),
     };
+    let bindings = bindings::declarations(bindings::vertex_slots(codes).numbered(), " ");
     let prelude = format!(
-        "layout(local_size_x = {WORKGROUP}) in; \
-         layout(std430, set = 1, binding = 0) readonly buffer _sg_MeshVertices {{ vec4 _sg_mesh[]; }}; \
-         layout(std430, set = 1, binding = 1) buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
-         {VERTEX_DISPATCH} \
-         {codes_buffer}"
+        "layout(local_size_x = {WORKGROUP}) in; {bindings}{outcode}{}",
+        if outcode.is_empty() { "" } else { " " }
     );
     let mut loads = String::new();
     for input in declarations.varyings(Direction::In) {
@@ -313,23 +300,14 @@ fn geometry_prelude(
 ) -> String {
     let registers = strip_registers(declarations, record);
     // An inspected update keeps every emitted vertex's layer, for the report.
-    let (layers_buffer, layer_store) = if inspect {
-        (
-            "layout(std430, set = 1, binding = 6) buffer _sg_GeometryLayers { uint _sg_gs_layers[]; };",
-            format!("_sg_gs_layers[_sg_vertex] = {layer};"),
-        )
+    let layer_store = if inspect {
+        format!("_sg_gs_layers[_sg_vertex] = {layer};")
     } else {
-        ("", String::new())
+        String::new()
     };
+    let bindings = bindings::declarations(bindings::geometry_slots(inspect).numbered(), " ");
     let globals = format!(
-        "layout(local_size_x = {WORKGROUP}) in; \
-         layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords {{ vec4 _sg_vs_out[]; }}; \
-         layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices {{ uint _sg_indices[]; }}; \
-         layout(std430, set = 1, binding = 2) buffer _sg_GeometryVertices {{ vec4 _sg_gs_vertices[]; }}; \
-         layout(std430, set = 1, binding = 3) buffer _sg_GeometryTriangles {{ uvec4 _sg_gs_triangles[]; }}; \
-         layout(std430, set = 1, binding = 4) buffer _sg_GeometryCounts {{ uvec4 _sg_gs_counts[]; }}; \
-         {GEOMETRY_DISPATCH} \
-         {layers_buffer} \
+        "layout(local_size_x = {WORKGROUP}) in; {bindings}\
          const uint _sg_write_all = {write_all}u; \
          uint _sg_slot = 0u; uint _sg_column = 0u; uint _sg_rows = 0u; uint _sg_emitted = 0u; uint _sg_dropped = 0u; uint _sg_strip = 0u; uint _sg_triangles = 0u; uint _sg_stored = 0u; uint _sg_tri_base = 0u; uvec3 _sg_layer_counts = uvec3(0u); \
          uint _sg_outside1 = 0u; uint _sg_outside2 = 0u; \
@@ -338,7 +316,6 @@ fn geometry_prelude(
          {OUTCODE} ",
         ring = registers.declarations,
         write_all = u32::from(inspect),
-        layers_buffer = layers_buffer,
     );
     globals + &geometry_emit(layout, &registers, (&layer_store, layer))
 }
@@ -516,13 +493,6 @@ fn geometry_epilogue(
 /// only those (most of an instanced draw lands outside each instance's face).
 pub const ASSEMBLY_RANGE: u32 = 16;
 
-/// GLSL of primitive assembly's bindings 1 to 3 (both kinds): the mesh's indices, the
-/// triangle slots and the groups' counts (binding 4 is the dispatch's uniform).
-const ASSEMBLY_BINDINGS: &str =
-    "layout(std430, set = 1, binding = 1) readonly buffer _sg_MeshIndices { uint _sg_indices[]; };
-layout(std430, set = 1, binding = 2) buffer _sg_Triangles { uvec4 _sg_triangles[]; };
-layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts { uvec4 _sg_group_counts[]; };";
-
 /// Primitive assembly without a geometry stage (the vertex shader wrote `gl_Layer`): one
 /// triangle per (instance, triangle), the provoking (last) vertex first so that flat values
 /// and the layer come from it, as in GL. A plain update reads the vertices' [code
@@ -530,10 +500,9 @@ layout(std430, set = 1, binding = 3) buffer _sg_GroupCounts { uvec4 _sg_group_co
 /// inspected one reads the records themselves and keeps every triangle, flagged, with its
 /// layer as written.
 pub fn assembly_shader(record: &Record, inspect: bool) -> String {
-    let (vertices, classify) = if inspect {
+    let (input, classify) = if inspect {
         (
-            "layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexRecords { vec4 _sg_vs_out[]; };
-layout(std430, set = 1, binding = 5) readonly buffer _sg_VertexLayers { uint _sg_vs_layers[]; };".to_owned(),
+            AssemblyInput::Records,
             format!(
                 "uint layer = _sg_vs_layers[c];
         vec4 pa = _sg_vs_out[a * {stride4}u + {position4}u];
@@ -546,20 +515,18 @@ layout(std430, set = 1, binding = 5) readonly buffer _sg_VertexLayers { uint _sg
         )
     } else {
         (
-            "layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexCodes { uint _sg_vs_codes[]; };".to_owned(),
+            AssemblyInput::Codes,
             "uint code = _sg_vs_codes[c];
         uint layer = code >> 6u;
         bool culled = (_sg_vs_codes[a] & _sg_vs_codes[b] & code & 63u) != 0u;"
                 .to_owned(),
         )
     };
+    let bindings = bindings::declarations(bindings::assembly_slots(input).numbered(), "\n");
     format!(
         "#version 450 core
 layout(local_size_x = {WORKGROUP}) in;
-{vertices}
-{ASSEMBLY_BINDINGS}
-{ASSEMBLY_DISPATCH}
-const uint _sg_write_all = {write_all}u;
+{bindings}const uint _sg_write_all = {write_all}u;
 {OUTCODE}
 void main() {{
     uint t = gl_GlobalInvocationID.x;
@@ -623,13 +590,14 @@ pub fn packed_assembly_shader() -> String {
             )
         })
         .collect();
+    let bindings = bindings::declarations(
+        bindings::assembly_slots(AssemblyInput::PackedCodes).numbered(),
+        "\n",
+    );
     format!(
         "#version 450 core
 layout(local_size_x = {WORKGROUP}) in;
-layout(std430, set = 1, binding = 0) readonly buffer _sg_VertexCodes {{ uvec2 _sg_vs_codes[]; }};
-{ASSEMBLY_BINDINGS}
-{ASSEMBLY_DISPATCH}
-void main() {{
+{bindings}void main() {{
     uint t = gl_GlobalInvocationID.x;
     uint begin = t * {ASSEMBLY_RANGE}u;
     if (begin >= _sg_primitive_count) {{ return; }}
@@ -684,10 +652,10 @@ pub fn raster_shader(record: &Record, fragment_inputs: &[StageVarying]) -> Resul
             part.load_vec4("_sg_record", "0u")
         ));
     }
+    let bindings = bindings::declarations(bindings::raster_slots().numbered(), "\n");
     Ok(format!(
         "#version 450 core
-layout(std430, set = 1, binding = 0) readonly buffer _sg_Vertices {{ vec4 _sg_vertices[]; }};
-{declarations}
+{bindings}{declarations}
 void main() {{
     uint base = uint(gl_VertexIndex) * {stride4}u;
     // Whole vec4s, each loaded once, then taken apart.
@@ -801,16 +769,11 @@ pub fn compaction_shader(phase: &str) -> String {
             walk("uint at = o[tri.w] * 3u; _sg_indices[at] = tri.x; _sg_indices[at + 1u] = tri.y; _sg_indices[at + 2u] = tri.z; o[tri.w] += 1u;")
         ),
     };
+    let bindings = bindings::declarations(bindings::compaction_slots().numbered(), "\n");
     format!(
         "#version 450 core
 layout(local_size_x = {WORKGROUP}) in;
-layout(std430, set = 1, binding = 0) readonly buffer _sg_Slots {{ uvec4 _sg_slots[]; }};
-layout(std430, set = 1, binding = 1) readonly buffer _sg_GroupCounts {{ uvec4 _sg_group_counts[]; }};
-layout(std430, set = 1, binding = 2) buffer _sg_Counts {{ uint _sg_counts[]; }};
-layout(std430, set = 1, binding = 3) buffer _sg_Indices {{ uint _sg_indices[]; }};
-layout(std430, set = 1, binding = 4) buffer _sg_Arguments {{ uint _sg_args[]; }};
-{COMPACTION_DISPATCH}
-void main() {{
+{bindings}void main() {{
     uint t = gl_GlobalInvocationID.x;
 {body}
 }}

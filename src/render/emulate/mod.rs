@@ -19,8 +19,11 @@
 //! triangles: the geometry shader or primitive assembly), `plan` sizes the chunks and
 //! their scratch buffers, `encode` records an update, one method per step, and `inspect`
 //! reads an inspected update back into an [`EmissionReport`]; `generate` writes the GLSL
-//! of the generated stages and `record` lays out what a stage hands the next.
+//! of the generated stages and `record` lays out what a stage hands the next; `bindings`
+//! (each stage's group 1) and `dispatch` (its uniform) are what the GLSL, the pipeline
+//! layouts and the bind groups are all made from.
 
+mod bindings;
 mod dispatch;
 mod encode;
 pub mod generate;

@@ -14,6 +14,7 @@ use super::super::device::Gpu;
 use super::super::program::{
     collect_slots, layout_for, render_pipeline, shader_module, ProgramError, Slot,
 };
+use super::bindings::{self, AssemblyInput};
 use super::generate::{self, VertexCodes};
 use super::record::Record;
 use super::{Primitives, Tuning};
@@ -55,72 +56,6 @@ impl Variants {
     }
 }
 
-/// Group 1 of the geometry stage and of the compaction passes: two buffers read, three
-/// written, and the dispatch's uniform.
-const TWO_IN_THREE_OUT: [Binding; 6] = [
-    Binding::ReadOnly,
-    Binding::ReadOnly,
-    Binding::ReadWrite,
-    Binding::ReadWrite,
-    Binding::ReadWrite,
-    Binding::Uniform,
-];
-
-/// Group 1 of primitive assembly: vertex codes (or records), mesh indices, triangle slots,
-/// group counts, the dispatch's uniform, and for an inspected update the vertices' layers.
-const ASSEMBLY: [Binding; 6] = [
-    Binding::ReadOnly,
-    Binding::ReadOnly,
-    Binding::ReadWrite,
-    Binding::ReadWrite,
-    Binding::Uniform,
-    Binding::ReadOnly,
-];
-
-/// The kinds of generated bindings of group 1.
-#[derive(Clone, Copy)]
-enum Binding {
-    ReadOnly,
-    ReadWrite,
-    Uniform,
-}
-
-fn generated_layout(
-    gpu: &Gpu,
-    label: &str,
-    bindings: &[Binding],
-    visibility: wgpu::ShaderStages,
-) -> wgpu::BindGroupLayout {
-    let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
-        .iter()
-        .enumerate()
-        .map(|(i, b)| wgpu::BindGroupLayoutEntry {
-            binding: i as u32,
-            visibility,
-            ty: match b {
-                Binding::ReadOnly | Binding::ReadWrite => wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage {
-                        read_only: matches!(b, Binding::ReadOnly),
-                    },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                Binding::Uniform => wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-            },
-            count: None,
-        })
-        .collect();
-    gpu.device
-        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some(label),
-            entries: &entries,
-        })
-}
-
 fn device_error(what: &str, error: Option<wgpu::Error>) -> Result<(), ProgramError> {
     match error {
         Some(error) => Err(ProgramError::Device {
@@ -137,7 +72,7 @@ impl ComputeStage {
         gpu: &Gpu,
         label: &str,
         shader: &CompiledShader,
-        bindings: &[Binding],
+        bindings: Vec<(u32, bindings::Slot)>,
     ) -> Result<ComputeStage, ProgramError> {
         ComputeStage::new(gpu, label, Some(shader), &shader.module, bindings)
     }
@@ -147,14 +82,14 @@ impl ComputeStage {
         label: &str,
         shader: Option<&CompiledShader>,
         module: &naga::Module,
-        bindings: &[Binding],
+        bindings: Vec<(u32, bindings::Slot)>,
     ) -> Result<ComputeStage, ProgramError> {
         let (slots0, stages) = match shader {
             Some(shader) => collect_slots(&[(&shader.reflection, wgpu::ShaderStages::COMPUTE)]),
             None => (BTreeMap::new(), BTreeMap::new()),
         };
         let layout0 = layout_for(gpu, label, &slots0, &stages);
-        let layout1 = generated_layout(gpu, label, bindings, wgpu::ShaderStages::COMPUTE);
+        let layout1 = bindings::layout(gpu, label, bindings, wgpu::ShaderStages::COMPUTE);
         let module = shader_module(gpu, label, module)?;
         let pipeline_layout = gpu
             .device
@@ -399,18 +334,11 @@ impl VertexPart {
         let fused = fused && codes != VertexCodes::PerInstance;
         let text = generate::vertex_stage(&vertex.declarations, &record, codes, fused, layer_from);
         let compiled = vertex.compile(plan, &emulated_form(tuning, text))?;
-        let bindings = [
-            Binding::ReadOnly,
-            Binding::ReadWrite,
-            Binding::Uniform,
-            Binding::ReadWrite,
-            Binding::ReadWrite,
-        ];
         let stage = ComputeStage::of_shader(
             gpu,
             &format!("{label} vertex"),
             &compiled,
-            &bindings[..if codes == VertexCodes::None { 3 } else { 5 }],
+            bindings::vertex_slots(codes).numbered(),
         )?;
         Ok(VertexPart {
             stage,
@@ -475,13 +403,12 @@ pub(super) fn geometry_part(
             (inspect, fused, tuning.single_layer),
         );
         let compiled = geometry.compile(plan, &emulated_form(tuning, text))?;
-        // An inspected stage also writes the emitted vertices' layers.
-        let mut bindings = TWO_IN_THREE_OUT.to_vec();
-        if inspect {
-            bindings.push(Binding::ReadWrite);
-        }
-        let stage =
-            ComputeStage::of_shader(gpu, &format!("{label} geometry"), &compiled, &bindings)?;
+        let stage = ComputeStage::of_shader(
+            gpu,
+            &format!("{label} geometry"),
+            &compiled,
+            bindings::geometry_slots(inspect).numbered(),
+        )?;
         if inspect {
             inspected = Some(compiled);
         }
@@ -506,10 +433,21 @@ pub(super) fn assembly_part(
     codes: VertexCodes,
 ) -> Result<Primitives, ProgramError> {
     let variants = Variants::build(|inspect: bool| -> Result<ComputeStage, ProgramError> {
-        let text = if !inspect && codes == VertexCodes::Packed {
-            generate::packed_assembly_shader()
+        let (text, input) = if !inspect && codes == VertexCodes::Packed {
+            (
+                generate::packed_assembly_shader(),
+                AssemblyInput::PackedCodes,
+            )
+        } else if inspect {
+            (
+                generate::assembly_shader(vertex_record, true),
+                AssemblyInput::Records,
+            )
         } else {
-            generate::assembly_shader(vertex_record, inspect)
+            (
+                generate::assembly_shader(vertex_record, false),
+                AssemblyInput::Codes,
+            )
         };
         let module = generated_module(naga::ShaderStage::Compute, &text, "primitive assembly")?;
         ComputeStage::new(
@@ -517,7 +455,7 @@ pub(super) fn assembly_part(
             &format!("{label} assembly"),
             None,
             &module,
-            &ASSEMBLY[..if inspect { 6 } else { 5 }],
+            bindings::assembly_slots(input).numbered(),
         )
     })?;
     Ok(Primitives::Assembly(variants))
@@ -561,7 +499,7 @@ impl Compaction {
                 &format!("{label} {phase}"),
                 None,
                 &module,
-                &TWO_IN_THREE_OUT,
+                bindings::compaction_slots().numbered(),
             )
         };
         Ok(Compaction {
@@ -575,7 +513,12 @@ impl Compaction {
 
 /// Group 1 of the rasters: the records they draw.
 pub(super) fn raster_layout(gpu: &Gpu, label: &str) -> wgpu::BindGroupLayout {
-    generated_layout(gpu, label, &[Binding::ReadOnly], wgpu::ShaderStages::VERTEX)
+    bindings::layout(
+        gpu,
+        label,
+        bindings::raster_slots().numbered(),
+        wgpu::ShaderStages::VERTEX,
+    )
 }
 
 #[cfg(test)]
