@@ -534,3 +534,19 @@ fn an_empty_class_or_one_submission_given_as_the_class_is_warned_about() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(!stderr.contains("warning:"), "{stderr}");
 }
+
+/// A worker that gets no job (a batch whose jobs the other workers took) exits cleanly:
+/// it used to crash as the process exited while glslang still built its tables.
+#[test]
+fn a_worker_without_jobs_exits_cleanly() {
+    for _ in 0..3 {
+        let status = Command::new(env!("CARGO_BIN_EXE_grade"))
+            .current_dir(root())
+            .args(["worker", "--expected", "grader/goldens"])
+            .stdin(std::process::Stdio::null())
+            .stdout(std::process::Stdio::null())
+            .status()
+            .unwrap();
+        assert!(status.success(), "the worker ended with {status}");
+    }
+}

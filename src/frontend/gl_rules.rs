@@ -13,7 +13,7 @@
 //! verdict.
 
 use std::ops::Range;
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 use glslang::{
     CompilerOptions, ShaderInput, ShaderMessage, ShaderSource, ShaderStage, SourceLanguage, Target,
@@ -116,13 +116,13 @@ fn options() -> CompilerOptions {
     }
 }
 
-static WARM: OnceLock<()> = OnceLock::new();
+static WARM: OnceLock<Mutex<Option<std::thread::JoinHandle<()>>>> = OnceLock::new();
 
 /// Builds glslang's built-in symbol tables (the first compile in a process pays for
 /// them) on a thread of its own, so that it overlaps with opening the GPU device.
 pub fn warm_up() {
     WARM.get_or_init(|| {
-        std::thread::Builder::new()
+        let thread = std::thread::Builder::new()
             .name("shadergrade-glslang-warm-up".into())
             .spawn(|| {
                 for stage in [Stage::Vertex, Stage::Geometry, Stage::Fragment] {
@@ -136,7 +136,20 @@ pub fn warm_up() {
                 }
             })
             .ok();
+        Mutex::new(thread)
     });
+}
+
+/// Waits for [`warm_up`]'s thread: a process that exits while glslang is still building
+/// its tables crashes in glslang as the exit tears its statics down (a batch worker that
+/// got no job did, every time).
+pub fn finish_warm_up() {
+    let thread = WARM
+        .get()
+        .and_then(|slot| slot.lock().ok().and_then(|mut t| t.take()));
+    if let Some(thread) = thread {
+        let _ = thread.join();
+    }
 }
 
 /// One message of glslang's info log.

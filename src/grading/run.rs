@@ -156,6 +156,12 @@ pub(crate) fn internal(message: impl Into<String>) -> Problem {
     Problem::new(ProblemKind::Internal, None, message)
 }
 
+impl Drop for Grader {
+    fn drop(&mut self) {
+        frontend::gl_rules::finish_warm_up();
+    }
+}
+
 impl Grader {
     pub fn new(backend: BackendChoice, data: GraderData) -> Result<Grader, DeviceError> {
         let started = Instant::now();
