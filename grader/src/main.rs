@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
+use shadergrade::batch::{Answer, JobLine, WorkerJob};
 use shadergrade::frontend::{self, FrontendError, InputLimits};
 use shadergrade::grading::outcome::ProblemKind;
 use shadergrade::grading::{Expected, Grader, GraderData, Status, TaskResult, TaskSpec};
@@ -685,29 +686,10 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
             .clone()
             .or_else(|| data.default_reference_dir())
     };
+    // The workers render the expected images from the reference into the batch's own
+    // folder before they grade (see `batch::run`); without a reference, the goldens.
     let expected = match &reference {
-        Some(reference) => {
-            let grader = Grader::new(args.common.backend, data.clone())
-                .context("cannot open a GPU device")?;
-            let dir = out.join(".work").join("expected");
-            for task in &tasks {
-                grader
-                    .bless_into(&rubric.apply(task), reference, &dir)
-                    .map_err(|p| {
-                        anyhow::anyhow!(
-                            "{}: the reference does not render: {}",
-                            task.name,
-                            p.message
-                        )
-                    })?;
-                // The workers name a mistake from the cache beside the goldens; a cache that
-                // cannot be written costs the hints, never a point.
-                if let Err(error) = grader.prepare_known_mistakes(task, reference) {
-                    eprintln!("warning: {}: no known mistakes: {error}", task.name);
-                }
-            }
-            dir
-        }
+        Some(_) => out.join(".work").join("expected"),
         None => data.root.join("goldens"),
     };
     let mut worker_args = vec![
@@ -731,6 +713,7 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
         worker: std::env::current_exe()?,
         worker_args,
         expected,
+        reference,
         rubric,
         max_file_bytes: InputLimits::default().max_file_bytes as u64,
         class_template: std::fs::read_to_string(data.template("class.html"))?,
@@ -750,6 +733,7 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
             bar.inc(1);
             bar.set_message(format!("{} {}", record.submission, record.task));
         }
+        Progress::Warning(warning) => bar.suspend(|| eprintln!("warning: {warning}")),
     })?;
     bar.finish_and_clear();
     let submissions: std::collections::BTreeSet<&str> =
@@ -777,30 +761,68 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
     let template = std::fs::read_to_string(data.template("report.html"))?;
     let expected = Expected::GoldensIn(args.expected.clone());
     for line in std::io::stdin().lock().lines() {
-        let job: shadergrade::batch::JobLine = serde_json::from_str(&line?)?;
-        let task = data.task(&job.task)?;
-        let started = std::time::Instant::now();
-        let mut result = grader.grade(&rubric.apply(&task), &job.shaders, &expected);
-        report::write_task_report(
-            &mut result,
-            &job.report,
-            &template,
-            report::Pictures::Failures,
-        )?;
-        let record = shadergrade::batch::record_from_result(
-            (&job.submission, &job.id),
-            &result,
-            &task,
-            &rubric,
-            None,
-            started.elapsed().as_secs_f64(),
-        );
-        let temporary = job.result.with_extension("partial");
-        std::fs::write(&temporary, serde_json::to_string(&record)?)?;
-        std::fs::rename(&temporary, &job.result)?;
-        println!("done");
+        let answer = match serde_json::from_str(&line?)? {
+            WorkerJob::Prepare { task, reference } => {
+                let task = rubric.apply(&data.task(&task)?);
+                prepare_task(&grader, &task, &reference, &args.expected)
+            }
+            WorkerJob::Grade(job) => {
+                grade_job(&grader, (&data, &rubric, &template), &job, &expected)?;
+                Answer::Done { warning: None }
+            }
+        };
+        println!("{}", answer.line());
     }
     Ok(Outcome::Passed)
+}
+
+/// A worker's preparation of a task: its expected images rendered from the reference into
+/// `expected`, and its known mistakes brought up to date (a cache that cannot be written
+/// costs the hints, never a point).
+fn prepare_task(grader: &Grader, task: &TaskSpec, reference: &Path, expected: &Path) -> Answer {
+    if let Err(problem) = grader.bless_into(task, reference, expected) {
+        let file = problem.file.as_deref().unwrap_or("");
+        return Answer::Failed(format!(
+            "{}: {}",
+            reference.join(file).display(),
+            problem.message
+        ));
+    }
+    let warning = grader
+        .prepare_known_mistakes(task, reference)
+        .err()
+        .map(|error| format!("{}: no known mistakes: {error}", task.name));
+    Answer::Done { warning }
+}
+
+/// A worker's grading of one job: the report, then the record, renamed into place.
+fn grade_job(
+    grader: &Grader,
+    (data, rubric, template): (&GraderData, &shadergrade::batch::rubric::Rubric, &str),
+    job: &JobLine,
+    expected: &Expected,
+) -> Result<()> {
+    let task = data.task(&job.task)?;
+    let started = std::time::Instant::now();
+    let mut result = grader.grade(&rubric.apply(&task), &job.shaders, expected);
+    report::write_task_report(
+        &mut result,
+        &job.report,
+        template,
+        report::Pictures::Failures,
+    )?;
+    let record = shadergrade::batch::record_from_result(
+        (&job.submission, &job.id),
+        &result,
+        &task,
+        rubric,
+        None,
+        started.elapsed().as_secs_f64(),
+    );
+    let temporary = job.result.with_extension("partial");
+    std::fs::write(&temporary, serde_json::to_string(&record)?)?;
+    std::fs::rename(&temporary, &job.result)?;
+    Ok(())
 }
 
 fn kit(

@@ -550,3 +550,38 @@ fn a_worker_without_jobs_exits_cleanly() {
         assert!(status.success(), "the worker ended with {status}");
     }
 }
+
+/// The workers render the expected images before they grade: a reference that does not
+/// build stops the batch with exit 2, naming the task, before any student is graded.
+#[test]
+fn a_reference_that_does_not_build_stops_the_batch_before_any_grade() {
+    let base = scratch("broken-reference");
+    let class = base.join("class");
+    copy_shaders(&root().join("reference_shaders"), &class.join("alice"));
+    let reference = base.join("reference");
+    copy_shaders(&root().join("reference_shaders"), &reference);
+    std::fs::write(
+        reference.join("reflection_fragment.glsl"),
+        "#version 450 core\nvoid main() { this is not GLSL }\n",
+    )
+    .unwrap();
+    let out = base.join("out");
+    let output = batch_with(
+        &class,
+        &out,
+        &[
+            "--tasks",
+            "task1,task2",
+            "--reference",
+            reference.to_str().unwrap(),
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("task1: the reference does not render"),
+        "{stderr}"
+    );
+    let graded = std::fs::read_to_string(out.join("results.jsonl")).unwrap_or_default();
+    assert!(graded.is_empty(), "graded before the reference: {graded}");
+}

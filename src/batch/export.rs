@@ -99,33 +99,28 @@ fn xml_escape(text: &str) -> String {
         .replace('\'', "&apos;")
 }
 
-/// A small strip of the student's images of one task (the report's `*-actual.png`), for
-/// feedback that must stay small (PrairieLearn's 1 MB).
+/// A small strip of the student's images of one task, as a data URL, for feedback that
+/// must stay small (PrairieLearn's 1 MB): the sheet the worker wrote beside the report's
+/// pictures, else (a report written without one) made from its `*-actual.png` pictures.
 fn contact_sheet(out: &Path, record: &Record) -> Option<String> {
-    let report = out.join(record.report.as_ref()?).parent()?.join("images");
-    let mut files: Vec<_> = std::fs::read_dir(&report)
-        .ok()?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.to_string_lossy().ends_with("-actual.png"))
-        .collect();
-    files.sort();
-    let thumbnail = 64u32;
-    let images: Vec<image::RgbaImage> = files
-        .iter()
-        .filter_map(|p| image::open(p).ok())
-        .map(|i| image::imageops::thumbnail(&i.into_rgba8(), thumbnail, thumbnail))
-        .collect();
-    if images.is_empty() {
-        return None;
-    }
-    let mut sheet = image::RgbaImage::new(thumbnail * images.len() as u32, thumbnail);
-    for (index, tile) in images.iter().enumerate() {
-        image::imageops::overlay(&mut sheet, tile, i64::from(index as u32 * thumbnail), 0);
-    }
-    let mut png = Vec::new();
-    image::DynamicImage::ImageRgba8(sheet)
-        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .ok()?;
+    let pictures = out.join(record.report.as_ref()?).parent()?.join("images");
+    let png = match std::fs::read(pictures.join(crate::report::images::CONTACT_SHEET)) {
+        Ok(png) => png,
+        Err(_) => {
+            let mut files: Vec<_> = std::fs::read_dir(&pictures)
+                .ok()?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.to_string_lossy().ends_with("-actual.png"))
+                .collect();
+            files.sort();
+            let decoded: Vec<image::RgbaImage> = files
+                .iter()
+                .filter_map(|p| image::open(p).ok())
+                .map(|i| i.into_rgba8())
+                .collect();
+            crate::report::images::contact_sheet(&decoded)?
+        }
+    };
     Some(format!(
         "data:image/png;base64,{}",
         base64::engine::general_purpose::STANDARD.encode(png)

@@ -2,7 +2,7 @@
 //!
 //! Each (submission, task) runs in a child process of its own (`grade worker`) with a time
 //! limit and a memory bound; a hang, a driver crash or a panic costs that task only. The
-//! expected images are rendered once for the class, before any child starts. Every result
+//! expected images are rendered once for the class, by the workers, before any grades. Every result
 //! is appended to `results.jsonl` as soon as it exists, so a killed batch loses nothing
 //! and `--resume` goes on from there; the exports are written atomically at the end.
 
@@ -11,16 +11,18 @@ pub mod kit;
 pub mod lock;
 pub mod rubric;
 pub mod submission;
+pub mod worker;
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use crate::grading::{TaskResult, TaskSpec};
 pub use submission::{FileNote, Submission};
+pub use worker::{Answer, JobLine, WorkerJob};
+use worker::{NoAnswer, Worker};
 
 /// How a submission-task ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -99,6 +101,9 @@ pub struct BatchConfig {
     pub worker_args: Vec<String>,
     /// Where the expected images are (one subfolder per task).
     pub expected: PathBuf,
+    /// The reference solutions the workers render the expected images from, into
+    /// `expected`, before they grade; None where `expected` holds the goldens.
+    pub reference: Option<PathBuf>,
     pub rubric: rubric::Rubric,
     pub max_file_bytes: u64,
     /// The class overview's minijinja template.
@@ -119,6 +124,8 @@ pub enum BatchError {
         #[source]
         source: std::io::Error,
     },
+    #[error("{task}: the reference does not render: {message}")]
+    Reference { task: String, message: String },
     #[error("another batch (process {pid}, {since}) is writing to {path}; wait for it, or choose another --out")]
     Locked {
         path: String,
@@ -129,8 +136,14 @@ pub enum BatchError {
 
 /// Progress, told to the caller (who may draw a bar).
 pub enum Progress<'a> {
-    Started { total: usize, skipped: usize },
+    Started {
+        total: usize,
+        skipped: usize,
+    },
     Finished(&'a Record),
+    /// Something the teacher should know that costs no point (a task's known mistakes
+    /// that could not be prepared, say).
+    Warning(&'a str),
 }
 
 /// Reads the records a previous run left, skipping a torn last line.
@@ -249,92 +262,9 @@ fn reason_with_hints(result: &TaskResult) -> String {
     }
 }
 
-/// Bounds the child's address space before it runs (Unix); elsewhere only the time limit
-/// applies.
-fn bound_memory(command: &mut Command, memory_mb: u64) {
-    #[cfg(unix)]
-    {
-        use std::os::unix::process::CommandExt;
-        let bytes = memory_mb.saturating_mul(1 << 20) as libc::rlim_t;
-        // SAFETY: setrlimit is async-signal-safe, and nothing else runs between fork and exec.
-        unsafe {
-            command.pre_exec(move || {
-                let limit = libc::rlimit {
-                    rlim_cur: bytes,
-                    rlim_max: bytes,
-                };
-                if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
-                    return Err(std::io::Error::last_os_error());
-                }
-                Ok(())
-            });
-        }
-    }
-    #[cfg(not(unix))]
-    {
-        let _ = (command, memory_mb);
-    }
-}
-
 struct Job {
     submission: Submission,
     task: TaskSpec,
-}
-
-/// One job as a worker reads it: a line of JSON on its standard input.
-#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct JobLine {
-    pub task: String,
-    pub shaders: PathBuf,
-    pub report: PathBuf,
-    pub result: PathBuf,
-    pub submission: String,
-    pub id: String,
-}
-
-/// A long-lived `grade worker`: it opens the device and builds the scenes and framework
-/// pipelines once, then grades job after job. A job that runs past the time limit, or a
-/// worker that dies, costs that job only: the worker is killed and a fresh one started.
-struct Worker {
-    child: std::process::Child,
-    input: std::process::ChildStdin,
-    done: std::sync::mpsc::Receiver<String>,
-}
-
-impl Worker {
-    fn start(config: &BatchConfig) -> std::io::Result<Worker> {
-        let mut command = Command::new(&config.worker);
-        command
-            .arg("worker")
-            .arg("--expected")
-            .arg(&config.expected)
-            .args(&config.worker_args)
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null());
-        bound_memory(&mut command, config.memory_mb);
-        let mut child = command.spawn()?;
-        let input = child.stdin.take().expect("stdin was piped");
-        let output = child.stdout.take().expect("stdout was piped");
-        let (sender, done) = std::sync::mpsc::channel();
-        // A reader thread turns the worker's "done" lines into messages, so the parent can
-        // wait for one with a time limit.
-        std::thread::spawn(move || {
-            use std::io::BufRead;
-            for line in std::io::BufReader::new(output).lines() {
-                let Ok(line) = line else { break };
-                if sender.send(line).is_err() {
-                    break;
-                }
-            }
-        });
-        Ok(Worker { child, input, done })
-    }
-
-    fn stop(mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
 }
 
 /// Adds what staging noticed about the task's files (a name matched across letter case,
@@ -379,46 +309,23 @@ fn run_job(config: &BatchConfig, worker: &mut Option<Worker>, job: &Job) -> Reco
         report: None,
         seconds: started.elapsed().as_secs_f64(),
     };
-    if worker.is_none() {
-        match Worker::start(config) {
-            Ok(started) => *worker = Some(started),
-            Err(error) => {
-                return failed(
-                    format!("cannot start the grader: {error}"),
-                    RecordStatus::Error,
-                )
-            }
-        }
-    }
-    let line = JobLine {
+    let line = WorkerJob::Grade(JobLine {
         task: job.task.name.clone(),
         shaders: job.submission.staged.clone(),
         report: config.out.join(&report_rel),
         result: result_path.clone(),
         submission: job.submission.name.clone(),
         id: job.submission.id.clone(),
-    };
-    let sent = {
-        let running = worker.as_mut().expect("started above");
-        writeln!(
-            running.input,
-            "{}",
-            serde_json::to_string(&line).expect("jobs serialise")
-        )
-        .and_then(|_| running.input.flush())
-    };
-    let answer = match sent {
-        Ok(()) => worker
-            .as_ref()
-            .expect("started above")
-            .done
-            .recv_timeout(config.timeout),
-        Err(_) => Err(std::sync::mpsc::RecvTimeoutError::Disconnected),
-    };
-    match answer {
+    });
+    match worker::ask(config, worker, &line) {
         Ok(_) => {}
-        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
-            worker.take().expect("started above").stop();
+        Err(NoAnswer::CannotStart(error)) => {
+            return failed(
+                format!("cannot start the grader: {error}"),
+                RecordStatus::Error,
+            )
+        }
+        Err(NoAnswer::TimedOut) => {
             return failed(
                 format!(
                     "timed out after {} s (a shader that never finishes, e.g. an endless loop); the other tasks are graded",
@@ -427,14 +334,7 @@ fn run_job(config: &BatchConfig, worker: &mut Option<Worker>, job: &Job) -> Reco
                 RecordStatus::TimedOut,
             );
         }
-        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
-            let mut dead = worker.take().expect("started above");
-            let status = dead
-                .child
-                .wait()
-                .map(|s| s.to_string())
-                .unwrap_or_else(|e| e.to_string());
-            dead.stop();
+        Err(NoAnswer::Died(status)) => {
             return failed(
                 format!("the grader process died while grading this task ({status}): a driver crash, a panic or the memory bound"),
                 RecordStatus::Crashed,
@@ -484,7 +384,7 @@ pub fn run(
         progress(Progress::Finished(&record));
         records.push(record);
     }
-    let finished = grade_queue(config, queue, &journal, progress);
+    let finished = grade_queue(config, queue, &journal, progress)?;
     if let Some(error) = journal.error.into_inner().expect("the error lock") {
         return Err(error);
     }
@@ -649,21 +549,47 @@ fn plan_jobs(
 }
 
 /// Grades the queue on `config.jobs` threads, each with a worker process of its own;
-/// returns the records in the order they finished.
+/// returns the records in the order they finished. Where the expected images come from
+/// the reference, the workers first render them, each a share of the tasks, and none
+/// grades before all are rendered.
 fn grade_queue(
     config: &BatchConfig,
     queue: VecDeque<Job>,
     journal: &Journal,
     progress: &mut (dyn FnMut(Progress<'_>) + Send),
-) -> Vec<Record> {
+) -> Result<Vec<Record>, BatchError> {
+    let preparations: VecDeque<&TaskSpec> = match &config.reference {
+        Some(_) => config
+            .tasks
+            .iter()
+            .filter(|task| queue.iter().any(|job| job.task.name == task.name))
+            .collect(),
+        None => VecDeque::new(),
+    };
+    let preparations = Mutex::new(preparations);
+    let refused: Mutex<Option<BatchError>> = Mutex::new(None);
+    let prepared = std::sync::Barrier::new(config.jobs.max(1));
     let queue = Mutex::new(queue);
     let finished: Mutex<Vec<Record>> = Mutex::new(Vec::new());
     let progress = Mutex::new(progress);
+    let is_refused = || refused.lock().expect("the refusal lock").is_some();
     std::thread::scope(|scope| {
         for _ in 0..config.jobs.max(1) {
             scope.spawn(|| {
                 let mut worker: Option<Worker> = None;
-                while !journal.failed() {
+                while !is_refused() {
+                    let next = preparations.lock().expect("the tasks lock").pop_front();
+                    let Some(task) = next else { break };
+                    match prepare(config, &mut worker, task) {
+                        Ok(Some(warning)) => (progress.lock().expect("the progress lock"))(
+                            Progress::Warning(&warning),
+                        ),
+                        Ok(None) => {}
+                        Err(error) => *refused.lock().expect("the refusal lock") = Some(error),
+                    }
+                }
+                prepared.wait();
+                while !journal.failed() && !is_refused() {
                     let Some(job) = queue.lock().expect("the queue lock").pop_front() else {
                         break;
                     };
@@ -675,12 +601,53 @@ fn grade_queue(
                     finished.lock().expect("the results lock").push(record);
                 }
                 if let Some(worker) = worker {
-                    close(worker);
+                    worker.close();
                 }
             });
         }
     });
-    finished.into_inner().unwrap_or_default()
+    match refused.into_inner().expect("the refusal lock") {
+        Some(error) => Err(error),
+        None => Ok(finished.into_inner().unwrap_or_default()),
+    }
+}
+
+/// A task's expected images rendered by a worker from the reference (once more in a
+/// fresh worker where the first died or timed out); a warning the teacher should see.
+fn prepare(
+    config: &BatchConfig,
+    worker: &mut Option<Worker>,
+    task: &TaskSpec,
+) -> Result<Option<String>, BatchError> {
+    let reference = config
+        .reference
+        .clone()
+        .expect("tasks are prepared from a reference");
+    let job = WorkerJob::Prepare {
+        task: task.name.clone(),
+        reference,
+    };
+    let refusal = |message: String| BatchError::Reference {
+        task: task.name.clone(),
+        message,
+    };
+    let mut tries = Vec::new();
+    for _ in 0..2 {
+        match worker::ask(config, worker, &job) {
+            Ok(Answer::Done { warning }) => return Ok(warning),
+            Ok(Answer::Failed(message)) => return Err(refusal(message)),
+            Err(NoAnswer::CannotStart(error)) => {
+                tries.push(format!("cannot start the grader: {error}"))
+            }
+            Err(NoAnswer::TimedOut) => {
+                tries.push(format!("timed out after {} s", config.timeout.as_secs()))
+            }
+            Err(NoAnswer::Died(status)) => {
+                tries.push(format!("the grader process died ({status})"))
+            }
+        }
+    }
+    Err(refusal(tries.join("; then ")))
 }
 
 /// One job; where it ended for a reason that is not the student's doing (a worker killed
@@ -700,16 +667,4 @@ fn grade_with_retry(config: &BatchConfig, worker: &mut Option<Worker>, job: &Job
     // After the retry too: a record graded on the second try keeps the folder's notes.
     annotate(&mut record, job);
     record
-}
-
-/// Closing its input ends a worker; it is killed should it not notice.
-fn close(worker: Worker) {
-    drop(worker.input);
-    let mut child = worker.child;
-    let deadline = Instant::now() + Duration::from_secs(5);
-    while Instant::now() < deadline && matches!(child.try_wait(), Ok(None)) {
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    let _ = child.kill();
-    let _ = child.wait();
 }

@@ -42,7 +42,8 @@ pub enum Pictures {
     All,
     /// A passing image's own picture only (what the student drew), and the cube crosses of
     /// sets with a failing face: a batch writes a report per student and task, and the
-    /// expected pictures are the same in every one.
+    /// expected pictures are the same in every one. Also the contact sheet of what the
+    /// student drew ([`images::CONTACT_SHEET`]), for the batch's feedback.
     Failures,
 }
 
@@ -96,6 +97,8 @@ fn write_report(
     let task = result.task.clone();
     // The faces of each set, in the sets' order: one cube cross per set.
     let mut faces: Vec<(String, Vec<usize>)> = Vec::new();
+    // What the student drew, by file name, for a batch report's contact sheet.
+    let mut drawn_pictures: Vec<(String, image::RgbaImage)> = Vec::new();
     for (index, pictures) in result.pictures.iter().enumerate() {
         let name = result
             .images
@@ -117,7 +120,12 @@ fn write_report(
             files.expected = save("expected", &pictures.expected)?;
         }
         if let Some(actual) = &pictures.actual {
-            files.actual = save("actual", actual)?;
+            let file = format!("images/{task}-{stem}-actual.png");
+            let picture = images::to_rgba8(actual);
+            images::save_rgba8(&dir.join(&file), &picture)
+                .map_err(|e| write_error(&dir.join(&file), e))?;
+            drawn_pictures.push((file.clone(), picture));
+            files.actual = file;
         }
         if let (true, Some(difference)) = (all, &pictures.difference) {
             files.difference = save("difference", difference)?;
@@ -158,12 +166,26 @@ fn write_report(
             if let Some(pictures) = pictures {
                 let stem = crate::grading::outcome::file_stem(set);
                 let file = format!("images/{task}-{stem}-cube-{label}.png");
-                images::save_png(&dir.join(&file), &images::cube_cross(&pictures))
+                let picture = images::to_rgba8(&images::cube_cross(&pictures));
+                images::save_rgba8(&dir.join(&file), &picture)
                     .map_err(|e| write_error(&dir.join(&file), e))?;
+                if label == "actual" {
+                    drawn_pictures.push((file.clone(), picture));
+                }
                 row.push((label.to_owned(), file));
             }
         }
         crosses.push((set.clone(), row));
+    }
+    if choice == Pictures::Failures {
+        // The batch's feedback shows this strip; made here, where the pictures are at
+        // hand, rather than decoded again from the files by the export.
+        drawn_pictures.sort_by(|a, b| a.0.cmp(&b.0));
+        let pictures: Vec<image::RgbaImage> = drawn_pictures.into_iter().map(|(_, p)| p).collect();
+        if let Some(png) = images::contact_sheet(&pictures) {
+            let file = pictures_dir.join(images::CONTACT_SHEET);
+            std::fs::write(&file, png).map_err(|e| write_error(&file, e))?;
+        }
     }
     let json = serde_json::to_string_pretty(result).map_err(|e| write_error(dir, e))?;
     std::fs::write(dir.join("report.json"), json)
