@@ -168,3 +168,48 @@ fn a_primitive_with_mixed_layers_fails_on_the_students_line() {
         .iter()
         .all(|p| p.kind != ProblemKind::Undefined));
 }
+
+/// A grading that does not time the method (a batch's workers) builds only the inspected
+/// variants of the student's stages, and still draws every image as a timed grading does:
+/// the same verdicts and the same error of every image, on the reference and on a bug.
+#[test]
+fn an_untimed_grading_sees_what_a_timed_one_sees() {
+    let data = GraderData::locate(Some(&root().join("grader"))).unwrap();
+    let timed = Grader::new(BackendChoice::Vulkan, data.clone()).unwrap();
+    let mut untimed = Grader::new(BackendChoice::Vulkan, data).unwrap();
+    untimed.time_methods = false;
+    let reference = Expected::Reference(root().join("reference_shaders"));
+    for (name, dir) in [
+        ("task2", root().join("reference_shaders")),
+        ("task4", root().join("reference_shaders")),
+        ("task5-skybox", root().join("reference_shaders")),
+        (
+            "task2",
+            root().join("tests/layered/task2/bug_wrong_face_matrix"),
+        ),
+        (
+            "task5",
+            root().join("tests/layered/task5/bug_layer_constant"),
+        ),
+    ] {
+        let task = timed.data.task(name).unwrap();
+        let a = timed.grade(&task, &dir, &reference);
+        let b = untimed.grade(&task, &dir, &reference);
+        assert_eq!(a.status, b.status, "{name} {}", dir.display());
+        assert!(
+            a.timings.method_ms.is_some(),
+            "{name}: the timed grading times"
+        );
+        assert!(
+            b.timings.method_ms.is_none(),
+            "{name}: the untimed one does not"
+        );
+        let errors = |r: &shadergrade::grading::TaskResult| -> Vec<(String, bool, f32)> {
+            r.images
+                .iter()
+                .map(|i| (i.name.clone(), i.verdict.passed, i.stats.max_abs_error))
+                .collect()
+        };
+        assert_eq!(errors(&a), errors(&b), "{name} {}", dir.display());
+    }
+}

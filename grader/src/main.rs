@@ -756,8 +756,10 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
     use std::io::BufRead;
     let data = GraderData::locate(args.common.data.data.as_deref())?;
     let rubric = load_rubric(args.rubric.as_deref())?;
-    let grader =
+    let mut grader =
         Grader::new(args.common.backend, data.clone()).context("cannot open a GPU device")?;
+    // Workers grade side by side: a method timed here would be timed against the others.
+    grader.time_methods = false;
     let template = std::fs::read_to_string(data.template("report.html"))?;
     let expected = Expected::GoldensIn(args.expected.clone());
     for line in std::io::stdin().lock().lines() {

@@ -82,6 +82,11 @@ pub struct Grader {
     /// Whether a failed grading looks for the known mistake it is (on by default; the
     /// study, which grades the task at other settings, turns it off).
     pub name_mistakes: bool,
+    /// Whether a grading times the layered method against the six passes, for the report
+    /// (on by default; a batch's workers, graded side by side, turn it off: they would
+    /// time each other, and the plain variants of the student's stages then need not be
+    /// compiled).
+    pub time_methods: bool,
     prepared: RefCell<HashMap<String, Rc<Prepared>>>,
     expected: RefCell<HashMap<(String, String), Rc<Rendering>>>,
     mistakes: RefCell<KnownMistakes>,
@@ -175,6 +180,7 @@ impl Grader {
             limits: InputLimits::default(),
             tuning: Tuning::default(),
             name_mistakes: true,
+            time_methods: true,
             prepared: RefCell::new(HashMap::new()),
             expected: RefCell::new(HashMap::new()),
             mistakes: RefCell::new(HashMap::new()),
@@ -242,11 +248,17 @@ impl Grader {
 
     /// The prepared work of each of the task's scenes, in the task's order. Only the first
     /// scene times the six-pass baseline: the report compares the method in that scene.
+    /// Whether the method is timed in a task's scene `index`: its first, where timing is
+    /// on.
+    fn timed_scene(&self, index: usize) -> bool {
+        index == 0 && self.time_methods
+    }
+
     fn prepared(&self, task: &TaskSpec) -> Result<Vec<Rc<Prepared>>, Problem> {
         task.scenes
             .iter()
             .enumerate()
-            .map(|(index, scene)| self.prepared_scene(task, scene, index == 0))
+            .map(|(index, scene)| self.prepared_scene(task, scene, self.timed_scene(index)))
             .collect()
     }
 
@@ -327,7 +339,7 @@ impl Grader {
         for (index, prepared) in prepared.iter().enumerate() {
             let scene = &task.scenes[index];
             let scene_sets: Vec<&ImageSet> = sets.iter().filter(|s| s.scene == *scene).collect();
-            let timed = index == 0;
+            let timed = self.timed_scene(index);
             let drawn = built.render_scene(self, task, prepared, timed, timings)?;
             if let Some(emission) = drawn.emission {
                 match &mut rendering.emission {

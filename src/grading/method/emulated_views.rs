@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use crate::render::emulate::{EmulatedDraw, EmulatedProgram, Tuning};
+use crate::render::emulate::{EmulatedDraw, EmulatedProgram, Tuning, Updates};
 use crate::render::passes::scene_textures;
 use crate::render::{BindError, Target};
 
@@ -65,8 +65,10 @@ impl GradingMethod for EmulatedViews {
             1,
             task.render.samples,
             // The views are not layered framebuffers: GL ignores the layer written.
+            // The views are drawn by plain updates only.
             Tuning {
                 single_layer: true,
+                updates: Updates::Plain,
                 ..grader.tuning
             },
         )

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use crate::frontend::ParsedShader;
 use crate::render::cube::{FACE_COUNT, FACE_NAMES};
-use crate::render::emulate::{EmulatedDraw, EmulatedProgram};
+use crate::render::emulate::{EmulatedDraw, EmulatedProgram, Tuning, Updates};
 use crate::render::passes::{encode_layer, face_camera, scene_textures, Draw};
 use crate::render::scene::cube_values;
 use crate::render::{BindError, Target};
@@ -101,7 +101,15 @@ impl GradingMethod for Layered {
                 checks,
                 self.instances,
                 task.render.samples,
-                grader.tuning,
+                // Plain updates are the timed ones.
+                Tuning {
+                    updates: if grader.time_methods {
+                        Updates::Both
+                    } else {
+                        Updates::Inspected
+                    },
+                    ..grader.tuning
+                },
             )
             .map_err(|e| program_problem(e, None))
         };

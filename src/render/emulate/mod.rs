@@ -64,6 +64,21 @@ pub struct Tuning {
     /// ignores the `gl_Layer` a geometry shader writes, so every emitted triangle goes to
     /// layer 0.
     pub single_layer: bool,
+    /// Which updates the program runs: only their variants of the generated stages are
+    /// compiled (each is a pipeline of the student's shader).
+    pub updates: Updates,
+}
+
+/// The updates a program runs (see [`Tuning::updates`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Updates {
+    /// Plain updates (timed, or drawn only) and inspected ones (reported on).
+    #[default]
+    Both,
+    /// Plain updates only: a program whose draws are never reported on.
+    Plain,
+    /// Inspected updates only: a grading that does not time the method.
+    Inspected,
 }
 
 impl Tuning {
@@ -73,6 +88,7 @@ impl Tuning {
             unroll_loops: true,
             leave_out_pass_through: true,
             single_layer: false,
+            updates: Updates::Both,
         }
     }
 }
@@ -275,7 +291,7 @@ impl EmulatedProgram {
                 shaders.push(inspected);
                 primitives
             }
-            None => stage::assembly_part(gpu, label, record, vertex_part.codes)?,
+            None => stage::assembly_part(gpu, label, record, vertex_part.codes, tuning.updates)?,
         };
         // The rasters read the records of the stage before them.
         let raster_record = match &primitives {

@@ -17,7 +17,7 @@ use super::super::program::{
 use super::bindings::{self, AssemblyInput};
 use super::generate::{self, VertexCodes};
 use super::record::Record;
-use super::{Primitives, Tuning};
+use super::{Primitives, Tuning, Updates};
 
 /// A compute pipeline with the student's resources in group 0.
 pub(super) struct ComputeStage {
@@ -32,27 +32,36 @@ pub(super) struct ComputeStage {
 /// variant rather than a uniform: a CPU driver runs both sides of every branch with lanes
 /// masked off, so a store behind a uniform `false` still costs a loop over every lane.
 pub(super) struct Variants {
-    plain: ComputeStage,
-    inspect: ComputeStage,
+    plain: Option<ComputeStage>,
+    inspect: Option<ComputeStage>,
 }
 
 impl Variants {
-    /// Both variants, the plain one first, from `variant(inspect)`.
+    /// The variants `updates` runs, the plain one first, from `variant(inspect)`.
     fn build(
+        updates: Updates,
         mut variant: impl FnMut(bool) -> Result<ComputeStage, ProgramError>,
     ) -> Result<Variants, ProgramError> {
-        Ok(Variants {
-            plain: variant(false)?,
-            inspect: variant(true)?,
-        })
+        let plain = match updates {
+            Updates::Both | Updates::Plain => Some(variant(false)?),
+            Updates::Inspected => None,
+        };
+        let inspect = match updates {
+            Updates::Both | Updates::Inspected => Some(variant(true)?),
+            Updates::Plain => None,
+        };
+        Ok(Variants { plain, inspect })
     }
 
     pub(super) fn get(&self, inspect: bool) -> &ComputeStage {
-        if inspect {
-            &self.inspect
+        let (stage, which) = if inspect {
+            (&self.inspect, "inspected")
         } else {
-            &self.plain
-        }
+            (&self.plain, "plain")
+        };
+        stage.as_ref().unwrap_or_else(|| {
+            panic!("a program built without {which} updates (Tuning::updates) ran one")
+        })
     }
 }
 
@@ -409,13 +418,14 @@ pub(super) fn geometry_part(
             &compiled,
             bindings::geometry_slots(inspect).numbered(),
         )?;
-        if inspect {
+        // The report shows the inspected variant where there is one.
+        if inspect || inspected.is_none() {
             inspected = Some(compiled);
         }
         Ok(stage)
     };
-    let variants = Variants::build(variant)?;
-    let inspected = inspected.expect("both variants are built");
+    let variants = Variants::build(tuning.updates, variant)?;
+    let inspected = inspected.expect("a variant is built");
     let primitives = Primitives::Geometry {
         variants,
         layout,
@@ -425,39 +435,48 @@ pub(super) fn geometry_part(
     Ok((primitives, inspected))
 }
 
-/// Primitive assembly straight from the vertex records, in both variants.
+/// Primitive assembly straight from the vertex records, in the variants `updates` runs (a
+/// plain update of packed codes in chunks runs the records' variant too).
 pub(super) fn assembly_part(
     gpu: &Gpu,
     label: &str,
     vertex_record: &Record,
     codes: VertexCodes,
+    updates: Updates,
 ) -> Result<Primitives, ProgramError> {
-    let variants = Variants::build(|inspect: bool| -> Result<ComputeStage, ProgramError> {
-        let (text, input) = if !inspect && codes == VertexCodes::Packed {
-            (
-                generate::packed_assembly_shader(),
-                AssemblyInput::PackedCodes,
+    let updates = match updates {
+        Updates::Plain => Updates::Both,
+        other => other,
+    };
+    let variants = Variants::build(
+        updates,
+        |inspect: bool| -> Result<ComputeStage, ProgramError> {
+            let (text, input) = if !inspect && codes == VertexCodes::Packed {
+                (
+                    generate::packed_assembly_shader(),
+                    AssemblyInput::PackedCodes,
+                )
+            } else if inspect {
+                (
+                    generate::assembly_shader(vertex_record, true),
+                    AssemblyInput::Records,
+                )
+            } else {
+                (
+                    generate::assembly_shader(vertex_record, false),
+                    AssemblyInput::Codes,
+                )
+            };
+            let module = generated_module(naga::ShaderStage::Compute, &text, "primitive assembly")?;
+            ComputeStage::new(
+                gpu,
+                &format!("{label} assembly"),
+                None,
+                &module,
+                bindings::assembly_slots(input).numbered(),
             )
-        } else if inspect {
-            (
-                generate::assembly_shader(vertex_record, true),
-                AssemblyInput::Records,
-            )
-        } else {
-            (
-                generate::assembly_shader(vertex_record, false),
-                AssemblyInput::Codes,
-            )
-        };
-        let module = generated_module(naga::ShaderStage::Compute, &text, "primitive assembly")?;
-        ComputeStage::new(
-            gpu,
-            &format!("{label} assembly"),
-            None,
-            &module,
-            bindings::assembly_slots(input).numbered(),
-        )
-    })?;
+        },
+    )?;
     Ok(Primitives::Assembly(variants))
 }
 
