@@ -1,4 +1,6 @@
-//! `grade bench`: the five cube-map update methods of the lab, timed on this device.
+//! `grade bench`: the lab's cube-map update methods timed on this device: the six passes
+//! (the baseline), then each task that names itself for the benchmark (`bench = ...` in
+//! its task file), its update built by its method ([`crate::grading::method::TimedUpdate`]).
 //!
 //! The scene mirrors the native-GL anchor (`../shared/tools/native_gl_methods.py`): six
 //! UV spheres on the axes around the centre, merged into one mesh and drawn with one draw
@@ -16,20 +18,20 @@ use std::time::Instant;
 use glam::{Mat4, Vec3};
 
 use crate::frontend::{self, InputLimits, ParsedShader};
+use crate::grading::method::{Method, TimedDraw, TimedUpdate};
 use crate::grading::task::{ProgramSpec, ShaderRef};
 use crate::grading::{GraderData, TaskSpec};
 use crate::render::clock::StageClock;
-use crate::render::emulate::{EmulatedDraw, EmulatedProgram, Tuning};
 use crate::render::mesh::Mesh;
 use crate::render::passes::{encode_layer, face_camera, Draw};
 use crate::render::program::{BoundTexture, Value, Values};
-use crate::render::scene::{cube_values, GpuMesh};
+use crate::render::scene::GpuMesh;
 use crate::render::target::upload;
 use crate::render::textures::checker;
 use crate::render::{Gpu, Program, ProgramError, Target};
 
 /// The name of the baseline: the surroundings' object program, six cameras, six passes.
-pub const SIX_PASSES: &str = "six_passes";
+pub use crate::grading::method::layered::SIX_PASSES;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct BenchConfig {
@@ -116,7 +118,7 @@ pub enum BenchError {
 }
 
 /// The texture every object of the benchmark's scene samples.
-fn bench_texture() -> crate::compare::FloatImage {
+fn bench_texture() -> crate::image::FloatImage {
     checker(64, 8, [0.9, 0.6, 0.2], [0.2, 0.3, 0.8])
 }
 
@@ -186,8 +188,8 @@ pub struct BenchMethod {
     /// Its name in the JSON: [`SIX_PASSES`], or the task's `bench`.
     pub name: String,
     program: ProgramSpec,
-    /// Instances per draw of a layered method; None for the six passes.
-    layered: Option<u32>,
+    /// The task's method, which builds the update; None for the six passes.
+    method: Option<Method>,
 }
 
 /// The methods in the lab's order: the six passes (the surroundings' object program of the
@@ -202,7 +204,7 @@ pub fn methods(data: &GraderData) -> Result<Vec<BenchMethod>, BenchError> {
     let mut methods = vec![BenchMethod {
         name: SIX_PASSES.to_owned(),
         program: first.surroundings.object.clone(),
-        layered: None,
+        method: None,
     }];
     if let Some(twice) = timed
         .iter()
@@ -221,7 +223,7 @@ pub fn methods(data: &GraderData) -> Result<Vec<BenchMethod>, BenchError> {
         Some(BenchMethod {
             name: task.bench.clone()?,
             program: task.program.clone(),
-            layered: Some(task.method.layered()?.instances),
+            method: Some(task.method.clone()),
         })
     }));
     Ok(methods)
@@ -279,7 +281,7 @@ fn parse(
 
 enum Built {
     SixPasses(Program),
-    Layered(Box<EmulatedProgram>),
+    Method(Box<dyn TimedUpdate>),
 }
 
 fn build(
@@ -294,28 +296,20 @@ fn build(
         source: Box::new(source),
     };
     let parsed = parse(data, shaders, &method.program)?;
-    match (method.layered, parsed.as_slice()) {
-        (None, [vertex, fragment]) => {
+    let built = match (&method.method, parsed.as_slice()) {
+        (None, [vertex, fragment]) => Some(
             Program::multisampled(gpu, &method.name, vertex, fragment, samples)
-                .map(Built::SixPasses)
-                .map_err(program_error)
-        }
-        (Some(instances), [vertex, geometry @ .., fragment]) if geometry.len() <= 1 => {
-            // Many updates of a large scene: worth the longer compile of unrolled loops.
-            EmulatedProgram::new(
-                gpu,
-                &method.name,
-                vertex,
-                geometry.first(),
-                fragment,
-                instances,
-                samples,
-                Tuning::throughput(),
-            )
-            .map(|p| Built::Layered(Box::new(p)))
-            .map_err(program_error)
-        }
-        _ => Err(BenchError::Shader {
+                .map(Built::SixPasses),
+        ),
+        (None, _) => None,
+        (Some(task_method), _) => task_method
+            .implementation()
+            .timed_update(gpu, &method.name, &parsed, samples)
+            .map(|update| update.map(Built::Method)),
+    };
+    match built {
+        Some(built) => built.map_err(program_error),
+        None => Err(BenchError::Shader {
             path: data.root.join("tasks").display().to_string(),
             message: format!(
                 "method {}: a program of vertex, optional geometry and fragment shaders",
@@ -360,13 +354,13 @@ fn encode_update<'a>(
                 clock.mark(gpu, encoder, "raster");
             }
         }
-        Built::Layered(program) => {
-            let draw = EmulatedDraw {
+        Built::Method(update) => {
+            let draw = TimedDraw {
                 mesh,
-                values: cube_values(Vec3::ZERO).merged(object),
+                object,
                 textures,
             };
-            program.encode_into(gpu, encoder, &[target], &[draw], false, clock)?;
+            update.encode(gpu, encoder, target, draw, clock)?;
         }
     }
     Ok(())
@@ -534,8 +528,8 @@ pub fn run(
                         .into_iter()
                         .map(|(stage, times)| (stage.to_owned(), statistics(times).0))
                         .collect(),
-                    emulated: matches!(built, Built::Layered(_)),
-                    geometry_left_out: matches!(built, Built::Layered(p) if p.passes_through()),
+                    emulated: matches!(built, Built::Method(u) if u.emulated()),
+                    geometry_left_out: matches!(built, Built::Method(u) if u.geometry_left_out()),
                     native_median_ms: None,
                 };
                 progress(&run);

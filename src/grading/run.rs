@@ -226,7 +226,7 @@ impl Grader {
     ) -> Result<Program, Problem> {
         if spec.geometry.is_some() {
             return Err(internal(
-                "a geometry shader runs through the emulated stages: use `method = { kind = \"layered\", ... }` for this task",
+                "a geometry shader runs through the emulated stages: use `method = { kind = \"layered\", ... }` or `kind = \"emulated_views\"` for this task",
             ));
         }
         let parsed = self.parse_program(spec, student_dir)?;
@@ -897,11 +897,10 @@ fn compare_images(
     (images, pictures)
 }
 
-/// The verdict, the points and the summary of a grading. A problem of the grader's makes it
-/// ungradable; a problem of the student's fails it with nothing credited; otherwise each
-/// passing image earns its share of the points.
 /// The verdict of a grading from its problems and compared images: the status, the points
-/// and the one-line summary. Pure, so that its rules are tested on their own.
+/// and the one-line summary. A problem of the grader's makes it ungradable; a problem of
+/// the student's fails it with nothing credited; otherwise each passing image earns its
+/// share of the points. Pure, so that its rules are tested on their own.
 fn verdict(task: &TaskSpec, problems: &[Problem], images: &[ImageResult]) -> (Status, f32, String) {
     let students_problem = problems.iter().any(|p| p.kind.is_students());
     let graders_problem = problems.iter().any(|p| !p.kind.is_students());

@@ -173,31 +173,24 @@ impl TaskSpec {
         if task.scenes.is_empty() {
             return Err(error("scenes = []: name at least one scene".into()));
         }
-        if !task.varyings.is_empty() && task.method.layered().is_none() {
+        task.method
+            .implementation()
+            .validate(&task)
+            .map_err(error)?;
+        if task.bench.is_some() && task.method.layered().is_none() {
             return Err(error(
-                "[[varyings]] are graded through the emulated stages: only for `kind = \"layered\"`".into(),
+                "bench: the benchmark times layered methods (`kind = \"layered\"`)".into(),
             ));
         }
-        if matches!(task.method, Method::EmulatedViews(_)) && task.program.geometry.is_none() {
-            return Err(error(
-                "program.geometry: `kind = \"emulated_views\"` draws through a geometry shader; name one".into(),
-            ));
-        }
-        if task.bench.as_deref() == Some(crate::bench::SIX_PASSES) {
-            return Err(error(format!(
-                "bench = \"{}\" names the baseline every layered method is compared with; choose another name",
-                crate::bench::SIX_PASSES
-            )));
-        }
-        if task.bench.is_some()
-            && task
-                .method
-                .layered()
-                .is_none_or(|l| l.draw != DrawSet::Objects)
-        {
-            return Err(error(
-                "bench: the benchmark times layered methods drawing the objects (`draw = \"objects\"`)".into(),
-            ));
+        for (name, spec) in [
+            ("skybox", &task.surroundings.skybox),
+            ("object", &task.surroundings.object),
+        ] {
+            if spec.geometry.is_some() {
+                return Err(error(format!(
+                    "surroundings.{name}.geometry: the surroundings are drawn natively, without a geometry stage"
+                )));
+            }
         }
         for check in &task.varyings {
             if !matches!(check.fragment, ShaderRef::Framework(_)) {
@@ -228,5 +221,68 @@ impl TaskSpec {
                 ShaderRef::Framework(_) => None,
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Task 2's file with `from` replaced by `to`, loaded from a file of its own.
+    fn load_changed(from: &str, to: &str) -> Result<TaskSpec, TaskError> {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("grader/tasks");
+        let text = std::fs::read_to_string(root.join("task2.toml")).unwrap();
+        assert!(text.contains(from), "task2.toml has `{from}`");
+        let dir = std::env::temp_dir().join(format!(
+            "shadergrade-task-{}-{}",
+            std::process::id(),
+            to.len()
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+        let loaded = TaskSpec::load(&path);
+        let _ = std::fs::remove_dir_all(&dir);
+        loaded
+    }
+
+    fn refusal(from: &str, to: &str) -> String {
+        let error = load_changed(from, to).expect_err("the task file is refused");
+        assert!(error.path.ends_with("bad.toml"), "{error}");
+        error.to_string()
+    }
+
+    #[test]
+    fn every_task_file_loads() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("grader/tasks");
+        for entry in std::fs::read_dir(root).unwrap() {
+            let path = entry.unwrap().path();
+            TaskSpec::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        }
+        load_changed("instances = 1", "instances = 6").unwrap();
+    }
+
+    #[test]
+    fn a_task_a_method_cannot_grade_is_refused_when_it_loads() {
+        let method = "method = { kind = \"layered\", draw = \"objects\", instances = 1 }";
+        let typo = refusal("instances = 1", "instance = 1");
+        assert!(typo.contains("unknown field `instance`"), "{typo}");
+        let zero = refusal("instances = 1", "instances = 0");
+        assert!(zero.contains("method.instances = 0"), "{zero}");
+        // A reflection task draws natively: its geometry shader would fail every grading.
+        let native = refusal(method, "method = { kind = \"reflection\" }");
+        assert!(native.contains("program.geometry"), "{native}");
+        let views = refusal(method, "method = { kind = \"emulated_views\" }");
+        assert!(views.contains("[[varyings]]"), "{views}");
+        let surroundings = refusal(
+            "skybox = { vertex = \"framework:skybox_vertex.glsl\",",
+            "skybox = { geometry = \"framework:texture_to_cube_geometry.glsl\", vertex = \"framework:skybox_vertex.glsl\",",
+        );
+        assert!(
+            surroundings.contains("surroundings.skybox.geometry"),
+            "{surroundings}"
+        );
+        let baseline = refusal("bench = \"gs_18_vertices\"", "bench = \"six_passes\"");
+        assert!(baseline.contains("six_passes"), "{baseline}");
     }
 }

@@ -21,6 +21,20 @@ use crate::grading::task::{RenderSettings, TaskSpec};
 pub struct EmulatedViews {}
 
 impl GradingMethod for EmulatedViews {
+    fn validate(&self, task: &TaskSpec) -> Result<(), String> {
+        if task.program.geometry.is_none() {
+            return Err(
+                "program.geometry: `kind = \"emulated_views\"` draws through a geometry shader; name one".into(),
+            );
+        }
+        if !task.varyings.is_empty() {
+            return Err(
+                "[[varyings]] are graded through the emulated stages' cube maps: only for `kind = \"layered\"`".into(),
+            );
+        }
+        Ok(())
+    }
+
     fn prepare(
         &self,
         _grader: &Grader,

@@ -13,7 +13,7 @@ use crate::render::passes::{encode_layer, face_camera, scene_textures, Draw};
 use crate::render::scene::cube_values;
 use crate::render::{BindError, Target};
 
-use super::{GradingMethod, Images, SceneImages, UnderTest};
+use super::{GradingMethod, Images, SceneImages, TimedDraw, TimedUpdate, UnderTest};
 use crate::grading::outcome::{ImageKind, Problem, ProblemKind, Timings};
 use crate::grading::run::{internal, ms, program_problem, Grader, Prepared};
 use crate::grading::task::{RenderSettings, TaskSpec};
@@ -42,7 +42,29 @@ pub enum DrawSet {
     Skybox,
 }
 
+/// The name of the baseline every layered method is timed against (`grade bench`).
+pub const SIX_PASSES: &str = "six_passes";
+
 impl GradingMethod for Layered {
+    fn validate(&self, task: &TaskSpec) -> Result<(), String> {
+        if self.instances == 0 {
+            return Err(
+                "method.instances = 0: a layered draw has at least one instance (6, one per face, for the instancing methods)".into(),
+            );
+        }
+        if task.bench.as_deref() == Some(SIX_PASSES) {
+            return Err(format!(
+                "bench = \"{SIX_PASSES}\" names the baseline every layered method is compared with; choose another name"
+            ));
+        }
+        if task.bench.is_some() && self.draw != DrawSet::Objects {
+            return Err(
+                "bench: the benchmark times layered methods drawing the objects (`draw = \"objects\"`)".into(),
+            );
+        }
+        Ok(())
+    }
+
     /// In the timed scene, the baseline the method is compared with: the same draws, six
     /// cameras, six passes. The first run warms the driver; the second is timed.
     fn prepare(
@@ -145,6 +167,33 @@ impl GradingMethod for Layered {
 
     fn view_size(&self, _render: &RenderSettings) -> Option<u32> {
         None
+    }
+
+    fn timed_update(
+        &self,
+        gpu: &crate::render::Gpu,
+        label: &str,
+        program: &[ParsedShader],
+        samples: u32,
+    ) -> Option<Result<Box<dyn TimedUpdate>, crate::render::ProgramError>> {
+        let [vertex, geometry @ .., fragment] = program else {
+            return None;
+        };
+        if geometry.len() > 1 {
+            return None;
+        }
+        // Many updates of a large scene: worth the longer compile of unrolled loops.
+        let built = EmulatedProgram::new(
+            gpu,
+            label,
+            vertex,
+            geometry.first(),
+            fragment,
+            self.instances,
+            samples,
+            Tuning::throughput(),
+        );
+        Some(built.map(|program| Box::new(LayeredUpdate(program)) as Box<dyn TimedUpdate>))
     }
 }
 
@@ -322,5 +371,36 @@ impl UnderTest for Faces {
             emission: Some(emission),
             method_ms,
         })
+    }
+}
+
+/// A layered method's update for `grade bench`.
+struct LayeredUpdate(EmulatedProgram);
+
+impl TimedUpdate for LayeredUpdate {
+    fn encode<'a>(
+        &'a self,
+        gpu: &crate::render::Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &Target,
+        draw: TimedDraw<'a>,
+        clock: Option<&mut crate::render::clock::StageClock>,
+    ) -> Result<(), BindError> {
+        let draw = EmulatedDraw {
+            mesh: draw.mesh,
+            values: cube_values(glam::Vec3::ZERO).merged(draw.object),
+            textures: draw.textures,
+        };
+        self.0
+            .encode_into(gpu, encoder, &[target], &[draw], false, clock)
+            .map(|_| ())
+    }
+
+    fn emulated(&self) -> bool {
+        true
+    }
+
+    fn geometry_left_out(&self) -> bool {
+        self.0.passes_through()
     }
 }

@@ -50,6 +50,22 @@ impl Method {
     }
 }
 
+/// A method that draws the program natively has no geometry stage, and no varying checks
+/// (they are drawn through the emulated stages).
+fn native_program_only(task: &TaskSpec, kind: &str) -> Result<(), String> {
+    if task.program.geometry.is_some() {
+        return Err(format!(
+            "program.geometry: `kind = \"{kind}\"` draws the program natively, without a geometry stage; a program with a geometry shader is graded by `layered` or `emulated_views`"
+        ));
+    }
+    if !task.varyings.is_empty() {
+        return Err(format!(
+            "[[varyings]] are graded through the emulated stages: only for `kind = \"layered\"`, not `{kind}`"
+        ));
+    }
+    Ok(())
+}
+
 /// One set's images as a method draws them: the camera or face name, its kind, the image.
 pub type Images = Vec<(String, ImageKind, crate::compare::FloatImage)>;
 
@@ -118,6 +134,10 @@ fn read_views(
 
 /// What a method does for a grading.
 pub trait GradingMethod {
+    /// Refuses a task file this method cannot grade (said with the key at fault), so that
+    /// it fails when it loads rather than at every grading.
+    fn validate(&self, task: &TaskSpec) -> Result<(), String>;
+
     /// Work a scene needs for every grading of this method, done once per session (after
     /// the scene and the surroundings are on the device); `timed` for the first scene, in
     /// which a method's speed is compared.
@@ -147,6 +167,46 @@ pub trait GradingMethod {
 
     /// The size of the main views it draws, where it draws any.
     fn view_size(&self, render: &RenderSettings) -> Option<u32>;
+
+    /// The method's cube-map update as `grade bench` times it (many updates of a large
+    /// scene), built from a parsed program; None for a method the benchmark does not time.
+    fn timed_update(
+        &self,
+        _gpu: &crate::render::Gpu,
+        _label: &str,
+        _program: &[crate::frontend::ParsedShader],
+        _samples: u32,
+    ) -> Option<Result<Box<dyn TimedUpdate>, crate::render::ProgramError>> {
+        None
+    }
+}
+
+/// What `grade bench` draws into the cube map: a mesh around the origin, its values and
+/// textures.
+pub struct TimedDraw<'a> {
+    pub mesh: &'a crate::render::scene::GpuMesh,
+    pub object: &'a crate::render::Values,
+    pub textures: std::collections::HashMap<&'static str, crate::render::program::BoundTexture<'a>>,
+}
+
+/// A cube-map update as `grade bench` times it.
+pub trait TimedUpdate {
+    /// Records one update of `mesh` around the origin into the six layers of `target`;
+    /// a `clock` hears where each stage ends.
+    fn encode<'a>(
+        &'a self,
+        gpu: &crate::render::Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &crate::render::Target,
+        draw: TimedDraw<'a>,
+        clock: Option<&mut crate::render::clock::StageClock>,
+    ) -> Result<(), BindError>;
+
+    /// Whether the update runs through the emulated stages.
+    fn emulated(&self) -> bool;
+
+    /// Whether it leaves a pass-through geometry shader out of plain updates.
+    fn geometry_left_out(&self) -> bool;
 }
 
 /// A built program under test.

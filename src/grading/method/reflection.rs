@@ -19,6 +19,10 @@ use crate::grading::task::{RenderSettings, TaskSpec};
 pub struct Reflection {}
 
 impl GradingMethod for Reflection {
+    fn validate(&self, task: &TaskSpec) -> Result<(), String> {
+        super::native_program_only(task, "reflection")
+    }
+
     fn prepare(
         &self,
         grader: &Grader,
