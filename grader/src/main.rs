@@ -603,8 +603,8 @@ fn bench(args: &BenchArgs) -> Result<Outcome> {
     let text = matches!(args.format, Format::Text);
     if text {
         eprintln!(
-            "timing on {} ({} runs after a warm-up)",
-            gpu.adapter, config.runs
+            "timing on {} ({} runs after a warm-up; backend {})",
+            gpu.adapter, config.runs, gpu.adapter.chosen
         );
     }
     let mut report = shadergrade::bench::run(&gpu, &data, &args.shaders, &config, &mut |run| {

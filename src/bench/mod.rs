@@ -88,6 +88,8 @@ pub struct BenchRun {
 pub struct BenchReport {
     pub device: String,
     pub backend: String,
+    /// Why this backend (see [`crate::render::AdapterSummary::chosen`]).
+    pub backend_chosen: String,
     pub runs: Vec<BenchRun>,
 }
 
@@ -540,6 +542,7 @@ pub fn run(
     Ok(BenchReport {
         device: gpu.adapter.to_string(),
         backend: gpu.adapter.backend.clone(),
+        backend_chosen: gpu.adapter.chosen.clone(),
         runs,
     })
 }

@@ -3,7 +3,8 @@
 use std::fmt;
 use std::str::FromStr;
 
-/// Which wgpu backend to use; `Auto` tries Vulkan, then GL, then Metal and DX12.
+/// Which wgpu backend to use; `Auto` tries Vulkan, then GL, then Metal and DX12, and takes
+/// GL over a Vulkan adapter that is a CPU driver (lavapipe).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BackendChoice {
@@ -76,15 +77,18 @@ pub struct AdapterSummary {
     pub driver_info: String,
     pub backend: String,
     pub device_type: String,
+    /// Why this backend: asked for, or the automatic choice and its reason.
+    #[serde(default)]
+    pub chosen: String,
 }
 
 impl fmt::Display for AdapterSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} ({} {}, {})",
-            self.name, self.driver, self.driver_info, self.backend
-        )
+        let driver: Vec<&str> = [self.driver.as_str(), self.driver_info.as_str()]
+            .into_iter()
+            .filter(|part| !part.is_empty())
+            .collect();
+        write!(f, "{} ({}, {})", self.name, driver.join(" "), self.backend)
     }
 }
 
@@ -141,6 +145,25 @@ fn old_lavapipe(info: &wgpu::AdapterInfo) -> bool {
         && mesa_version(&info.driver_info).is_some_and(|version| version < (21, 0))
 }
 
+/// The adapter of one backend, if the machine has one.
+fn request_adapter(backends: wgpu::Backends) -> Option<wgpu::Adapter> {
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends,
+        flags: wgpu::InstanceFlags::empty(),
+        memory_budget_thresholds: Default::default(),
+        backend_options: wgpu::BackendOptions::from_env_or_default(),
+        display: None,
+    });
+    pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::HighPerformance,
+        force_fallback_adapter: false,
+        compatible_surface: None,
+        // The grader is trusted code that wants the adapter's real limits.
+        apply_limit_buckets: false,
+    }))
+    .ok()
+}
+
 /// Vulkan, Metal, DX12 and WebGPU always filter across cube-map face edges; GL does so only
 /// with `GL_TEXTURE_CUBE_MAP_SEAMLESS`, which wgpu-hal 30 never enables. Without it every
 /// face seam shows as a line in a reflection rendered on GL, and the same shader would grade
@@ -161,87 +184,111 @@ fn enable_seamless_cube_maps(device: &wgpu::Device) {
 #[cfg(any(target_os = "macos", target_os = "ios", target_arch = "wasm32"))]
 fn enable_seamless_cube_maps(_device: &wgpu::Device) {}
 
+/// Why the automatic choice passes over lavapipe for llvmpipe GL where both are there.
+const OVER_LAVAPIPE: &str = "automatic: llvmpipe GL over lavapipe (Vulkan), both on the CPU: GL grades and draws the same images faster here (docs/performance.md)";
+
 impl Gpu {
     /// Opens a headless device. An explicit choice wins over `WGPU_BACKEND`, which wins over
-    /// the automatic order.
+    /// the automatic order. The automatic choice passes over lavapipe (Vulkan on the CPU)
+    /// for OpenGL where the machine has it: on a CPU, llvmpipe GL is the faster driver.
     pub fn open(choice: BackendChoice) -> Result<Gpu, DeviceError> {
-        let choice = if choice == BackendChoice::Auto {
-            BackendChoice::from_env().unwrap_or(BackendChoice::Auto)
-        } else {
-            choice
+        let (choice, asked) = match (choice, BackendChoice::from_env()) {
+            (BackendChoice::Auto, Some(env)) => (env, format!("WGPU_BACKEND={env}")),
+            (BackendChoice::Auto, None) => (BackendChoice::Auto, String::new()),
+            (explicit, _) => (explicit, format!("asked for: {explicit}")),
         };
+        let auto = choice == BackendChoice::Auto;
         let mut tried = Vec::new();
+        let mut cpu_vulkan: Option<wgpu::Adapter> = None;
         for backends in choice.candidates() {
             tried.push(format!("{backends:?}"));
-            let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-                backends,
-                flags: wgpu::InstanceFlags::empty(),
-                memory_budget_thresholds: Default::default(),
-                backend_options: wgpu::BackendOptions::from_env_or_default(),
-                display: None,
-            });
-            let adapter =
-                pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-                    power_preference: wgpu::PowerPreference::HighPerformance,
-                    force_fallback_adapter: false,
-                    compatible_surface: None,
-                    // The grader is trusted code that wants the adapter's real limits.
-                    apply_limit_buckets: false,
-                }));
-            let Ok(adapter) = adapter else {
+            let Some(adapter) = request_adapter(backends) else {
                 continue;
             };
             let info = adapter.get_info();
-            if choice == BackendChoice::Auto && old_lavapipe(&info) {
+            if auto && old_lavapipe(&info) {
                 tried.push(format!(
                     "{} ({}): Mesa before 21",
                     info.name, info.driver_info
                 ));
                 continue;
             }
-            let summary = AdapterSummary {
-                name: info.name.clone(),
-                driver: info.driver.clone(),
-                driver_info: info.driver_info.clone(),
-                backend: format!("{:?}", info.backend).to_lowercase(),
-                device_type: format!("{:?}", info.device_type),
-            };
-            // Ask for what the adapter has: big scenes need big buffers, and the benchmark
-            // wants timestamps where they exist.
-            let limits = adapter.limits();
-            let features = adapter.features()
-                & (wgpu::Features::TIMESTAMP_QUERY
-                    | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS);
-            let (device, queue) =
-                pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-                    label: Some("shadergrade"),
-                    required_features: features,
-                    required_limits: limits.clone(),
-                    experimental_features: wgpu::ExperimentalFeatures::disabled(),
-                    memory_hints: wgpu::MemoryHints::MemoryUsage,
-                    trace: wgpu::Trace::Off,
-                }))
-                .map_err(|e| DeviceError::RequestDevice {
-                    adapter: summary.to_string(),
-                    message: e.to_string(),
-                })?;
-            if info.backend == wgpu::Backend::Gl {
-                enable_seamless_cube_maps(&device);
+            if auto
+                && cpu_vulkan.is_none()
+                && info.backend == wgpu::Backend::Vulkan
+                && info.device_type == wgpu::DeviceType::Cpu
+            {
+                cpu_vulkan = Some(adapter);
+                continue;
             }
-            return Ok(Gpu {
-                device,
-                queue,
-                adapter: summary,
-                limits,
-                features,
-                backend: info.backend,
-                compaction: std::sync::OnceLock::new(),
-                scratch: Default::default(),
-            });
+            let reason = match (&cpu_vulkan, asked.is_empty()) {
+                (Some(_), _) => OVER_LAVAPIPE.to_owned(),
+                (None, true) => {
+                    "automatic: the first backend that works (Vulkan, then GL, Metal, DX12)"
+                        .to_owned()
+                }
+                (None, false) => asked.clone(),
+            };
+            match Gpu::from_adapter(&adapter, reason) {
+                Ok(gpu) => return Ok(gpu),
+                Err(error) if cpu_vulkan.is_none() => return Err(error),
+                Err(error) => tried.push(error.to_string()),
+            }
+        }
+        if let Some(adapter) = cpu_vulkan {
+            return Gpu::from_adapter(
+                &adapter,
+                format!(
+                    "automatic: lavapipe (Vulkan on the CPU), no OpenGL device ({})",
+                    tried.join(", ")
+                ),
+            );
         }
         Err(DeviceError::NoAdapter {
             tried: tried.join(", "),
             hint: install_hint(),
+        })
+    }
+
+    fn from_adapter(adapter: &wgpu::Adapter, chosen: String) -> Result<Gpu, DeviceError> {
+        let info = adapter.get_info();
+        let summary = AdapterSummary {
+            name: info.name.clone(),
+            driver: info.driver.clone(),
+            driver_info: info.driver_info.clone(),
+            backend: format!("{:?}", info.backend).to_lowercase(),
+            device_type: format!("{:?}", info.device_type),
+            chosen,
+        };
+        // Ask for what the adapter has: big scenes need big buffers, and the benchmark
+        // wants timestamps where they exist.
+        let limits = adapter.limits();
+        let features = adapter.features()
+            & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS);
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("shadergrade"),
+            required_features: features,
+            required_limits: limits.clone(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::MemoryUsage,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|e| DeviceError::RequestDevice {
+            adapter: summary.to_string(),
+            message: e.to_string(),
+        })?;
+        if info.backend == wgpu::Backend::Gl {
+            enable_seamless_cube_maps(&device);
+        }
+        Ok(Gpu {
+            device,
+            queue,
+            adapter: summary,
+            limits,
+            features,
+            backend: info.backend,
+            compaction: std::sync::OnceLock::new(),
+            scratch: Default::default(),
         })
     }
 

@@ -156,6 +156,9 @@ fn timings(result: &TaskResult) -> String {
         "  on {} · expected images from {} · {:.0} ms\n",
         result.adapter, result.expected_from, result.timings.total_ms
     ));
+    if !result.adapter.chosen.is_empty() {
+        out.push_str(&format!("  backend {}\n", result.adapter.chosen));
+    }
     out
 }
 
