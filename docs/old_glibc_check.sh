@@ -1,28 +1,54 @@
 #!/usr/bin/env bash
-# The Gradescope bundle on an old base image (issue 16, item 9), as run on 2026-12-19:
-# build `grade` for glibc 2.27 with zig, check its symbols, bundle it, and grade the
-# reference and the skeletons with run_autograder inside a Debian 11 root filesystem
-# (glibc 2.31, Mesa 20.3). Needs root (debootstrap, mount, chroot) and the package
-# registries (PyPI for zig, Debian for the root filesystem). Run from the repository root.
+# The Gradescope bundle on an old base image (issue 16, item 9): build `grade` for glibc
+# 2.27 with zig, check its symbols, bundle it, and grade the reference and the skeletons
+# with run_autograder inside a Debian 11 root filesystem (glibc 2.31, Mesa 20.3). Fails
+# unless the binary needs nothing newer than GLIBC_2.27 and the reference earns every
+# point there while the skeletons earn none. Needs root (debootstrap, mount, chroot) and
+# the package registries (PyPI for zig, Debian for the root filesystem). Run from the
+# repository root. PROFILE picks the cargo profile (CI takes `glibc-check`, optimised
+# less, to build faster: the symbols a binary needs come from the linker, not from the
+# optimiser).
 set -euo pipefail
-pip install --quiet ziglang cargo-zigbuild
-cargo zigbuild --release --target x86_64-unknown-linux-gnu.2.27 -p grade --target-dir /tmp/zig-target
-binary=/tmp/zig-target/x86_64-unknown-linux-gnu/release/grade
-newest=$(objdump -T "$binary" | grep -o 'GLIBC_[0-9.]*' | sort -t. -k2 -n -u | tail -1)
+profile=${PROFILE:-release}
+work=${GLIBC_CHECK_DIR:-/tmp/glibc-check}
+mkdir -p "$work"
+if ! command -v cargo-zigbuild >/dev/null || ! python3 -c "import ziglang" 2>/dev/null; then
+  [ -x "$work/venv/bin/pip" ] || python3 -m venv "$work/venv"
+  "$work/venv/bin/pip" install --quiet ziglang cargo-zigbuild
+  export PATH="$work/venv/bin:$PATH"
+fi
+cargo zigbuild --profile "$profile" --target x86_64-unknown-linux-gnu.2.27 -p grade \
+  --target-dir "$work/target"
+binary="$work/target/x86_64-unknown-linux-gnu/$profile/grade"
+newest=$(objdump -T "$binary" | grep -o 'GLIBC_[0-9.]*' | sort -V -u | tail -1)
 echo "newest glibc symbol: $newest"
-[ "$newest" = GLIBC_2.27 ] || [ "$(printf '%s\n' "$newest" GLIBC_2.27 | sort -V | tail -1)" = GLIBC_2.27 ]
-"$binary" kit --gradescope /tmp/gs.zip
-root=/tmp/bullseye
-[ -d "$root/usr" ] || debootstrap --variant=minbase \
+if [ "$(printf '%s\n' "$newest" GLIBC_2.27 | sort -V | tail -1)" != GLIBC_2.27 ]; then
+  echo "error: $binary needs $newest, newer than GLIBC_2.27" >&2
+  exit 1
+fi
+"$binary" kit --gradescope "$work/gs.zip"
+root="$work/bullseye"
+[ -x "$root/usr/bin/env" ] || debootstrap --variant=minbase \
   --include=mesa-vulkan-drivers,libegl1,libegl-mesa0,libgl1-mesa-dri bullseye "$root" http://deb.debian.org/debian
 mountpoint -q "$root/proc" || mount -t proc proc "$root/proc"
 mountpoint -q "$root/dev" || mount --bind /dev "$root/dev"
+trap 'umount "$root/dev" "$root/proc" 2>/dev/null || true' EXIT
 rm -rf "$root/autograder" && mkdir -p "$root/autograder/source" "$root/autograder/submission" "$root/autograder/results"
-python3 -c "import zipfile, sys; zipfile.ZipFile('/tmp/gs.zip').extractall(sys.argv[1])" "$root/autograder/source"
+python3 -c "import zipfile, sys; zipfile.ZipFile(sys.argv[1]).extractall(sys.argv[2])" "$work/gs.zip" "$root/autograder/source"
 chmod +x "$root/autograder/source/run_autograder" "$root/autograder/source/bin/grade"
 for submission in reference_shaders student_shaders; do
-  rm -f "$root"/autograder/submission/* && cp "$submission"/*.glsl "$root/autograder/submission/"
-  chroot "$root" /bin/sh -c 'cd /autograder/source && ./run_autograder' >/dev/null 2>&1 || true
-  python3 -c "import json, sys; d = json.load(open(sys.argv[1])); print(sys.argv[2], d['score'], len(d['tests']))" \
-    "$root/autograder/results/results.json" "$submission"
+  rm -f "$root"/autograder/submission/* "$root"/autograder/results/*
+  cp "$submission"/*.glsl "$root/autograder/submission/"
+  chroot "$root" /bin/sh -c 'cd /autograder/source && ./run_autograder' >"$work/$submission.log" 2>&1 || true
+  python3 - "$root/autograder/results/results.json" "$submission" <<'EOF'
+import json, sys
+results = json.load(open(sys.argv[1]))
+score = results["score"]
+most = round(sum(t["max_score"] for t in results["tests"]), 2)
+print(f"{sys.argv[2]}: {score} of {most} points, {len(results['tests'])} tests")
+if sys.argv[2] == "reference_shaders" and (most == 0 or abs(score - most) > 0.01):
+    sys.exit("error: the reference does not earn every point on Debian 11")
+if sys.argv[2] == "student_shaders" and score != 0:
+    sys.exit("error: the skeletons earn points on Debian 11")
+EOF
 done

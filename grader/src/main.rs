@@ -768,6 +768,15 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
                 let task = rubric.apply(&data.task(&task)?);
                 prepare_task(&grader, &task, &reference, &args.expected)
             }
+            WorkerJob::KnownMistakes { task, reference } => {
+                let task = rubric.apply(&data.task(&task)?);
+                match grader.prepare_known_mistakes(&task, &reference) {
+                    Ok(()) => Answer::Done { warning: None },
+                    Err(error) => Answer::Done {
+                        warning: Some(format!("{}: no known mistakes: {error}", task.name)),
+                    },
+                }
+            }
             WorkerJob::Grade(job) => {
                 grade_job(&grader, (&data, &rubric, &template), &job, &expected)?;
                 Answer::Done { warning: None }
@@ -779,22 +788,19 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
 }
 
 /// A worker's preparation of a task: its expected images rendered from the reference into
-/// `expected`, and its known mistakes brought up to date (a cache that cannot be written
-/// costs the hints, never a point).
+/// `expected`.
 fn prepare_task(grader: &Grader, task: &TaskSpec, reference: &Path, expected: &Path) -> Answer {
-    if let Err(problem) = grader.bless_into(task, reference, expected) {
-        let file = problem.file.as_deref().unwrap_or("");
-        return Answer::Failed(format!(
-            "{}: {}",
-            reference.join(file).display(),
-            problem.message
-        ));
+    match grader.bless_into(task, reference, expected) {
+        Ok(_) => Answer::Done { warning: None },
+        Err(problem) => {
+            let file = problem.file.as_deref().unwrap_or("");
+            Answer::Failed(format!(
+                "{}: {}",
+                reference.join(file).display(),
+                problem.message
+            ))
+        }
     }
-    let warning = grader
-        .prepare_known_mistakes(task, reference)
-        .err()
-        .map(|error| format!("{}: no known mistakes: {error}", task.name));
-    Answer::Done { warning }
 }
 
 /// A worker's grading of one job: the report, then the record, renamed into place.
@@ -836,17 +842,17 @@ fn kit(
     use shadergrade::batch::kit;
     let data = GraderData::locate(data.data.as_deref())?;
     let binary = std::env::current_exe()?;
-    known_mistakes_for_kit(&data)?;
+    let kept = known_mistakes_for_kit(&data)?;
     if let Some(out) = out {
-        kit::students(&data, out)?;
+        kit::students(&data, out, &kept)?;
         println!("students' kit written to {} (skeletons, framework shaders, goldens; no reference solutions)", out.display());
     }
     if let Some(zip) = gradescope {
-        kit::gradescope(&data, &binary, zip)?;
+        kit::gradescope(&data, &binary, zip, &kept)?;
         println!("Gradescope autograder bundle written to {}", zip.display());
     }
     if let Some(folder) = prairielearn {
-        kit::prairielearn(&data, &binary, folder)?;
+        kit::prairielearn(&data, &binary, folder, &kept)?;
         println!(
             "PrairieLearn external grader written to {}",
             folder.display()
@@ -857,13 +863,14 @@ fn kit(
 
 /// The known mistakes a kit carries beside its goldens: rendered where they are missing or
 /// stale (with the reference solutions and the corpus at hand), and only the goldens' own.
-fn known_mistakes_for_kit(data: &GraderData) -> Result<()> {
+fn known_mistakes_for_kit(data: &GraderData) -> Result<shadergrade::batch::kit::KeptMistakes> {
     use shadergrade::grading::mistakes;
     let (Some(reference), Some(corpus)) = (data.default_reference_dir(), data.default_corpus_dir())
     else {
         eprintln!("warning: no reference solutions or fidelity corpus beside {}: the kit carries the known mistakes already rendered, if any", data.root.display());
-        return Ok(());
+        return Ok(None);
     };
+    let mut kept = std::collections::BTreeMap::new();
     let grader =
         Grader::new(Default::default(), data.clone()).context("cannot open a GPU device")?;
     let root = grader.goldens_root();
@@ -875,9 +882,9 @@ fn known_mistakes_for_kit(data: &GraderData) -> Result<()> {
         if !mistakes::ensure_current(&grader, &task, &goldens, (&reference, &corpus), &root)? {
             eprintln!("warning: {}: the goldens are not the reference's rendering here; run `grade bless {}`: the kit names no mistake for it", task.name, task.name);
         }
-        mistakes::keep_only(&root, &task.name, &mistakes::fingerprint(&goldens))?;
+        kept.insert(task.name.clone(), mistakes::fingerprint(&goldens));
     }
-    Ok(())
+    Ok(Some(kept))
 }
 
 fn study(args: &StudyArgs) -> Result<Outcome> {

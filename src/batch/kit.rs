@@ -40,12 +40,19 @@ const DATA_PARTS: [&str; 6] = [
 ];
 
 pub fn copy_tree(from: &Path, to: &Path) -> Result<(), KitError> {
+    copy_tree_except(from, to, &|_| false)
+}
+
+fn copy_tree_except(from: &Path, to: &Path, skip: &dyn Fn(&Path) -> bool) -> Result<(), KitError> {
     std::fs::create_dir_all(to).map_err(|e| error(to, e))?;
     for entry in std::fs::read_dir(from).map_err(|e| error(from, e))? {
         let path = entry.map_err(|e| error(from, e))?.path();
+        if skip(&path) {
+            continue;
+        }
         let target = to.join(path.file_name().expect("a directory entry has a name"));
         if path.is_dir() {
-            copy_tree(&path, &target)?;
+            copy_tree_except(&path, &target, skip)?;
         } else {
             std::fs::copy(&path, &target).map_err(|e| error(&target, e))?;
         }
@@ -53,9 +60,33 @@ pub fn copy_tree(from: &Path, to: &Path) -> Result<(), KitError> {
     Ok(())
 }
 
-fn copy_data(data: &GraderData, to: &Path) -> Result<(), KitError> {
+/// The known mistakes a kit carries: for each task named, only the cache of its goldens'
+/// fingerprint (the kit grades against its goldens; caches of other devices' renderings
+/// stay in the data folder, where other gradings may be using them). None carries every
+/// cache there is.
+pub type KeptMistakes = Option<std::collections::BTreeMap<String, String>>;
+
+fn copy_data(data: &GraderData, to: &Path, kept: &KeptMistakes) -> Result<(), KitError> {
+    let goldens = data.root.join("goldens");
+    // goldens/TASK/mistakes/FINGERPRINT
+    let other_fingerprint = |path: &Path| -> bool {
+        let Some(kept) = kept else { return false };
+        let Ok(relative) = path.strip_prefix(&goldens) else {
+            return false;
+        };
+        let parts: Vec<String> = relative
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        match parts.as_slice() {
+            [task, mistakes, fingerprint] if mistakes == "mistakes" => {
+                kept.get(task).is_some_and(|keep| keep != fingerprint)
+            }
+            _ => false,
+        }
+    };
     for part in DATA_PARTS {
-        copy_tree(&data.root.join(part), &to.join(part))?;
+        copy_tree_except(&data.root.join(part), &to.join(part), &other_fingerprint)?;
     }
     Ok(())
 }
@@ -72,7 +103,7 @@ fn write_executable(path: &Path, text: &str) -> Result<(), KitError> {
 }
 
 /// The students' kit.
-pub fn students(data: &GraderData, out: &Path) -> Result<(), KitError> {
+pub fn students(data: &GraderData, out: &Path, kept: &KeptMistakes) -> Result<(), KitError> {
     copy_tree(&data.root.join("skeletons"), &out.join("student_shaders"))?;
     if let Some(readme) = data
         .root
@@ -83,7 +114,7 @@ pub fn students(data: &GraderData, out: &Path) -> Result<(), KitError> {
         std::fs::copy(&readme, out.join("student_shaders/README.md"))
             .map_err(|e| error(&readme, e))?;
     }
-    copy_data(data, &out.join("grader"))?;
+    copy_data(data, &out.join("grader"), kept)?;
     let readme = data.template("kit/README.md");
     std::fs::copy(&readme, out.join("README.md")).map_err(|e| error(&readme, e))?;
     Ok(())
@@ -133,12 +164,17 @@ fn grade_one_script(
 }
 
 /// Writes a Gradescope autograder bundle (zip) using the `grade` binary at `binary`.
-pub fn gradescope(data: &GraderData, binary: &Path, zip_path: &Path) -> Result<(), KitError> {
+pub fn gradescope(
+    data: &GraderData,
+    binary: &Path,
+    zip_path: &Path,
+    kept: &KeptMistakes,
+) -> Result<(), KitError> {
     let staging = zip_path.with_extension("staging");
     let _ = std::fs::remove_dir_all(&staging);
     std::fs::create_dir_all(staging.join("bin")).map_err(|e| error(&staging, e))?;
     std::fs::copy(binary, staging.join("bin/grade")).map_err(|e| error(binary, e))?;
-    copy_data(data, &staging.join("grader"))?;
+    copy_data(data, &staging.join("grader"), kept)?;
     let packages = PACKAGES;
     write_executable(
         &staging.join("setup.sh"),
@@ -160,10 +196,15 @@ pub fn gradescope(data: &GraderData, binary: &Path, zip_path: &Path) -> Result<(
 }
 
 /// Writes a PrairieLearn external-grader folder using the `grade` binary at `binary`.
-pub fn prairielearn(data: &GraderData, binary: &Path, out: &Path) -> Result<(), KitError> {
+pub fn prairielearn(
+    data: &GraderData,
+    binary: &Path,
+    out: &Path,
+    kept: &KeptMistakes,
+) -> Result<(), KitError> {
     std::fs::create_dir_all(out.join("bin")).map_err(|e| error(out, e))?;
     std::fs::copy(binary, out.join("bin/grade")).map_err(|e| error(binary, e))?;
-    copy_data(data, &out.join("grader"))?;
+    copy_data(data, &out.join("grader"), kept)?;
     write_executable(
         &out.join("entrypoint.sh"),
         &grade_one_script(

@@ -317,7 +317,7 @@ fn run_job(config: &BatchConfig, worker: &mut Option<Worker>, job: &Job) -> Reco
         submission: job.submission.name.clone(),
         id: job.submission.id.clone(),
     });
-    match worker::ask(config, worker, &line) {
+    match worker::ask(config, worker, &line, config.timeout) {
         Ok(_) => {}
         Err(NoAnswer::CannotStart(error)) => {
             return failed(
@@ -558,38 +558,30 @@ fn grade_queue(
     journal: &Journal,
     progress: &mut (dyn FnMut(Progress<'_>) + Send),
 ) -> Result<Vec<Record>, BatchError> {
-    let preparations: VecDeque<&TaskSpec> = match &config.reference {
+    let progress = Mutex::new(progress);
+    let tell = |event: Progress<'_>| (progress.lock().expect("the progress lock"))(event);
+    let tasks: Vec<&TaskSpec> = match &config.reference {
         Some(_) => config
             .tasks
             .iter()
             .filter(|task| queue.iter().any(|job| job.task.name == task.name))
             .collect(),
-        None => VecDeque::new(),
+        None => Vec::new(),
     };
-    let preparations = Mutex::new(preparations);
-    let refused: Mutex<Option<BatchError>> = Mutex::new(None);
-    let prepared = std::sync::Barrier::new(config.jobs.max(1));
+    // Two scopes, so that a thread that panics while preparing cannot leave the others
+    // waiting for it: the workers the first one started go on to grade in the second.
+    let (workers, refused) = prepare_all(config, &tasks, &tell);
+    if let Some(error) = refused {
+        workers.into_iter().flatten().for_each(Worker::close);
+        return Err(error);
+    }
     let queue = Mutex::new(queue);
     let finished: Mutex<Vec<Record>> = Mutex::new(Vec::new());
-    let progress = Mutex::new(progress);
-    let is_refused = || refused.lock().expect("the refusal lock").is_some();
     std::thread::scope(|scope| {
-        for _ in 0..config.jobs.max(1) {
-            scope.spawn(|| {
-                let mut worker: Option<Worker> = None;
-                while !is_refused() {
-                    let next = preparations.lock().expect("the tasks lock").pop_front();
-                    let Some(task) = next else { break };
-                    match prepare(config, &mut worker, task) {
-                        Ok(Some(warning)) => (progress.lock().expect("the progress lock"))(
-                            Progress::Warning(&warning),
-                        ),
-                        Ok(None) => {}
-                        Err(error) => *refused.lock().expect("the refusal lock") = Some(error),
-                    }
-                }
-                prepared.wait();
-                while !journal.failed() && !is_refused() {
+        for mut worker in workers {
+            let (queue, finished, tell) = (&queue, &finished, &tell);
+            scope.spawn(move || {
+                while !journal.failed() {
                     let Some(job) = queue.lock().expect("the queue lock").pop_front() else {
                         break;
                     };
@@ -597,7 +589,7 @@ fn grade_queue(
                     if !journal.append(&record) {
                         break;
                     }
-                    (progress.lock().expect("the progress lock"))(Progress::Finished(&record));
+                    tell(Progress::Finished(&record));
                     finished.lock().expect("the results lock").push(record);
                 }
                 if let Some(worker) = worker {
@@ -606,48 +598,108 @@ fn grade_queue(
             });
         }
     });
-    match refused.into_inner().expect("the refusal lock") {
-        Some(error) => Err(error),
-        None => Ok(finished.into_inner().unwrap_or_default()),
-    }
+    Ok(finished.into_inner().unwrap_or_default())
 }
 
-/// A task's expected images rendered by a worker from the reference (once more in a
-/// fresh worker where the first died or timed out); a warning the teacher should see.
+/// The preparation of `tasks` on `config.jobs` threads: each task's expected images (a
+/// failure stops the batch), then each task's known mistakes (a failure costs the hints,
+/// never a point, and is a warning). Returns each thread's worker, still running.
+fn prepare_all(
+    config: &BatchConfig,
+    tasks: &[&TaskSpec],
+    tell: &(dyn Fn(Progress<'_>) + Sync),
+) -> (Vec<Option<Worker>>, Option<BatchError>) {
+    let jobs: VecDeque<(&TaskSpec, bool)> = tasks
+        .iter()
+        .map(|task| (*task, true))
+        .chain(tasks.iter().map(|task| (*task, false)))
+        .collect();
+    let jobs = Mutex::new(jobs);
+    let refused: Mutex<Option<BatchError>> = Mutex::new(None);
+    let workers = std::thread::scope(|scope| {
+        let threads: Vec<_> = (0..config.jobs.max(1))
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut worker: Option<Worker> = None;
+                    while refused.lock().expect("the refusal lock").is_none() {
+                        let next = jobs.lock().expect("the jobs lock").pop_front();
+                        let Some((task, expected)) = next else { break };
+                        match prepare(config, &mut worker, task, expected) {
+                            Ok(None) => {}
+                            Ok(Some(warning)) => tell(Progress::Warning(&warning)),
+                            Err(error) => *refused.lock().expect("the refusal lock") = Some(error),
+                        }
+                    }
+                    worker
+                })
+            })
+            .collect();
+        threads
+            .into_iter()
+            .map(|thread| thread.join().expect("a preparing thread"))
+            .collect()
+    });
+    (workers, refused.into_inner().expect("the refusal lock"))
+}
+
+/// A preparation may render a task's whole corpus of known mistakes: it gets a limit of
+/// its own, not a student's.
+const PREPARATION_TIMEOUT: Duration = Duration::from_secs(600);
+
+/// One task's expected images (`expected`) or known mistakes rendered by a worker from the
+/// reference, once more in a fresh worker where the first died or timed out. The expected
+/// images that cannot be rendered stop the batch; the known mistakes that cannot be are a
+/// warning.
 fn prepare(
     config: &BatchConfig,
     worker: &mut Option<Worker>,
     task: &TaskSpec,
+    expected: bool,
 ) -> Result<Option<String>, BatchError> {
     let reference = config
         .reference
         .clone()
         .expect("tasks are prepared from a reference");
-    let job = WorkerJob::Prepare {
-        task: task.name.clone(),
-        reference,
+    let job = if expected {
+        WorkerJob::Prepare {
+            task: task.name.clone(),
+            reference,
+        }
+    } else {
+        WorkerJob::KnownMistakes {
+            task: task.name.clone(),
+            reference,
+        }
     };
-    let refusal = |message: String| BatchError::Reference {
-        task: task.name.clone(),
-        message,
-    };
+    let timeout = config.timeout.max(PREPARATION_TIMEOUT);
     let mut tries = Vec::new();
     for _ in 0..2 {
-        match worker::ask(config, worker, &job) {
+        match worker::ask(config, worker, &job, timeout) {
             Ok(Answer::Done { warning }) => return Ok(warning),
-            Ok(Answer::Failed(message)) => return Err(refusal(message)),
+            Ok(Answer::Failed(message)) => {
+                tries.push(message);
+                break;
+            }
             Err(NoAnswer::CannotStart(error)) => {
                 tries.push(format!("cannot start the grader: {error}"))
             }
             Err(NoAnswer::TimedOut) => {
-                tries.push(format!("timed out after {} s", config.timeout.as_secs()))
+                tries.push(format!("timed out after {} s", timeout.as_secs()))
             }
             Err(NoAnswer::Died(status)) => {
                 tries.push(format!("the grader process died ({status})"))
             }
         }
     }
-    Err(refusal(tries.join("; then ")))
+    let message = tries.join("; then ");
+    if expected {
+        Err(BatchError::Reference {
+            task: task.name.clone(),
+            message,
+        })
+    } else {
+        Ok(Some(format!("{}: no known mistakes: {message}", task.name)))
+    }
 }
 
 /// One job; where it ended for a reason that is not the student's doing (a worker killed

@@ -13,9 +13,12 @@ use super::BatchConfig;
 #[serde(tag = "job", rename_all = "snake_case")]
 pub enum WorkerJob {
     /// Render a task's expected images from the reference solutions into the worker's
-    /// `--expected` folder, and bring its known mistakes up to date: once per task and
-    /// class, before any grading, spread over the workers.
+    /// `--expected` folder: once per task and class, before any grading, spread over the
+    /// workers.
     Prepare { task: String, reference: PathBuf },
+    /// Bring a task's known mistakes up to date (rendered beside the goldens where they are
+    /// missing or stale), after its expected images.
+    KnownMistakes { task: String, reference: PathBuf },
     /// Grade one submission's task.
     Grade(JobLine),
 }
@@ -136,11 +139,12 @@ impl Worker {
 }
 
 /// Sends `job` to the worker (started first where there is none) and waits for its answer
-/// within the batch's time limit. A worker that timed out or died is gone afterwards.
+/// within `timeout`. A worker that timed out or died is gone afterwards.
 pub(super) fn ask(
     config: &BatchConfig,
     worker: &mut Option<Worker>,
     job: &WorkerJob,
+    timeout: Duration,
 ) -> Result<Answer, NoAnswer> {
     if worker.is_none() {
         *worker = Some(Worker::start(config).map_err(NoAnswer::CannotStart)?);
@@ -149,7 +153,7 @@ pub(super) fn ask(
     let line = serde_json::to_string(job).expect("jobs serialise");
     let sent = writeln!(running.input, "{line}").and_then(|_| running.input.flush());
     let answer = match sent {
-        Ok(()) => running.answers.recv_timeout(config.timeout),
+        Ok(()) => running.answers.recv_timeout(timeout),
         Err(_) => Err(std::sync::mpsc::RecvTimeoutError::Disconnected),
     };
     match answer {

@@ -172,7 +172,7 @@ impl Grader {
         let started = Instant::now();
         // glslang's first compile builds its built-in tables: overlap it with the device.
         frontend::gl_rules::warm_up();
-        let gpu = Gpu::open(backend)?;
+        let gpu = Gpu::open(backend).inspect_err(|_| frontend::gl_rules::finish_warm_up())?;
         Ok(Grader {
             gpu,
             data,
@@ -246,14 +246,14 @@ impl Grader {
             .build(self, task, label, student_dir)
     }
 
-    /// The prepared work of each of the task's scenes, in the task's order. Only the first
-    /// scene times the six-pass baseline: the report compares the method in that scene.
     /// Whether the method is timed in a task's scene `index`: its first, where timing is
     /// on.
     fn timed_scene(&self, index: usize) -> bool {
         index == 0 && self.time_methods
     }
 
+    /// The prepared work of each of the task's scenes, in the task's order. Only the first
+    /// scene times the six-pass baseline: the report compares the method in that scene.
     fn prepared(&self, task: &TaskSpec) -> Result<Vec<Rc<Prepared>>, Problem> {
         task.scenes
             .iter()

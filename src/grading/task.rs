@@ -233,10 +233,11 @@ mod tests {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("grader/tasks");
         let text = std::fs::read_to_string(root.join("task2.toml")).unwrap();
         assert!(text.contains(from), "task2.toml has `{from}`");
+        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
         let dir = std::env::temp_dir().join(format!(
             "shadergrade-task-{}-{}",
             std::process::id(),
-            to.len()
+            NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
         ));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("bad.toml");

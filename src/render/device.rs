@@ -187,6 +187,28 @@ fn enable_seamless_cube_maps(_device: &wgpu::Device) {}
 /// Why the automatic choice passes over lavapipe for llvmpipe GL where both are there.
 const OVER_LAVAPIPE: &str = "automatic: llvmpipe GL over lavapipe (Vulkan), both on the CPU: GL grades and draws the same images faster here (docs/performance.md)";
 
+/// Whether the automatic choice takes `adapter` over a Vulkan CPU driver (`cpu`), and why:
+/// OpenGL on the CPU too (llvmpipe, measured faster than lavapipe), or a GPU; either must
+/// run compute shaders, which the emulated stages are.
+fn over_cpu_vulkan(cpu: &wgpu::AdapterInfo, adapter: &wgpu::Adapter) -> Option<String> {
+    let info = adapter.get_info();
+    let compute = adapter
+        .get_downlevel_capabilities()
+        .flags
+        .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS);
+    match (compute, info.device_type) {
+        (false, _) => None,
+        (true, wgpu::DeviceType::Cpu) if info.backend == wgpu::Backend::Gl => {
+            Some(OVER_LAVAPIPE.to_owned())
+        }
+        (true, wgpu::DeviceType::Cpu | wgpu::DeviceType::Other) => None,
+        (true, _) => Some(format!(
+            "automatic: {} ({:?}, a GPU) over {} (Vulkan on the CPU)",
+            info.name, info.backend, cpu.name
+        )),
+    }
+}
+
 impl Gpu {
     /// Opens a headless device. An explicit choice wins over `WGPU_BACKEND`, which wins over
     /// the automatic order. The automatic choice passes over lavapipe (Vulkan on the CPU)
@@ -222,7 +244,10 @@ impl Gpu {
                 continue;
             }
             let reason = match (&cpu_vulkan, asked.is_empty()) {
-                (Some(_), _) => OVER_LAVAPIPE.to_owned(),
+                (Some(cpu), _) => match over_cpu_vulkan(&cpu.get_info(), &adapter) {
+                    Some(reason) => reason,
+                    None => continue,
+                },
                 (None, true) => {
                     "automatic: the first backend that works (Vulkan, then GL, Metal, DX12)"
                         .to_owned()

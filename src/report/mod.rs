@@ -124,7 +124,9 @@ fn write_report(
             let picture = images::to_rgba8(actual);
             images::save_rgba8(&dir.join(&file), &picture)
                 .map_err(|e| write_error(&dir.join(&file), e))?;
-            drawn_pictures.push((file.clone(), picture));
+            if choice == Pictures::Failures {
+                drawn_pictures.push((file.clone(), picture));
+            }
             files.actual = file;
         }
         if let (true, Some(difference)) = (all, &pictures.difference) {
@@ -169,7 +171,7 @@ fn write_report(
                 let picture = images::to_rgba8(&images::cube_cross(&pictures));
                 images::save_rgba8(&dir.join(&file), &picture)
                     .map_err(|e| write_error(&dir.join(&file), e))?;
-                if label == "actual" {
+                if label == "actual" && choice == Pictures::Failures {
                     drawn_pictures.push((file.clone(), picture));
                 }
                 row.push((label.to_owned(), file));

@@ -136,7 +136,7 @@ pub struct EmulatedProgram {
 /// geometry shader as compute, or, without one, primitive assembly straight from the vertex
 /// records.
 enum Primitives {
-    /// The geometry shader as compute, in both variants.
+    /// The geometry shader as compute, in the variants its updates run (see [`Tuning::updates`]).
     Geometry {
         variants: Variants,
         layout: GeometryLayout,
@@ -146,7 +146,7 @@ enum Primitives {
         /// `generate::geometry_stage`).
         fused: bool,
     },
-    /// Primitive assembly, in both variants.
+    /// Primitive assembly, in the variants its updates run.
     Assembly(Variants),
 }
 

@@ -359,7 +359,7 @@ impl VertexPart {
     }
 }
 
-/// The geometry shader as compute, in both variants: [`Primitives::Geometry`], the record it
+/// The geometry shader as compute, in the variants its updates run: [`Primitives::Geometry`], the record it
 /// writes carrying what `fragment_reads` names, and the inspected variant's compiled shader
 /// (for the report).
 pub(super) fn geometry_part(
