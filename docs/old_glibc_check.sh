@@ -43,11 +43,11 @@ for submission in reference_shaders student_shaders; do
   python3 - "$root/autograder/results/results.json" "$submission" <<'EOF'
 import json, sys
 results = json.load(open(sys.argv[1]))
-score = results["score"]
-most = round(sum(t["max_score"] for t in results["tests"]), 2)
-print(f"{sys.argv[2]}: {score} of {most} points, {len(results['tests'])} tests")
-if sys.argv[2] == "reference_shaders" and (most == 0 or abs(score - most) > 0.01):
-    sys.exit("error: the reference does not earn every point on Debian 11")
+score, tests = results["score"], results["tests"]
+passed = sum(t["status"] == "passed" for t in tests)
+print(f"{sys.argv[2]}: score {score}, {passed} of {len(tests)} tests passed")
+if sys.argv[2] == "reference_shaders" and (not tests or passed != len(tests)):
+    sys.exit("error: the reference does not pass every test on Debian 11")
 if sys.argv[2] == "student_shaders" and score != 0:
     sys.exit("error: the skeletons earn points on Debian 11")
 EOF
