@@ -185,7 +185,8 @@ fn enable_seamless_cube_maps(device: &wgpu::Device) {
 fn enable_seamless_cube_maps(_device: &wgpu::Device) {}
 
 /// Why the automatic choice passes over lavapipe for llvmpipe GL where both are there.
-const OVER_LAVAPIPE: &str = "automatic: llvmpipe GL over lavapipe (Vulkan), both on the CPU: GL grades and draws the same images faster here (docs/performance.md)";
+const OVER_LAVAPIPE: &str =
+    "automatic: llvmpipe GL over lavapipe (Vulkan), both CPU drivers: GL draws the same images faster";
 
 /// Whether the automatic choice takes `adapter` over a Vulkan CPU driver (`cpu`), and why:
 /// OpenGL on the CPU too (llvmpipe, measured faster than lavapipe), or a GPU; either must
