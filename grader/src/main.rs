@@ -750,8 +750,8 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
 }
 
 /// `grade worker`: grades the jobs `grade batch` sends, one JSON line each on standard
-/// input, answering `done` on standard output after each; the device, scenes and framework
-/// pipelines are built once for all of them.
+/// input, answering on standard output after each (`batch::worker::Answer`); the device,
+/// scenes and framework pipelines are built once for all of them.
 fn worker(args: &WorkerArgs) -> Result<Outcome> {
     use std::io::BufRead;
     let data = GraderData::locate(args.common.data.data.as_deref())?;

@@ -35,32 +35,40 @@ pub struct JobLine {
 }
 
 /// A worker's answer to a job: `done`, `done warning: ...` (done, with something the
-/// teacher should know) or `failed: ...` (a preparation that could not be done).
+/// teacher should know) or `failed: ...` (a preparation that could not be done), each on a
+/// line of its own after [`ANSWER`], so that anything else a worker's libraries print on
+/// its output is never taken for an answer.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Answer {
     Done { warning: Option<String> },
     Failed(String),
 }
 
+/// What begins every answer line.
+const ANSWER: &str = "shadergrade-worker: ";
+
 impl Answer {
     pub fn line(&self) -> String {
-        match self {
+        let answer = match self {
             Answer::Done { warning: None } => "done".into(),
             Answer::Done {
                 warning: Some(warning),
             } => format!("done warning: {}", one_line(warning)),
             Answer::Failed(message) => format!("failed: {}", one_line(message)),
-        }
+        };
+        format!("{ANSWER}{answer}")
     }
 
-    fn parse(line: &str) -> Answer {
-        if let Some(message) = line.strip_prefix("failed: ") {
+    /// The answer on `line`; None for a line that is not one.
+    fn parse(line: &str) -> Option<Answer> {
+        let line = line.strip_prefix(ANSWER)?;
+        Some(if let Some(message) = line.strip_prefix("failed: ") {
             Answer::Failed(message.to_owned())
         } else {
             Answer::Done {
                 warning: line.strip_prefix("done warning: ").map(str::to_owned),
             }
-        }
+        })
     }
 }
 
@@ -83,7 +91,7 @@ pub(super) enum NoAnswer {
 pub(super) struct Worker {
     child: std::process::Child,
     input: std::process::ChildStdin,
-    answers: std::sync::mpsc::Receiver<String>,
+    answers: std::sync::mpsc::Receiver<Answer>,
 }
 
 impl Worker {
@@ -108,7 +116,10 @@ impl Worker {
             use std::io::BufRead;
             for line in std::io::BufReader::new(output).lines() {
                 let Ok(line) = line else { break };
-                if sender.send(line).is_err() {
+                let Some(answer) = Answer::parse(&line) else {
+                    continue;
+                };
+                if sender.send(answer).is_err() {
                     break;
                 }
             }
@@ -157,7 +168,7 @@ pub(super) fn ask(
         Err(_) => Err(std::sync::mpsc::RecvTimeoutError::Disconnected),
     };
     match answer {
-        Ok(line) => Ok(Answer::parse(&line)),
+        Ok(answer) => Ok(answer),
         Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
             worker.take().expect("started above").stop();
             Err(NoAnswer::TimedOut)
@@ -215,13 +226,26 @@ mod tests {
             },
             Answer::Failed("the reference solution does not build".into()),
         ] {
-            let parsed = Answer::parse(&answer.line());
+            let parsed = Answer::parse(&answer.line()).expect("an answer line");
             match (&answer, &parsed) {
                 (Answer::Done { warning: Some(w) }, Answer::Done { warning: Some(p) }) => {
                     assert_eq!(p, &w.replace('\n', " "))
                 }
                 _ => assert_eq!(parsed, answer),
             }
+        }
+    }
+
+    #[test]
+    fn other_output_is_not_an_answer() {
+        for line in [
+            "done",
+            "failed: x",
+            "",
+            "MESA: warning: done",
+            "Mesa warning",
+        ] {
+            assert_eq!(Answer::parse(line), None, "{line}");
         }
     }
 
