@@ -12,10 +12,12 @@ set -euo pipefail
 profile=${PROFILE:-release}
 work=${GLIBC_CHECK_DIR:-/tmp/glibc-check}
 mkdir -p "$work"
-if ! command -v cargo-zigbuild >/dev/null || ! python3 -c "import ziglang" 2>/dev/null; then
-  [ -x "$work/venv/bin/pip" ] || python3 -m venv "$work/venv"
-  "$work/venv/bin/pip" install --quiet ziglang cargo-zigbuild
-  export PATH="$work/venv/bin:$PATH"
+# zig and cargo-zigbuild from PyPI, in a venv of their own, pinned (a new zig can change
+# what links); installed once.
+export PATH="$work/venv/bin:$PATH"
+if [ ! -x "$work/venv/bin/cargo-zigbuild" ]; then
+  python3 -m venv "$work/venv"
+  "$work/venv/bin/pip" install --quiet ziglang==0.17.1 cargo-zigbuild==0.24.1
 fi
 cargo zigbuild --profile "$profile" --target x86_64-unknown-linux-gnu.2.27 -p grade \
   --target-dir "$work/target"
@@ -28,11 +30,17 @@ if [ "$(printf '%s\n' "$newest" GLIBC_2.27 | sort -V | tail -1)" != GLIBC_2.27 ]
 fi
 "$binary" kit --gradescope "$work/gs.zip"
 root="$work/bullseye"
-[ -x "$root/usr/bin/env" ] || debootstrap --variant=minbase \
-  --include=mesa-vulkan-drivers,libegl1,libegl-mesa0,libgl1-mesa-dri bullseye "$root" http://deb.debian.org/debian
+if [ ! -e "$root/.complete" ]; then
+  # A root an interrupted debootstrap left is begun again.
+  rm -rf "$root"
+  debootstrap --variant=minbase \
+    --include=mesa-vulkan-drivers,libegl1,libegl-mesa0,libgl1-mesa-dri bullseye "$root" http://deb.debian.org/debian
+  touch "$root/.complete"
+fi
+# Unmounted however the script ends, before anything could remove the folder.
+trap 'umount -l "$root/dev" 2>/dev/null; umount -l "$root/proc" 2>/dev/null; true' EXIT
 mountpoint -q "$root/proc" || mount -t proc proc "$root/proc"
 mountpoint -q "$root/dev" || mount --bind /dev "$root/dev"
-trap 'umount "$root/dev" "$root/proc" 2>/dev/null || true' EXIT
 rm -rf "$root/autograder" && mkdir -p "$root/autograder/source" "$root/autograder/submission" "$root/autograder/results"
 python3 -c "import zipfile, sys; zipfile.ZipFile(sys.argv[1]).extractall(sys.argv[2])" "$work/gs.zip" "$root/autograder/source"
 chmod +x "$root/autograder/source/run_autograder" "$root/autograder/source/bin/grade"
@@ -40,7 +48,7 @@ for submission in reference_shaders student_shaders; do
   rm -f "$root"/autograder/submission/* "$root"/autograder/results/*
   cp "$submission"/*.glsl "$root/autograder/submission/"
   chroot "$root" /bin/sh -c 'cd /autograder/source && ./run_autograder' >"$work/$submission.log" 2>&1 || true
-  python3 - "$root/autograder/results/results.json" "$submission" <<'EOF'
+  python3 - "$root/autograder/results/results.json" "$submission" <<'EOF' || { tail -40 "$work/$submission.log"; exit 1; }
 import json, sys
 results = json.load(open(sys.argv[1]))
 score, tests = results["score"], results["tests"]
@@ -48,7 +56,7 @@ passed = sum(t["status"] == "passed" for t in tests)
 print(f"{sys.argv[2]}: score {score}, {passed} of {len(tests)} tests passed")
 if sys.argv[2] == "reference_shaders" and (not tests or passed != len(tests)):
     sys.exit("error: the reference does not pass every test on Debian 11")
-if sys.argv[2] == "student_shaders" and score != 0:
-    sys.exit("error: the skeletons earn points on Debian 11")
+if sys.argv[2] == "student_shaders" and (not tests or score != 0):
+    sys.exit("error: the skeletons earn points on Debian 11, or no test ran")
 EOF
 done

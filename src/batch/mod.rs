@@ -673,7 +673,9 @@ fn prepare(
     };
     let timeout = config.timeout.max(PREPARATION_TIMEOUT);
     let mut tries = Vec::new();
-    for _ in 0..2 {
+    // The expected images get a second try in a fresh worker; the hints are not worth
+    // another wait.
+    for _ in 0..if expected { 2 } else { 1 } {
         match worker::ask(config, worker, &job, timeout) {
             Ok(Answer::Done { warning }) => return Ok(warning),
             Ok(Answer::Failed(message)) => {

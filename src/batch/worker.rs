@@ -59,9 +59,10 @@ impl Answer {
         format!("{ANSWER}{answer}")
     }
 
-    /// The answer on `line`; None for a line that is not one.
+    /// The answer on `line`; None for a line that is not one. The marker may come after
+    /// text a library left on the line without ending it.
     fn parse(line: &str) -> Option<Answer> {
-        let line = line.strip_prefix(ANSWER)?;
+        let line = &line[line.find(ANSWER)? + ANSWER.len()..];
         Some(if let Some(message) = line.strip_prefix("failed: ") {
             Answer::Failed(message.to_owned())
         } else {
@@ -247,6 +248,8 @@ mod tests {
         ] {
             assert_eq!(Answer::parse(line), None, "{line}");
         }
+        let after = format!("partial line{}", Answer::Done { warning: None }.line());
+        assert_eq!(Answer::parse(&after), Some(Answer::Done { warning: None }));
     }
 
     #[test]

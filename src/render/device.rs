@@ -190,7 +190,7 @@ const OVER_LAVAPIPE: &str =
 
 /// Whether the automatic choice takes `adapter` over a Vulkan CPU driver (`cpu`), and why:
 /// OpenGL on the CPU too (llvmpipe, measured faster than lavapipe), or a GPU; either must
-/// run compute shaders, which the emulated stages are.
+/// run compute shaders, which the emulated stages are. Another CPU driver is not taken.
 fn over_cpu_vulkan(cpu: &wgpu::AdapterInfo, adapter: &wgpu::Adapter) -> Option<String> {
     let info = adapter.get_info();
     let compute = adapter
@@ -202,7 +202,8 @@ fn over_cpu_vulkan(cpu: &wgpu::AdapterInfo, adapter: &wgpu::Adapter) -> Option<S
         (true, wgpu::DeviceType::Cpu) if info.backend == wgpu::Backend::Gl => {
             Some(OVER_LAVAPIPE.to_owned())
         }
-        (true, wgpu::DeviceType::Cpu | wgpu::DeviceType::Other) => None,
+        (true, wgpu::DeviceType::Cpu) => None,
+        // wgpu's GL backend calls an unknown renderer `Other`, discrete GPUs among them.
         (true, _) => Some(format!(
             "automatic: {} ({:?}, a GPU) over {} (Vulkan on the CPU)",
             info.name, info.backend, cpu.name
@@ -247,7 +248,13 @@ impl Gpu {
             let reason = match (&cpu_vulkan, asked.is_empty()) {
                 (Some(cpu), _) => match over_cpu_vulkan(&cpu.get_info(), &adapter) {
                     Some(reason) => reason,
-                    None => continue,
+                    None => {
+                        tried.push(format!(
+                            "{} ({:?}): no compute shaders, or not known to be faster",
+                            info.name, info.backend
+                        ));
+                        continue;
+                    }
                 },
                 (None, true) => {
                     "automatic: the first backend that works (Vulkan, then GL, Metal, DX12)"
@@ -262,13 +269,21 @@ impl Gpu {
             }
         }
         if let Some(adapter) = cpu_vulkan {
-            return Gpu::from_adapter(
-                &adapter,
+            let name = adapter.get_info().name;
+            let passed_over: Vec<&str> = tried
+                .iter()
+                .filter(|t| !t.starts_with("Backends("))
+                .map(String::as_str)
+                .collect();
+            let reason = if passed_over.is_empty() {
+                format!("automatic: {name} (Vulkan on the CPU), the only adapter")
+            } else {
                 format!(
-                    "automatic: lavapipe (Vulkan on the CPU), no OpenGL device ({})",
-                    tried.join(", ")
-                ),
-            );
+                    "automatic: {name} (Vulkan on the CPU), no faster adapter ({})",
+                    passed_over.join("; ")
+                )
+            };
+            return Gpu::from_adapter(&adapter, reason);
         }
         Err(DeviceError::NoAdapter {
             tried: tried.join(", "),
