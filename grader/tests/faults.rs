@@ -202,3 +202,61 @@ fn faults_around_a_batch_lose_no_point() {
     assert_eq!(got, expected, "a full disk, then room");
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// A worker killed while it renders the expected images from the reference (before any
+/// student is graded): the preparation runs again in a fresh worker, and the grades are an
+/// uninterrupted run's.
+#[test]
+fn a_worker_killed_while_preparing_loses_no_point() {
+    let base =
+        std::env::temp_dir().join(format!("shadergrade-faults-prepare-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let class = class(&base);
+    let from_reference = |out: &Path| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_grade"));
+        command
+            .current_dir(root())
+            .arg("batch")
+            .arg(&class)
+            .arg("--out")
+            .arg(out)
+            .args(["--tasks", "task1,task2", "--jobs", "2"])
+            .env_remove("WGPU_BACKEND")
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped());
+        command
+    };
+    let uninterrupted = base.join("uninterrupted");
+    assert!(from_reference(&uninterrupted).status().unwrap().success());
+    let expected = grades(&uninterrupted);
+    assert!(expected.contains("ada,20.00"), "{expected}");
+
+    let out = base.join("killed-preparing");
+    let mut child = from_reference(&out).spawn().unwrap();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let mut graded_before_the_kill = None;
+    while graded_before_the_kill.is_none()
+        && Instant::now() < deadline
+        && child.try_wait().unwrap().is_none()
+    {
+        if let Some(worker) = children(child.id()).first() {
+            let graded = std::fs::read_to_string(out.join("results.jsonl")).unwrap_or_default();
+            kill(*worker);
+            graded_before_the_kill = Some(graded.lines().count());
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert_eq!(
+        graded_before_the_kill,
+        Some(0),
+        "a worker was killed before anything was graded"
+    );
+    let output = child.wait_with_output().unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert_eq!(grades(&out), expected, "a worker killed while preparing");
+    let _ = std::fs::remove_dir_all(&base);
+}
