@@ -324,7 +324,8 @@ pub fn translate(
 /// naga prints types in its IR's debug form; students read GLSL.
 fn readable_types(text: &str) -> String {
     let mut text = text.to_owned();
-    if !text.contains("Scalar {") {
+    // Every form below names a scalar.
+    if !text.contains("Scalar") {
         return text;
     }
     let scalars = [
@@ -363,7 +364,6 @@ fn readable_types(text: &str) -> String {
     text
 }
 
-/// Rewords naga messages that would mislead a student.
 /// The grader's own names (`_sg_student_main`, `_sg_gl_Layer`) as the student wrote them.
 fn without_internal_names(text: &str) -> String {
     text.replace("_sg_student_main", "main")
@@ -372,6 +372,7 @@ fn without_internal_names(text: &str) -> String {
         .replace("_sg_EndPrimitive", "EndPrimitive")
 }
 
+/// Rewords naga messages that would mislead a student.
 fn rephrase(text: &str) -> String {
     // naga reports a built-in called with arguments no overload takes as an unknown function.
     if let Some(name) = text

@@ -420,17 +420,23 @@ fn geometry_epilogue(
     // than per invocation. (Threads of several primitives each were tried: the geometry
     // stage ran slower inside the loop around them by more than the compaction saved.)
     let group_slots = if fused { invocations } else { 1 } * max_triangles;
-    let (first_id, invocation_loop, id) = if fused {
+    // The invocations a thread runs: a loop over them all, or a block around its one.
+    let (first_id, (loop_head, one_invocation), id) = if fused {
         (
             format!("_sg_first + _sg_thread * {invocations}u"),
-            "for (uint _sg_invocation = 0u; _sg_invocation < _sg_invocations; _sg_invocation++) {"
-                .to_owned(),
+            (
+                "for (uint _sg_invocation = 0u; _sg_invocation < _sg_invocations; _sg_invocation++) ",
+                String::new(),
+            ),
             "_sg_first_id + _sg_invocation",
         )
     } else {
         (
             "_sg_first + _sg_thread".to_owned(),
-            format!("{{ uint _sg_invocation = _sg_first_id % {invocations}u;"),
+            (
+                "",
+                format!(" uint _sg_invocation = _sg_first_id % {invocations}u;"),
+            ),
             "_sg_first_id",
         )
     };
@@ -454,7 +460,7 @@ fn geometry_epilogue(
 {loads}    }}
     _sg_gl_PrimitiveIDIn = int(_sg_primitive);
     _sg_rows = _sg_total - _sg_first;
-    {invocation_loop}
+    {loop_head}{{{one_invocation}
         uint _sg_id = {id};
         _sg_slot = _sg_id - _sg_first;
         // Vertex records are stored emission-major: the k-th vertex of every invocation of
