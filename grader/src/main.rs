@@ -771,15 +771,13 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
             WorkerJob::KnownMistakes { task, reference } => {
                 let task = rubric.apply(&data.task(&task)?);
                 match grader.prepare_known_mistakes(&task, &reference) {
-                    Ok(()) => Answer::Done { warning: None },
-                    Err(error) => Answer::Done {
-                        warning: Some(format!("{}: no known mistakes: {error}", task.name)),
-                    },
+                    Ok(()) => Answer::Done,
+                    Err(error) => Answer::Failed(error.to_string()),
                 }
             }
             WorkerJob::Grade(job) => {
                 grade_job(&grader, (&data, &rubric, &template), &job, &expected)?;
-                Answer::Done { warning: None }
+                Answer::Done
             }
         };
         println!("{}", answer.line());
@@ -791,7 +789,7 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
 /// `expected`.
 fn prepare_task(grader: &Grader, task: &TaskSpec, reference: &Path, expected: &Path) -> Answer {
     match grader.bless_into(task, reference, expected) {
-        Ok(_) => Answer::Done { warning: None },
+        Ok(_) => Answer::Done,
         Err(problem) => {
             let file = problem.file.as_deref().unwrap_or("");
             Answer::Failed(format!(

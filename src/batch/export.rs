@@ -45,19 +45,21 @@ pub fn neutralised(cell: &str) -> String {
     }
 }
 
-fn csv_bytes(rows: Vec<Vec<String>>) -> Result<Vec<u8>, BatchError> {
+/// Writes `rows` as CSV to `path`, every cell neutralised (see [`neutralised`]).
+fn write_csv(path: &Path, rows: Vec<Vec<String>>) -> Result<(), BatchError> {
+    let error = |e: csv::Error| BatchError::Write {
+        path: path.display().to_string(),
+        source: std::io::Error::other(e.to_string()),
+    };
     let mut writer = csv::Writer::from_writer(Vec::new());
     for row in rows {
         let row: Vec<String> = row.iter().map(|cell| neutralised(cell)).collect();
-        writer.write_record(&row).map_err(|e| BatchError::Write {
-            path: "csv".into(),
-            source: std::io::Error::other(e.to_string()),
-        })?;
+        writer.write_record(&row).map_err(error)?;
     }
-    writer.into_inner().map_err(|e| BatchError::Write {
-        path: "csv".into(),
-        source: std::io::Error::other(e.to_string()),
-    })
+    let bytes = writer
+        .into_inner()
+        .map_err(|e| error(e.into_error().into()))?;
+    atomic_write(path, &bytes)
 }
 
 /// A number of points to two decimals.
@@ -355,119 +357,76 @@ fn grades_csv(
         row.push(reasons.join("; "));
         rows.push(row);
     }
-    atomic_write(&config.out.join("grades.csv"), &csv_bytes(rows)?)
-}
-
-/// One row of grades-long.csv: a submission's task and one of its images (or the task
-/// alone, where it has none). Its fields, in order, are the file's columns.
-#[derive(Default, serde::Serialize)]
-struct LongRow {
-    submission: String,
-    task: String,
-    image: String,
-    status: String,
-    points: String,
-    max_points: String,
-    max_abs_error: String,
-    mean_abs_error: String,
-    bad_share: String,
-    flip_mean: String,
-    nan_count: String,
-    adapter: String,
-    grader_version: String,
-    reason: String,
-}
-
-impl LongRow {
-    /// Every cell safe to open in a spreadsheet (see [`neutralised`]).
-    fn neutralised(self) -> LongRow {
-        let n = |cell: String| neutralised(&cell);
-        LongRow {
-            submission: n(self.submission),
-            task: n(self.task),
-            image: n(self.image),
-            status: n(self.status),
-            points: n(self.points),
-            max_points: n(self.max_points),
-            max_abs_error: n(self.max_abs_error),
-            mean_abs_error: n(self.mean_abs_error),
-            bad_share: n(self.bad_share),
-            flip_mean: n(self.flip_mean),
-            nan_count: n(self.nan_count),
-            adapter: n(self.adapter),
-            grader_version: n(self.grader_version),
-            reason: n(self.reason),
-        }
-    }
+    write_csv(&config.out.join("grades.csv"), rows)
 }
 
 /// grades-long.csv: one row per submission, task and image.
 fn grades_long_csv(out: &Path, records: &[Record]) -> Result<(), BatchError> {
-    let path = out.join("grades-long.csv");
-    let csv_error = |e: csv::Error| BatchError::Write {
-        path: path.display().to_string(),
-        source: std::io::Error::other(e.to_string()),
-    };
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    // The header comes with the first row; a class without rows still gets it.
-    if records.is_empty() {
-        writer.serialize(LongRow::default()).map_err(csv_error)?;
-        let bytes = writer
-            .into_inner()
-            .map_err(|e| csv_error(e.into_error().into()))?;
-        let header = bytes
-            .split_inclusive(|b| *b == b'\n')
-            .next()
-            .unwrap_or_default();
-        return atomic_write(&path, header);
-    }
+    let mut rows = vec![[
+        "submission",
+        "task",
+        "image",
+        "status",
+        "points",
+        "max_points",
+        "max_abs_error",
+        "mean_abs_error",
+        "bad_share",
+        "flip_mean",
+        "nan_count",
+        "adapter",
+        "grader_version",
+        "reason",
+    ]
+    .map(str::to_owned)
+    .to_vec()];
     for record in records {
         let status = serde_json::to_value(record.status)
             .ok()
             .and_then(|v| v.as_str().map(str::to_owned))
             .unwrap_or_default();
-        let task_row = |image: &str, status: String, (earned, most): (f32, f32)| LongRow {
-            submission: record.submission.clone(),
-            task: record.task.clone(),
-            image: image.to_owned(),
-            status,
-            points: points(earned),
-            max_points: points(most),
-            max_abs_error: String::new(),
-            mean_abs_error: String::new(),
-            bad_share: String::new(),
-            flip_mean: String::new(),
-            nan_count: String::new(),
-            adapter: record.adapter.clone(),
-            grader_version: record.grader_version.clone(),
-            reason: record.reason.clone(),
-        };
         if record.images.is_empty() {
-            let row = task_row("", status.clone(), (record.points, record.max_points));
-            writer.serialize(row.neutralised()).map_err(csv_error)?;
+            rows.push(vec![
+                record.submission.clone(),
+                record.task.clone(),
+                String::new(),
+                status.clone(),
+                points(record.points),
+                points(record.max_points),
+                String::new(),
+                String::new(),
+                String::new(),
+                String::new(),
+                String::new(),
+                record.adapter.clone(),
+                record.grader_version.clone(),
+                record.reason.clone(),
+            ]);
         }
         for image in &record.images {
-            let passed = if image.passed { "passed" } else { "failed" };
-            let row = LongRow {
-                max_abs_error: format!("{:.5}", image.max_abs_error),
-                mean_abs_error: format!("{:.6}", image.mean_abs_error),
-                bad_share: format!("{:.5}", image.bad_share),
-                flip_mean: format!("{:.5}", image.flip_mean),
-                nan_count: image.nan_count.to_string(),
-                reason: image.reason.clone(),
-                ..task_row(
-                    &image.name,
-                    passed.to_owned(),
-                    (image.points, image.max_points),
-                )
-            };
-            writer.serialize(row.neutralised()).map_err(csv_error)?;
+            rows.push(vec![
+                record.submission.clone(),
+                record.task.clone(),
+                image.name.clone(),
+                if image.passed {
+                    "passed".into()
+                } else {
+                    "failed".into()
+                },
+                points(image.points),
+                points(image.max_points),
+                format!("{:.5}", image.max_abs_error),
+                format!("{:.6}", image.mean_abs_error),
+                format!("{:.5}", image.bad_share),
+                format!("{:.5}", image.flip_mean),
+                image.nan_count.to_string(),
+                record.adapter.clone(),
+                record.grader_version.clone(),
+                image.reason.clone(),
+            ]);
         }
     }
-    let bytes = writer
-        .into_inner()
-        .map_err(|e| csv_error(e.into_error().into()))?;
-    atomic_write(&path, &bytes)
+    write_csv(&out.join("grades-long.csv"), rows)
 }
 
 /// PrairieLearn's results.json of one submission.

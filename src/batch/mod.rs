@@ -2,9 +2,10 @@
 //!
 //! Each (submission, task) runs in a child process of its own (`grade worker`) with a time
 //! limit and a memory bound; a hang, a driver crash or a panic costs that task only. The
-//! expected images are rendered once for the class, by the workers, before any grades. Every result
-//! is appended to `results.jsonl` as soon as it exists, so a killed batch loses nothing
-//! and `--resume` goes on from there; the exports are written atomically at the end.
+//! expected images are rendered once for the class, by the workers, before any grades.
+//! Every result is appended to `results.jsonl` as soon as it exists, so a killed batch
+//! loses nothing and `--resume` goes on from there; the exports are written atomically at
+//! the end.
 
 pub mod export;
 pub mod kit;
@@ -560,17 +561,27 @@ fn grade_queue(
 ) -> Result<Vec<Record>, BatchError> {
     let progress = Mutex::new(progress);
     let tell = |event: Progress<'_>| (progress.lock().expect("the progress lock"))(event);
-    let tasks: Vec<&TaskSpec> = match &config.reference {
-        Some(_) => config
+    // Each task to grade: its expected images from the reference, then its known mistakes.
+    let mut preparations = Vec::new();
+    if let Some(reference) = &config.reference {
+        let tasks = config
             .tasks
             .iter()
-            .filter(|task| queue.iter().any(|job| job.task.name == task.name))
-            .collect(),
-        None => Vec::new(),
-    };
+            .filter(|task| queue.iter().any(|job| job.task.name == task.name));
+        let job = |task: &TaskSpec, expected: bool| {
+            let (task, reference) = (task.name.clone(), reference.clone());
+            if expected {
+                WorkerJob::Prepare { task, reference }
+            } else {
+                WorkerJob::KnownMistakes { task, reference }
+            }
+        };
+        preparations.extend(tasks.clone().map(|task| job(task, true)));
+        preparations.extend(tasks.map(|task| job(task, false)));
+    }
     // Two scopes, so that a thread that panics while preparing cannot leave the others
     // waiting for it: the workers the first one started go on to grade in the second.
-    let (workers, refused) = prepare_all(config, &tasks, &tell);
+    let (workers, refused) = prepare_all(config, preparations, &tell);
     if let Some(error) = refused {
         workers.into_iter().flatten().for_each(Worker::close);
         return Err(error);
@@ -601,20 +612,15 @@ fn grade_queue(
     Ok(finished.into_inner().unwrap_or_default())
 }
 
-/// The preparation of `tasks` on `config.jobs` threads: each task's expected images (a
-/// failure stops the batch), then each task's known mistakes (a failure costs the hints,
-/// never a point, and is a warning). Returns each thread's worker, still running.
+/// The preparations on `config.jobs` threads, in order: a task's expected images (a
+/// failure stops the batch), its known mistakes (a failure costs the hints, never a point,
+/// and is a warning). Returns each thread's worker, still running.
 fn prepare_all(
     config: &BatchConfig,
-    tasks: &[&TaskSpec],
+    preparations: Vec<WorkerJob>,
     tell: &(dyn Fn(Progress<'_>) + Sync),
 ) -> (Vec<Option<Worker>>, Option<BatchError>) {
-    let jobs: VecDeque<(&TaskSpec, bool)> = tasks
-        .iter()
-        .map(|task| (*task, true))
-        .chain(tasks.iter().map(|task| (*task, false)))
-        .collect();
-    let jobs = Mutex::new(jobs);
+    let jobs = Mutex::new(VecDeque::from(preparations));
     let refused: Mutex<Option<BatchError>> = Mutex::new(None);
     let workers = std::thread::scope(|scope| {
         let threads: Vec<_> = (0..config.jobs.max(1))
@@ -623,8 +629,8 @@ fn prepare_all(
                     let mut worker: Option<Worker> = None;
                     while refused.lock().expect("the refusal lock").is_none() {
                         let next = jobs.lock().expect("the jobs lock").pop_front();
-                        let Some((task, expected)) = next else { break };
-                        match prepare(config, &mut worker, task, expected) {
+                        let Some(job) = next else { break };
+                        match prepare(config, &mut worker, &job) {
                             Ok(None) => {}
                             Ok(Some(warning)) => tell(Progress::Warning(&warning)),
                             Err(error) => *refused.lock().expect("the refusal lock") = Some(error),
@@ -646,38 +652,21 @@ fn prepare_all(
 /// its own, not a student's.
 const PREPARATION_TIMEOUT: Duration = Duration::from_secs(600);
 
-/// One task's expected images (`expected`) or known mistakes rendered by a worker from the
-/// reference, once more in a fresh worker where the first died or timed out. The expected
-/// images that cannot be rendered stop the batch; the known mistakes that cannot be are a
-/// warning.
+/// One preparation by a worker; the expected images once more in a fresh worker where the
+/// first died or timed out. Expected images that cannot be rendered stop the batch; known
+/// mistakes that cannot be are a warning (returned).
 fn prepare(
     config: &BatchConfig,
     worker: &mut Option<Worker>,
-    task: &TaskSpec,
-    expected: bool,
+    job: &WorkerJob,
 ) -> Result<Option<String>, BatchError> {
-    let reference = config
-        .reference
-        .clone()
-        .expect("tasks are prepared from a reference");
-    let job = if expected {
-        WorkerJob::Prepare {
-            task: task.name.clone(),
-            reference,
-        }
-    } else {
-        WorkerJob::KnownMistakes {
-            task: task.name.clone(),
-            reference,
-        }
-    };
+    let expected = matches!(job, WorkerJob::Prepare { .. });
     let timeout = config.timeout.max(PREPARATION_TIMEOUT);
     let mut tries = Vec::new();
-    // The expected images get a second try in a fresh worker; the hints are not worth
-    // another wait.
+    // The hints are not worth a second wait.
     for _ in 0..if expected { 2 } else { 1 } {
-        match worker::ask(config, worker, &job, timeout) {
-            Ok(Answer::Done { warning }) => return Ok(warning),
+        match worker::ask(config, worker, job, timeout) {
+            Ok(Answer::Done) => return Ok(None),
             Ok(Answer::Failed(message)) => {
                 tries.push(message);
                 break;
@@ -693,14 +682,11 @@ fn prepare(
             }
         }
     }
-    let message = tries.join("; then ");
+    let (task, message) = (job.task().to_owned(), tries.join("; then "));
     if expected {
-        Err(BatchError::Reference {
-            task: task.name.clone(),
-            message,
-        })
+        Err(BatchError::Reference { task, message })
     } else {
-        Ok(Some(format!("{}: no known mistakes: {message}", task.name)))
+        Ok(Some(format!("{task}: no known mistakes: {message}")))
     }
 }
 

@@ -23,6 +23,16 @@ pub enum WorkerJob {
     Grade(JobLine),
 }
 
+impl WorkerJob {
+    /// The task the job is for.
+    pub fn task(&self) -> &str {
+        match self {
+            WorkerJob::Prepare { task, .. } | WorkerJob::KnownMistakes { task, .. } => task,
+            WorkerJob::Grade(job) => &job.task,
+        }
+    }
+}
+
 /// A grading job.
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct JobLine {
@@ -34,13 +44,13 @@ pub struct JobLine {
     pub id: String,
 }
 
-/// A worker's answer to a job: `done`, `done warning: ...` (done, with something the
-/// teacher should know) or `failed: ...` (a preparation that could not be done), each on a
-/// line of its own after [`ANSWER`], so that anything else a worker's libraries print on
-/// its output is never taken for an answer.
+/// A worker's answer to a job: `done`, or `failed: ...` (a preparation that could not be
+/// done; what that costs is the parent's to decide), on a line of its own after
+/// [`ANSWER`], so that anything else a worker's libraries print on its output is never
+/// taken for an answer.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Answer {
-    Done { warning: Option<String> },
+    Done,
     Failed(String),
 }
 
@@ -49,26 +59,19 @@ const ANSWER: &str = "shadergrade-worker: ";
 
 impl Answer {
     pub fn line(&self) -> String {
-        let answer = match self {
-            Answer::Done { warning: None } => "done".into(),
-            Answer::Done {
-                warning: Some(warning),
-            } => format!("done warning: {}", one_line(warning)),
-            Answer::Failed(message) => format!("failed: {}", one_line(message)),
-        };
-        format!("{ANSWER}{answer}")
+        match self {
+            Answer::Done => format!("{ANSWER}done"),
+            Answer::Failed(message) => format!("{ANSWER}failed: {}", one_line(message)),
+        }
     }
 
     /// The answer on `line`; None for a line that is not one. The marker may come after
     /// text a library left on the line without ending it.
     fn parse(line: &str) -> Option<Answer> {
         let line = &line[line.find(ANSWER)? + ANSWER.len()..];
-        Some(if let Some(message) = line.strip_prefix("failed: ") {
-            Answer::Failed(message.to_owned())
-        } else {
-            Answer::Done {
-                warning: line.strip_prefix("done warning: ").map(str::to_owned),
-            }
+        Some(match line.strip_prefix("failed: ") {
+            Some(message) => Answer::Failed(message.to_owned()),
+            None => Answer::Done,
         })
     }
 }
@@ -220,21 +223,14 @@ mod tests {
 
     #[test]
     fn answers_survive_their_line() {
-        for answer in [
-            Answer::Done { warning: None },
-            Answer::Done {
-                warning: Some("task2: no known mistakes:\ncannot write".into()),
-            },
-            Answer::Failed("the reference solution does not build".into()),
-        ] {
-            let parsed = Answer::parse(&answer.line()).expect("an answer line");
-            match (&answer, &parsed) {
-                (Answer::Done { warning: Some(w) }, Answer::Done { warning: Some(p) }) => {
-                    assert_eq!(p, &w.replace('\n', " "))
-                }
-                _ => assert_eq!(parsed, answer),
-            }
-        }
+        let failed = Answer::Failed("the reference solution does not build:\nline 3".into());
+        assert_eq!(Answer::parse(&Answer::Done.line()), Some(Answer::Done));
+        assert_eq!(
+            Answer::parse(&failed.line()),
+            Some(Answer::Failed(
+                "the reference solution does not build: line 3".into()
+            ))
+        );
     }
 
     #[test]
@@ -248,8 +244,8 @@ mod tests {
         ] {
             assert_eq!(Answer::parse(line), None, "{line}");
         }
-        let after = format!("partial line{}", Answer::Done { warning: None }.line());
-        assert_eq!(Answer::parse(&after), Some(Answer::Done { warning: None }));
+        let after = format!("partial line{}", Answer::Done.line());
+        assert_eq!(Answer::parse(&after), Some(Answer::Done));
     }
 
     #[test]

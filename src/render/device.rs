@@ -222,7 +222,9 @@ impl Gpu {
             (explicit, _) => (explicit, format!("asked for: {explicit}")),
         };
         let auto = choice == BackendChoice::Auto;
+        // The backends tried, and the adapters passed over with why.
         let mut tried = Vec::new();
+        let mut passed_over = Vec::new();
         let mut cpu_vulkan: Option<wgpu::Adapter> = None;
         for backends in choice.candidates() {
             tried.push(format!("{backends:?}"));
@@ -231,7 +233,7 @@ impl Gpu {
             };
             let info = adapter.get_info();
             if auto && old_lavapipe(&info) {
-                tried.push(format!(
+                passed_over.push(format!(
                     "{} ({}): Mesa before 21",
                     info.name, info.driver_info
                 ));
@@ -249,7 +251,7 @@ impl Gpu {
                 (Some(cpu), _) => match over_cpu_vulkan(&cpu.get_info(), &adapter) {
                     Some(reason) => reason,
                     None => {
-                        tried.push(format!(
+                        passed_over.push(format!(
                             "{} ({:?}): no compute shaders, or not known to be faster",
                             info.name, info.backend
                         ));
@@ -265,16 +267,11 @@ impl Gpu {
             match Gpu::from_adapter(&adapter, reason) {
                 Ok(gpu) => return Ok(gpu),
                 Err(error) if cpu_vulkan.is_none() => return Err(error),
-                Err(error) => tried.push(error.to_string()),
+                Err(error) => passed_over.push(error.to_string()),
             }
         }
         if let Some(adapter) = cpu_vulkan {
             let name = adapter.get_info().name;
-            let passed_over: Vec<&str> = tried
-                .iter()
-                .filter(|t| !t.starts_with("Backends("))
-                .map(String::as_str)
-                .collect();
             let reason = if passed_over.is_empty() {
                 format!("automatic: {name} (Vulkan on the CPU), the only adapter")
             } else {
@@ -285,6 +282,7 @@ impl Gpu {
             };
             return Gpu::from_adapter(&adapter, reason);
         }
+        tried.extend(passed_over);
         Err(DeviceError::NoAdapter {
             tried: tried.join(", "),
             hint: install_hint(),
