@@ -762,21 +762,33 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
     grader.time_methods = false;
     let template = std::fs::read_to_string(data.template("report.html"))?;
     let expected = Expected::GoldensIn(args.expected.clone());
+    // The task files, read once for every job.
+    let tasks: std::collections::BTreeMap<String, TaskSpec> = data
+        .tasks()?
+        .into_iter()
+        .map(|task| (task.name.clone(), task))
+        .collect();
+    let task = |name: &str| -> Result<TaskSpec> {
+        match tasks.get(name) {
+            Some(task) => Ok(task.clone()),
+            None => Ok(data.task(name)?),
+        }
+    };
     for line in std::io::stdin().lock().lines() {
-        let answer = match serde_json::from_str(&line?)? {
-            WorkerJob::Prepare { task, reference } => {
-                let task = rubric.apply(&data.task(&task)?);
-                prepare_task(&grader, &task, &reference, &args.expected)
+        let job: WorkerJob = serde_json::from_str(&line?)?;
+        let spec = task(job.task())?;
+        let answer = match &job {
+            WorkerJob::Prepare { reference, .. } => {
+                prepare_task(&grader, &rubric.apply(&spec), reference, &args.expected)
             }
-            WorkerJob::KnownMistakes { task, reference } => {
-                let task = rubric.apply(&data.task(&task)?);
-                match grader.prepare_known_mistakes(&task, &reference) {
+            WorkerJob::KnownMistakes { reference, .. } => {
+                match grader.prepare_known_mistakes(&rubric.apply(&spec), reference) {
                     Ok(()) => Answer::Done,
                     Err(error) => Answer::Failed(error.to_string()),
                 }
             }
             WorkerJob::Grade(job) => {
-                grade_job(&grader, (&data, &rubric, &template), &job, &expected)?;
+                grade_job(&grader, (&spec, &rubric, &template), job, &expected)?;
                 Answer::Done
             }
         };
@@ -804,13 +816,12 @@ fn prepare_task(grader: &Grader, task: &TaskSpec, reference: &Path, expected: &P
 /// A worker's grading of one job: the report, then the record, renamed into place.
 fn grade_job(
     grader: &Grader,
-    (data, rubric, template): (&GraderData, &shadergrade::batch::rubric::Rubric, &str),
+    (task, rubric, template): (&TaskSpec, &shadergrade::batch::rubric::Rubric, &str),
     job: &JobLine,
     expected: &Expected,
 ) -> Result<()> {
-    let task = data.task(&job.task)?;
     let started = std::time::Instant::now();
-    let mut result = grader.grade(&rubric.apply(&task), &job.shaders, expected);
+    let mut result = grader.grade(&rubric.apply(task), &job.shaders, expected);
     report::write_task_report(
         &mut result,
         &job.report,
@@ -820,7 +831,7 @@ fn grade_job(
     let record = shadergrade::batch::record_from_result(
         (&job.submission, &job.id),
         &result,
-        &task,
+        task,
         rubric,
         None,
         started.elapsed().as_secs_f64(),

@@ -103,7 +103,8 @@ fn xml_escape(text: &str) -> String {
 
 /// A small strip of the student's images of one task, as a data URL, for feedback that
 /// must stay small (PrairieLearn's 1 MB): the sheet the worker wrote beside the report's
-/// pictures, else (a report written without one) made from its `*-actual.png` pictures.
+/// pictures, else made from its `*-actual.png` pictures (a report an earlier build wrote,
+/// kept by `--resume`, has no sheet).
 fn contact_sheet(out: &Path, record: &Record) -> Option<String> {
     let pictures = out.join(record.report.as_ref()?).parent()?.join("images");
     let png = match std::fs::read(pictures.join(crate::report::images::CONTACT_SHEET)) {
@@ -171,7 +172,10 @@ fn passed_word(passed: bool) -> &'static str {
 /// A submission's Gradescope `results.json`: a test per task image (or per task without
 /// images), scores to two decimals that add up to the top-level score, and HTML feedback
 /// with each task's contact sheet.
-fn gradescope_results<'a>(out: &Path, records: &[&'a Record]) -> GradescopeResults<'a> {
+fn gradescope_results<'a>(
+    records: &[&'a Record],
+    sheets: &[Option<String>],
+) -> GradescopeResults<'a> {
     // Gradescope shows each test's score as written: two decimals that add up to the
     // top-level score, never 3.3333332538604736.
     let earned: Vec<f32> = records
@@ -225,7 +229,7 @@ fn gradescope_results<'a>(out: &Path, records: &[&'a Record]) -> GradescopeResul
     let seconds: f64 = records.iter().map(|r| r.seconds).sum();
     // The overall feedback as HTML: each task's line and the contact sheet of its images.
     let mut html = String::new();
-    for record in records {
+    for (record, sheet) in records.iter().zip(sheets) {
         html.push_str(&format!(
             "<p><strong>{}</strong>: {:.1}/{:.1} {}</p>",
             xml_escape(&record.task),
@@ -233,7 +237,7 @@ fn gradescope_results<'a>(out: &Path, records: &[&'a Record]) -> GradescopeResul
             record.max_points,
             xml_escape(&record.reason)
         ));
-        if let Some(url) = contact_sheet(out, record) {
+        if let Some(url) = sheet {
             html.push_str(&format!(
                 "<img alt=\"{} images\" src=\"{url}\">",
                 xml_escape(&record.task)
@@ -295,7 +299,9 @@ pub fn write_all(
     grades_csv(config, &grouped, notes)?;
     grades_long_csv(out, records)?;
     for (id, records) in &grouped {
-        let gradescope = gradescope_results(out, records);
+        // Each task's contact sheet, read once for both formats.
+        let sheets: Vec<Option<String>> = records.iter().map(|r| contact_sheet(out, r)).collect();
+        let gradescope = gradescope_results(records, &sheets);
         atomic_write(
             &out.join("gradescope").join(id).join("results.json"),
             serde_json::to_string_pretty(&gradescope)
@@ -304,7 +310,7 @@ pub fn write_all(
         )?;
         atomic_write(
             &out.join("prairielearn").join(id).join("results.json"),
-            prairielearn_results(out, records).as_bytes(),
+            prairielearn_results(records, &sheets).as_bytes(),
         )?;
     }
     junit_xml(out, &grouped)?;
@@ -430,7 +436,7 @@ fn grades_long_csv(out: &Path, records: &[Record]) -> Result<(), BatchError> {
 }
 
 /// PrairieLearn's results.json of one submission.
-fn prairielearn_results(out: &Path, records: &[&Record]) -> String {
+fn prairielearn_results(records: &[&Record], sheets: &[Option<String>]) -> String {
     let summary: Vec<String> = records
         .iter()
         .map(|r| {
@@ -445,10 +451,11 @@ fn prairielearn_results(out: &Path, records: &[&Record]) -> String {
     let max: f64 = records.iter().map(|r| cents(r.max_points)).sum();
     let images = records
         .iter()
-        .filter_map(|record| {
+        .zip(sheets)
+        .filter_map(|(record, sheet)| {
             Some(PrairieLearnImage {
                 label: format!("{}: your images", record.task),
-                url: contact_sheet(out, record)?,
+                url: sheet.clone()?,
             })
         })
         .collect();

@@ -561,23 +561,24 @@ fn grade_queue(
 ) -> Result<Vec<Record>, BatchError> {
     let progress = Mutex::new(progress);
     let tell = |event: Progress<'_>| (progress.lock().expect("the progress lock"))(event);
-    // Each task to grade: its expected images from the reference, then its known mistakes.
+    // Each task to grade: its expected images from the reference, then its known mistakes,
+    // in one worker, which renders the reference once for both.
     let mut preparations = Vec::new();
     if let Some(reference) = &config.reference {
         let tasks = config
             .tasks
             .iter()
             .filter(|task| queue.iter().any(|job| job.task.name == task.name));
-        let job = |task: &TaskSpec, expected: bool| {
+        preparations.extend(tasks.map(|task| {
             let (task, reference) = (task.name.clone(), reference.clone());
-            if expected {
-                WorkerJob::Prepare { task, reference }
-            } else {
-                WorkerJob::KnownMistakes { task, reference }
-            }
-        };
-        preparations.extend(tasks.clone().map(|task| job(task, true)));
-        preparations.extend(tasks.map(|task| job(task, false)));
+            [
+                WorkerJob::Prepare {
+                    task: task.clone(),
+                    reference: reference.clone(),
+                },
+                WorkerJob::KnownMistakes { task, reference },
+            ]
+        }));
     }
     // Two scopes, so that a thread that panics while preparing cannot leave the others
     // waiting for it: the workers the first one started go on to grade in the second.
@@ -612,12 +613,12 @@ fn grade_queue(
     Ok(finished.into_inner().unwrap_or_default())
 }
 
-/// The preparations on `config.jobs` threads, in order: a task's expected images (a
-/// failure stops the batch), its known mistakes (a failure costs the hints, never a point,
-/// and is a warning). Returns each thread's worker, still running.
+/// The preparations on `config.jobs` threads, each task's in order on one: its expected
+/// images (a failure stops the batch), its known mistakes (a failure costs the hints,
+/// never a point, and is a warning). Returns each thread's worker, still running.
 fn prepare_all(
     config: &BatchConfig,
-    preparations: Vec<WorkerJob>,
+    preparations: Vec<[WorkerJob; 2]>,
     tell: &(dyn Fn(Progress<'_>) + Sync),
 ) -> (Vec<Option<Worker>>, Option<BatchError>) {
     let jobs = Mutex::new(VecDeque::from(preparations));
@@ -627,13 +628,19 @@ fn prepare_all(
             .map(|_| {
                 scope.spawn(|| {
                     let mut worker: Option<Worker> = None;
-                    while refused.lock().expect("the refusal lock").is_none() {
+                    let refusing = || refused.lock().expect("the refusal lock").is_some();
+                    while !refusing() {
                         let next = jobs.lock().expect("the jobs lock").pop_front();
-                        let Some(job) = next else { break };
-                        match prepare(config, &mut worker, &job) {
-                            Ok(None) => {}
-                            Ok(Some(warning)) => tell(Progress::Warning(&warning)),
-                            Err(error) => *refused.lock().expect("the refusal lock") = Some(error),
+                        let Some(task_jobs) = next else { break };
+                        for job in &task_jobs {
+                            match prepare(config, &mut worker, job) {
+                                Ok(None) => {}
+                                Ok(Some(warning)) => tell(Progress::Warning(&warning)),
+                                Err(error) => {
+                                    *refused.lock().expect("the refusal lock") = Some(error);
+                                    break;
+                                }
+                            }
                         }
                     }
                     worker

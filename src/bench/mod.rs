@@ -530,7 +530,8 @@ pub fn run(
                         .into_iter()
                         .map(|(stage, times)| (stage.to_owned(), statistics(times).0))
                         .collect(),
-                    emulated: matches!(built, Built::Method(u) if u.emulated()),
+                    // Every task method bench times runs through the emulated stages.
+                    emulated: matches!(built, Built::Method(_)),
                     geometry_left_out: matches!(built, Built::Method(u) if u.geometry_left_out()),
                     native_median_ms: None,
                 };

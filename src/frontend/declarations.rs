@@ -66,12 +66,9 @@ fn find_version_after(_text: &str, _offset: usize) -> Option<VersionLine> {
 /// The names of every `#extension NAME : behaviour` directive in the text.
 pub fn find_extensions(text: &str) -> Vec<String> {
     text.lines()
+        .filter(|line| super::lexer::directive_name(line) == Some("extension"))
         .filter_map(|line| {
-            let rest = line
-                .trim_start()
-                .strip_prefix('#')?
-                .trim_start()
-                .strip_prefix("extension")?;
+            let rest = line.split_once("extension")?.1;
             let name = rest.split(':').next()?.trim();
             (!name.is_empty()).then(|| name.to_owned())
         })

@@ -118,9 +118,19 @@ fn options() -> CompilerOptions {
 
 static WARM: OnceLock<Mutex<Option<std::thread::JoinHandle<()>>>> = OnceLock::new();
 
+/// Joins [`warm_up`]'s thread when dropped.
+pub struct WarmUp(());
+
+impl Drop for WarmUp {
+    fn drop(&mut self) {
+        finish_warm_up();
+    }
+}
+
 /// Builds glslang's built-in symbol tables (the first compile in a process pays for
-/// them) on a thread of its own, so that it overlaps with opening the GPU device.
-pub fn warm_up() {
+/// them) on a thread of its own, so that it overlaps with opening the GPU device. Keep the
+/// guard while the process may still exit early.
+pub fn warm_up() -> WarmUp {
     WARM.get_or_init(|| {
         let thread = std::thread::Builder::new()
             .name("shadergrade-glslang-warm-up".into())
@@ -138,12 +148,13 @@ pub fn warm_up() {
             .ok();
         Mutex::new(thread)
     });
+    WarmUp(())
 }
 
 /// Waits for [`warm_up`]'s thread: a process that exits while glslang is still building
 /// its tables crashes in glslang as the exit tears its statics down (a batch worker that
-/// got no job did, every time).
-pub fn finish_warm_up() {
+/// got no job did, 9 times in 10).
+fn finish_warm_up() {
     let thread = WARM
         .get()
         .and_then(|slot| slot.lock().ok().and_then(|mut t| t.take()));

@@ -265,10 +265,6 @@ pub struct Blessed {
     pub outcome: Result<usize, String>,
 }
 
-/// Renders each seeded bug with a hint of the task's corpus in `corpus_dir` (its cases over
-/// the reference in `reference_dir`) and writes the task's known mistakes under `root`,
-/// replacing those of the same expected images rendered from another corpus; with `prune`,
-/// also removes those rendered beside other expected images.
 /// Makes the known mistakes of `task` beside `expected` current in `root`: rendered from the
 /// reference and the corpus where they are missing or stale. Returns whether they are
 /// current then (not where the reference's rendering is not `expected`, say goldens
@@ -290,6 +286,10 @@ pub fn ensure_current(
     current()
 }
 
+/// Renders each seeded bug with a hint of the task's corpus in `corpus_dir` (its cases over
+/// the reference in `reference_dir`) and writes the task's known mistakes under `root`,
+/// replacing those of the same expected images rendered from another corpus; with `prune`,
+/// also removes those rendered beside other expected images.
 pub fn bless(
     grader: &Grader,
     task: &TaskSpec,

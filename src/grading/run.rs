@@ -87,6 +87,8 @@ pub struct Grader {
     /// time each other, and the plain variants of the student's stages then need not be
     /// compiled).
     pub time_methods: bool,
+    /// Held for the process's glslang warm-up, joined when the grader goes.
+    _warm_up: frontend::gl_rules::WarmUp,
     prepared: RefCell<HashMap<String, Rc<Prepared>>>,
     expected: RefCell<HashMap<(String, String), Rc<Rendering>>>,
     mistakes: RefCell<KnownMistakes>,
@@ -161,18 +163,12 @@ pub(crate) fn internal(message: impl Into<String>) -> Problem {
     Problem::new(ProblemKind::Internal, None, message)
 }
 
-impl Drop for Grader {
-    fn drop(&mut self) {
-        frontend::gl_rules::finish_warm_up();
-    }
-}
-
 impl Grader {
     pub fn new(backend: BackendChoice, data: GraderData) -> Result<Grader, DeviceError> {
         let started = Instant::now();
         // glslang's first compile builds its built-in tables: overlap it with the device.
-        frontend::gl_rules::warm_up();
-        let gpu = Gpu::open(backend).inspect_err(|_| frontend::gl_rules::finish_warm_up())?;
+        let warm_up = frontend::gl_rules::warm_up();
+        let gpu = Gpu::open(backend)?;
         Ok(Grader {
             gpu,
             data,
@@ -184,6 +180,7 @@ impl Grader {
             prepared: RefCell::new(HashMap::new()),
             expected: RefCell::new(HashMap::new()),
             mistakes: RefCell::new(HashMap::new()),
+            _warm_up: warm_up,
         })
     }
 
@@ -254,7 +251,7 @@ impl Grader {
 
     /// The prepared work of each of the task's scenes, in the task's order. Only the first
     /// scene times the six-pass baseline: the report compares the method in that scene.
-    fn prepared(&self, task: &TaskSpec) -> Result<Vec<Rc<Prepared>>, Problem> {
+    pub(crate) fn prepared(&self, task: &TaskSpec) -> Result<Vec<Rc<Prepared>>, Problem> {
         task.scenes
             .iter()
             .enumerate()

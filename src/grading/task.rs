@@ -177,11 +177,6 @@ impl TaskSpec {
             .implementation()
             .validate(&task)
             .map_err(error)?;
-        if task.bench.is_some() && task.method.layered().is_none() {
-            return Err(error(
-                "bench: the benchmark times layered methods (`kind = \"layered\"`)".into(),
-            ));
-        }
         for (name, spec) in [
             ("skybox", &task.surroundings.skybox),
             ("object", &task.surroundings.object),

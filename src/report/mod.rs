@@ -77,6 +77,19 @@ pub fn write_live_task_report(
     Ok(index)
 }
 
+/// Saves `image` as `images/NAME.png` in `dir`: the file, relative to `dir`, and the
+/// picture as written.
+fn save_picture(
+    dir: &Path,
+    name: &str,
+    image: &crate::compare::FloatImage,
+) -> Result<(String, image::RgbaImage), ReportError> {
+    let file = format!("images/{name}.png");
+    let picture = images::to_rgba8(image);
+    images::save_rgba8(&dir.join(&file), &picture).map_err(|e| write_error(&dir.join(&file), e))?;
+    Ok((file, picture))
+}
+
 fn write_report(
     result: &mut TaskResult,
     dir: &Path,
@@ -108,29 +121,21 @@ fn write_report(
         let stem = crate::grading::outcome::file_stem(&name);
         let mut files = crate::grading::outcome::ImageFiles::default();
         let save =
-            |suffix: &str, image: &crate::compare::FloatImage| -> Result<String, ReportError> {
-                let file = format!("images/{task}-{stem}-{suffix}.png");
-                images::save_png(&dir.join(&file), image)
-                    .map_err(|e| write_error(&dir.join(&file), e))?;
-                Ok(file)
-            };
+            |suffix: &str, image| save_picture(dir, &format!("{task}-{stem}-{suffix}"), image);
         let passed = result.images.get(index).is_some_and(|i| i.verdict.passed);
         let all = choice == Pictures::All || !passed;
         if all {
-            files.expected = save("expected", &pictures.expected)?;
+            files.expected = save("expected", &pictures.expected)?.0;
         }
         if let Some(actual) = &pictures.actual {
-            let file = format!("images/{task}-{stem}-actual.png");
-            let picture = images::to_rgba8(actual);
-            images::save_rgba8(&dir.join(&file), &picture)
-                .map_err(|e| write_error(&dir.join(&file), e))?;
+            let (file, picture) = save("actual", actual)?;
             if choice == Pictures::Failures {
                 drawn_pictures.push((file.clone(), picture));
             }
             files.actual = file;
         }
         if let (true, Some(difference)) = (all, &pictures.difference) {
-            files.difference = save("difference", difference)?;
+            files.difference = save("difference", difference)?.0;
         }
         if let Some(image) = result.images.get_mut(index) {
             if matches!(image.kind, crate::grading::outcome::ImageKind::Face(_)) {
@@ -167,10 +172,8 @@ fn write_report(
         ] {
             if let Some(pictures) = pictures {
                 let stem = crate::grading::outcome::file_stem(set);
-                let file = format!("images/{task}-{stem}-cube-{label}.png");
-                let picture = images::to_rgba8(&images::cube_cross(&pictures));
-                images::save_rgba8(&dir.join(&file), &picture)
-                    .map_err(|e| write_error(&dir.join(&file), e))?;
+                let name = format!("{task}-{stem}-cube-{label}");
+                let (file, picture) = save_picture(dir, &name, &images::cube_cross(&pictures))?;
                 if label == "actual" && choice == Pictures::Failures {
                     drawn_pictures.push((file.clone(), picture));
                 }

@@ -27,12 +27,7 @@ impl GradingMethod for EmulatedViews {
                 "program.geometry: `kind = \"emulated_views\"` draws through a geometry shader; name one".into(),
             );
         }
-        if !task.varyings.is_empty() {
-            return Err(
-                "[[varyings]] are graded through the emulated stages' cube maps: only for `kind = \"layered\"`".into(),
-            );
-        }
-        Ok(())
+        super::layered_only(task, "emulated_views")
     }
 
     fn prepare(
@@ -58,17 +53,14 @@ impl GradingMethod for EmulatedViews {
                 "an emulated-views program has a vertex, a geometry and a fragment shader",
             ));
         };
-        for scene in &task.scenes {
-            let spec = grader
-                .data
-                .scene(scene)
-                .map_err(|e| internal(e.to_string()))?;
-            let central = spec.central.as_ref().ok_or_else(|| {
+        // The task's scenes, prepared once per session (and before any build by grading).
+        for (name, prepared) in task.scenes.iter().zip(grader.prepared(task)?) {
+            let central = prepared.scene.central.as_ref().ok_or_else(|| {
                 internal(format!(
-                    "scene {scene} has no central object for the program to draw"
+                    "scene {name} has no central object for the program to draw"
                 ))
             })?;
-            super::check_input(task, geometry, central.mesh.corners())?;
+            super::check_input(task, geometry, central.mesh.corners)?;
         }
         let program = EmulatedProgram::new(
             &grader.gpu,

@@ -396,10 +396,6 @@ impl TimedUpdate for LayeredUpdate {
             .map(|_| ())
     }
 
-    fn emulated(&self) -> bool {
-        true
-    }
-
     fn geometry_left_out(&self) -> bool {
         self.0.passes_through()
     }

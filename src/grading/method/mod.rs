@@ -50,17 +50,28 @@ impl Method {
     }
 }
 
-/// A method that draws the program natively has no geometry stage, and no varying checks
-/// (they are drawn through the emulated stages).
+/// A method that draws the program natively has no geometry stage, and none of what only a
+/// layered task has.
 fn native_program_only(task: &TaskSpec, kind: &str) -> Result<(), String> {
     if task.program.geometry.is_some() {
         return Err(format!(
             "program.geometry: `kind = \"{kind}\"` draws the program natively, without a geometry stage; a program with a geometry shader is graded by `layered` or `emulated_views`"
         ));
     }
+    layered_only(task, kind)
+}
+
+/// What only a layered task has: `[[varyings]]` (drawn into its cube map through the
+/// emulated stages) and a `bench` name (the benchmark times layered updates).
+fn layered_only(task: &TaskSpec, kind: &str) -> Result<(), String> {
     if !task.varyings.is_empty() {
         return Err(format!(
             "[[varyings]] are graded through the emulated stages: only for `kind = \"layered\"`, not `{kind}`"
+        ));
+    }
+    if task.bench.is_some() {
+        return Err(format!(
+            "bench: the benchmark times layered methods (`kind = \"layered\"`), not `{kind}`"
         ));
     }
     Ok(())
@@ -201,9 +212,6 @@ pub trait TimedUpdate {
         draw: TimedDraw<'a>,
         clock: Option<&mut crate::render::clock::StageClock>,
     ) -> Result<(), BindError>;
-
-    /// Whether the update runs through the emulated stages.
-    fn emulated(&self) -> bool;
 
     /// Whether it leaves a pass-through geometry shader out of plain updates.
     fn geometry_left_out(&self) -> bool;

@@ -504,29 +504,29 @@ pub const ASSEMBLY_RANGE: u32 = 16;
 /// and the layer come from it, as in GL. A plain update reads the vertices' [code
 /// words](vertex_code) and keeps only the triangles not wholly outside the clip volume; an
 /// inspected one reads the records themselves and keeps every triangle, flagged, with its
-/// layer as written.
-pub fn assembly_shader(record: &Record, inspect: bool) -> String {
-    let (input, classify) = if inspect {
-        (
-            AssemblyInput::Records,
-            format!(
-                "uint layer = _sg_vs_layers[c];
+/// layer as written. `input` says which, or a plain update from [packed](VertexCodes::Packed)
+/// code words (see [`packed_assembly_shader`]); the stage's bindings are `input`'s.
+pub(super) fn assembly_shader(record: &Record, input: AssemblyInput) -> String {
+    let inspect = match input {
+        AssemblyInput::PackedCodes => return packed_assembly_shader(),
+        AssemblyInput::Records => true,
+        AssemblyInput::Codes => false,
+    };
+    let classify = if inspect {
+        format!(
+            "uint layer = _sg_vs_layers[c];
         vec4 pa = _sg_vs_out[a * {stride4}u + {position4}u];
         vec4 pb = _sg_vs_out[b * {stride4}u + {position4}u];
         vec4 pc = _sg_vs_out[c * {stride4}u + {position4}u];
         bool culled = (_sg_outcode(pa) & _sg_outcode(pb) & _sg_outcode(pc)) != 0u;",
-                stride4 = record.stride / 4,
-                position4 = POSITION_OFFSET / 4,
-            ),
+            stride4 = record.stride / 4,
+            position4 = POSITION_OFFSET / 4,
         )
     } else {
-        (
-            AssemblyInput::Codes,
-            "uint code = _sg_vs_codes[c];
+        "uint code = _sg_vs_codes[c];
         uint layer = code >> 6u;
         bool culled = (_sg_vs_codes[a] & _sg_vs_codes[b] & code & 63u) != 0u;"
-                .to_owned(),
-        )
+            .to_owned()
     };
     let bindings = bindings::declarations(bindings::assembly_slots(input).numbered(), "\n");
     format!(
@@ -569,7 +569,7 @@ void main() {{
 /// (instance, range), numbered instance by instance so that GL's order is the groups'.
 /// The mesh's indices and the vertices' codes are loaded once for all instances. It covers
 /// the whole draw in one dispatch; a draw split into chunks is assembled from the records.
-pub fn packed_assembly_shader() -> String {
+fn packed_assembly_shader() -> String {
     // Each instance written out with its constant component and shift, so that its
     // counters are registers rather than an array indexed per lane.
     let instances: String = (0..PACKED_INSTANCES)

@@ -451,22 +451,12 @@ pub(super) fn assembly_part(
     let variants = Variants::build(
         updates,
         |inspect: bool| -> Result<ComputeStage, ProgramError> {
-            let (text, input) = if !inspect && codes == VertexCodes::Packed {
-                (
-                    generate::packed_assembly_shader(),
-                    AssemblyInput::PackedCodes,
-                )
-            } else if inspect {
-                (
-                    generate::assembly_shader(vertex_record, true),
-                    AssemblyInput::Records,
-                )
-            } else {
-                (
-                    generate::assembly_shader(vertex_record, false),
-                    AssemblyInput::Codes,
-                )
+            let input = match (inspect, codes) {
+                (true, _) => AssemblyInput::Records,
+                (false, VertexCodes::Packed) => AssemblyInput::PackedCodes,
+                (false, _) => AssemblyInput::Codes,
             };
+            let text = generate::assembly_shader(vertex_record, input);
             let module = generated_module(naga::ShaderStage::Compute, &text, "primitive assembly")?;
             ComputeStage::new(
                 gpu,
