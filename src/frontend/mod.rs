@@ -806,11 +806,8 @@ pub fn guarded<T: Send + 'static>(
 /// Validates one file on its own, as `grade validate` does: the stage from the file name,
 /// locations and bindings in declaration order.
 pub fn validate_file(path: &Path, limits: &InputLimits) -> Result<CompiledShader, FrontendError> {
-    let stage = Stage::from_path(path).ok_or_else(|| FrontendError::UnknownStage {
-        path: path.display().to_string(),
-    })?;
-    let file = read_source(path, limits)?;
-    validate_source(file, stage, limits)
+    let read = read_stage(path, true, limits)?;
+    validate_source(read.file, read.stage, limits)
 }
 
 /// Validates text already read, in a guarded thread.
