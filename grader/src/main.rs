@@ -872,6 +872,8 @@ fn kit(
 
 /// The known mistakes a kit carries beside its goldens: rendered where they are missing or
 /// stale (with the reference solutions and the corpus at hand), and only the goldens' own.
+/// Goldens blessed on another device are not this device's pixels; where the reference
+/// here passes against them, the mistakes are rendered here beside them.
 fn known_mistakes_for_kit(data: &GraderData) -> Result<shadergrade::batch::kit::KeptMistakes> {
     use shadergrade::grading::mistakes;
     let (Some(reference), Some(corpus)) = (data.default_reference_dir(), data.default_corpus_dir())
@@ -884,12 +886,18 @@ fn known_mistakes_for_kit(data: &GraderData) -> Result<shadergrade::batch::kit::
         Grader::new(Default::default(), data.clone()).context("cannot open a GPU device")?;
     let root = grader.goldens_root();
     for task in data.tasks()? {
-        let goldens = grader
-            .load_goldens(&task)
-            .map_err(|p| anyhow::anyhow!("{}: {}", task.name, p.message))?;
-        let corpus = corpus.join(&task.name);
-        if !mistakes::ensure_current(&grader, &task, &goldens, (&reference, &corpus), &root)? {
-            eprintln!("warning: {}: the goldens are not the reference's rendering here; run `grade bless {}`: the kit names no mistake for it", task.name, task.name);
+        let problem = |p: shadergrade::grading::outcome::Problem| {
+            anyhow::anyhow!("{}: {}", task.name, p.message)
+        };
+        let goldens = grader.load_goldens(&task).map_err(problem)?;
+        let rendering = grader
+            .reference_rendering(&task, &reference)
+            .map_err(problem)?;
+        if mistakes::same_pictures(&task, &rendering.images, &goldens) {
+            let corpus = corpus.join(&task.name);
+            mistakes::ensure_current(&grader, &task, &goldens, (&reference, &corpus), &root)?;
+        } else {
+            eprintln!("warning: {}: the reference in {} does not pass against the goldens; run `grade bless {}`: the kit names no mistake for it", task.name, reference.display(), task.name);
         }
         kept.insert(task.name.clone(), mistakes::fingerprint(&goldens));
     }

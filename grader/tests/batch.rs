@@ -221,21 +221,55 @@ fn a_hostile_class_is_graded_to_the_end() {
         .contains("honest,10.00"));
 }
 
+/// A checkout as a fresh clone has it: the data without the known mistakes (a cache, not
+/// committed), the reference solutions and the corpus beside it.
+#[cfg(unix)]
+fn fresh_checkout(base: &Path) -> PathBuf {
+    fn copy_without_mistakes(from: &Path, to: &Path) {
+        std::fs::create_dir_all(to).unwrap();
+        for entry in std::fs::read_dir(from).unwrap() {
+            let path = entry.unwrap().path();
+            let target = to.join(path.file_name().unwrap());
+            if path.is_dir() && path.file_name().is_some_and(|n| n != "mistakes") {
+                copy_without_mistakes(&path, &target);
+            } else if path.is_file() {
+                std::fs::copy(&path, &target).unwrap();
+            }
+        }
+    }
+    let checkout = base.join("checkout");
+    copy_without_mistakes(&root().join("grader"), &checkout.join("grader"));
+    std::fs::create_dir_all(checkout.join("tests")).unwrap();
+    std::os::unix::fs::symlink(
+        root().join("reference_shaders"),
+        checkout.join("reference_shaders"),
+    )
+    .unwrap();
+    std::os::unix::fs::symlink(
+        root().join("tests/fidelity"),
+        checkout.join("tests/fidelity"),
+    )
+    .unwrap();
+    checkout
+}
+
+#[cfg(unix)]
 #[test]
 fn the_kit_has_no_solutions() {
-    let out = scratch("kit").join("kit");
+    let base = scratch("kit");
+    let out = base.join("kit");
+    // Goldens blessed on another device than this one's automatic choice still get their
+    // known mistakes, rendered here.
+    let checkout = fresh_checkout(&base);
     let output = Command::new(env!("CARGO_BIN_EXE_grade"))
-        .current_dir(root())
+        .current_dir(&checkout)
         .arg("kit")
         .arg(&out)
         .output()
         .unwrap();
-    assert_eq!(
-        output.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("warning"), "{stderr}");
     assert!(out
         .join("student_shaders/reflection_fragment.glsl")
         .is_file());
@@ -248,10 +282,12 @@ fn the_kit_has_no_solutions() {
     assert_ne!(skeleton, solution);
     assert!(!out.join("reference_shaders").exists());
     // The known mistakes go with the goldens: those of the goldens, and no other.
-    let mistakes: Vec<_> = std::fs::read_dir(out.join("grader/goldens/task1/mistakes"))
-        .unwrap()
-        .collect();
-    assert_eq!(mistakes.len(), 1, "{mistakes:?}");
+    for task in std::fs::read_dir(out.join("grader/goldens")).unwrap() {
+        let mistakes: Vec<_> = std::fs::read_dir(task.unwrap().path().join("mistakes"))
+            .unwrap()
+            .collect();
+        assert_eq!(mistakes.len(), 1, "{mistakes:?}");
+    }
     // The kit grades on its own, against its goldens.
     let graded = Command::new(env!("CARGO_BIN_EXE_grade"))
         .current_dir(&out)

@@ -266,24 +266,36 @@ pub struct Blessed {
 }
 
 /// Makes the known mistakes of `task` beside `expected` current in `root`: rendered from the
-/// reference and the corpus where they are missing or stale. Returns whether they are
-/// current then (not where the reference's rendering is not `expected`, say goldens
-/// blessed on another device).
+/// reference and the corpus where they are missing or stale. `expected` is the reference's
+/// rendering here, or goldens it matches (see [`same_pictures`]) that were blessed on
+/// another device: the mistakes are rendered here and compared with `expected`, so that
+/// they are kept under its fingerprint, where a grading against it looks.
 pub fn ensure_current(
     grader: &Grader,
     task: &TaskSpec,
     expected: &[Rendered],
     (reference_dir, corpus_dir): (&Path, &Path),
     root: &Path,
-) -> Result<bool, MistakeError> {
+) -> Result<(), MistakeError> {
     let fingerprint = fingerprint(expected);
     let corpus = corpus_fingerprint(corpus_dir);
-    let current = || load(root, &task.name, &fingerprint, Some(&corpus)).map(|m| m.is_some());
-    if current()? {
-        return Ok(true);
+    if load(root, &task.name, &fingerprint, Some(&corpus))?.is_none() {
+        bless_beside(
+            grader,
+            task,
+            expected,
+            (reference_dir, corpus_dir),
+            root,
+            false,
+        )?;
     }
-    bless(grader, task, reference_dir, corpus_dir, root, false)?;
-    current()
+    Ok(())
+}
+
+/// Whether every image of `rendering` passes against `expected`'s by the task's thresholds
+/// (a reference's rendering on this device against goldens blessed on another, say).
+pub fn same_pictures(task: &TaskSpec, rendering: &[Rendered], expected: &[Rendered]) -> bool {
+    rendering.len() == expected.len() && changed_images(task, rendering, expected).is_empty()
 }
 
 /// Renders each seeded bug with a hint of the task's corpus in `corpus_dir` (its cases over
@@ -304,8 +316,27 @@ pub fn bless(
             path: reference_dir.display().to_string(),
             message: p.message,
         })?;
+    bless_beside(
+        grader,
+        task,
+        &expected.images,
+        (reference_dir, corpus_dir),
+        root,
+        prune,
+    )
+}
+
+/// [`bless`] beside `expected`, the reference's rendering or goldens it matches.
+fn bless_beside(
+    grader: &Grader,
+    task: &TaskSpec,
+    expected: &[Rendered],
+    (reference_dir, corpus_dir): (&Path, &Path),
+    root: &Path,
+    prune: bool,
+) -> Result<Vec<Blessed>, MistakeError> {
     let mut index = Index {
-        expected: fingerprint(&expected.images),
+        expected: fingerprint(expected),
         corpus: corpus_fingerprint(corpus_dir),
         mistake: Vec::new(),
     };
@@ -322,7 +353,7 @@ pub fn bless(
         grader,
         task,
         (reference_dir, corpus_dir),
-        &expected.images,
+        expected,
         (&staging, &fresh),
         &mut index,
     );
