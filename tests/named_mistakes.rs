@@ -10,6 +10,9 @@ use std::path::PathBuf;
 use shadergrade::grading::{corpus, Expected, Grader, GraderData, Status};
 use shadergrade::render::BackendChoice;
 
+#[path = "common/fresh_checkout.rs"]
+mod fresh_checkout;
+
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -74,4 +77,38 @@ fn mistakes_written_in_another_style_are_named_by_their_pictures() {
     }
     let _ = std::fs::remove_dir_all(&staging);
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// A checkout as a fresh clone has it (the known mistakes are a cache, not committed),
+/// graded against the committed goldens on both backends: goldens blessed on one device
+/// are not another's pixels, and the mistakes are rendered on this one beside them.
+#[cfg(unix)]
+#[test]
+fn a_mistake_is_named_against_goldens_without_a_cache() {
+    let base = std::env::temp_dir().join(format!("shadergrade-fresh-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let case = root().join("tests/fidelity/task1/bug_mix_reversed");
+    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+        let checkout = fresh_checkout::fresh_checkout(&base.join(backend.to_string()), &root());
+        let data = GraderData::locate(Some(&checkout.join("grader"))).unwrap();
+        let grader = Grader::new(backend, data).unwrap();
+        let task = grader.data.task("task1").unwrap();
+        let dir = corpus::stage_case(
+            &task,
+            &case,
+            &root().join("reference_shaders"),
+            &base.join(format!("staged-{backend}")),
+        )
+        .unwrap();
+        let result = grader.grade(&task, &dir, &Expected::Goldens);
+        let named: Vec<&str> = result.mistakes.iter().map(|m| m.name.as_str()).collect();
+        assert_eq!(
+            result.status,
+            Status::Failed,
+            "{backend}: {}",
+            result.summary
+        );
+        assert_eq!(named, ["bug_mix_reversed"], "{backend}: {}", result.summary);
+    }
+    let _ = std::fs::remove_dir_all(&base);
 }

@@ -713,6 +713,7 @@ fn batch(args: &BatchArgs) -> Result<Outcome> {
         worker: std::env::current_exe()?,
         worker_args,
         expected,
+        mistakes_over: reference.clone().or_else(|| data.default_reference_dir()),
         reference,
         rubric,
         max_file_bytes: InputLimits::default().max_file_bytes as u64,
@@ -782,8 +783,9 @@ fn worker(args: &WorkerArgs) -> Result<Outcome> {
                 prepare_task(&grader, &rubric.apply(&spec), reference, &args.expected)
             }
             WorkerJob::KnownMistakes { reference, .. } => {
-                match grader.prepare_known_mistakes(&rubric.apply(&spec), reference) {
-                    Ok(()) => Answer::Done,
+                match grader.prepare_known_mistakes(&rubric.apply(&spec), reference, &expected) {
+                    Ok(true) => Answer::Done,
+                    Ok(false) => Answer::Failed(stale_goldens(&spec, reference)),
                     Err(error) => Answer::Failed(error.to_string()),
                 }
             }
@@ -872,11 +874,9 @@ fn kit(
 
 /// The known mistakes a kit carries beside its goldens: rendered where they are missing or
 /// stale (with the reference solutions and the corpus at hand), and only the goldens' own.
-/// Goldens blessed on another device are not this device's pixels; where the reference
-/// here passes against them, the mistakes are rendered here beside them.
 fn known_mistakes_for_kit(data: &GraderData) -> Result<shadergrade::batch::kit::KeptMistakes> {
     use shadergrade::grading::mistakes;
-    let (Some(reference), Some(corpus)) = (data.default_reference_dir(), data.default_corpus_dir())
+    let (Some(reference), Some(_)) = (data.default_reference_dir(), data.default_corpus_dir())
     else {
         eprintln!("warning: no reference solutions or fidelity corpus beside {}: the kit carries the known mistakes already rendered, if any", data.root.display());
         return Ok(None);
@@ -884,24 +884,29 @@ fn known_mistakes_for_kit(data: &GraderData) -> Result<shadergrade::batch::kit::
     let mut kept = std::collections::BTreeMap::new();
     let grader =
         Grader::new(Default::default(), data.clone()).context("cannot open a GPU device")?;
-    let root = grader.goldens_root();
     for task in data.tasks()? {
-        let problem = |p: shadergrade::grading::outcome::Problem| {
-            anyhow::anyhow!("{}: {}", task.name, p.message)
-        };
-        let goldens = grader.load_goldens(&task).map_err(problem)?;
-        let rendering = grader
-            .reference_rendering(&task, &reference)
-            .map_err(problem)?;
-        if mistakes::same_pictures(&task, &rendering.images, &goldens) {
-            let corpus = corpus.join(&task.name);
-            mistakes::ensure_current(&grader, &task, &goldens, (&reference, &corpus), &root)?;
-        } else {
-            eprintln!("warning: {}: the reference in {} does not pass against the goldens; run `grade bless {}`: the kit names no mistake for it", task.name, reference.display(), task.name);
+        if !grader.prepare_known_mistakes(&task, &reference, &Expected::Goldens)? {
+            eprintln!(
+                "warning: {}: {}: the kit names no mistake for it",
+                task.name,
+                stale_goldens(&task, &reference)
+            );
         }
+        let goldens = grader
+            .load_goldens(&task)
+            .map_err(|p| anyhow::anyhow!("{}: {}", task.name, p.message))?;
         kept.insert(task.name.clone(), mistakes::fingerprint(&goldens));
     }
     Ok(Some(kept))
+}
+
+/// Why no known mistake goes beside goldens the reference does not pass against.
+fn stale_goldens(task: &TaskSpec, reference: &Path) -> String {
+    format!(
+        "the reference in {} does not pass against the goldens (run `grade bless {}`)",
+        reference.display(),
+        task.name
+    )
 }
 
 fn study(args: &StudyArgs) -> Result<Outcome> {

@@ -7,6 +7,8 @@ use std::process::Command;
 use std::time::Instant;
 
 mod common;
+#[path = "../../tests/common/fresh_checkout.rs"]
+mod fresh_checkout;
 use common::{copy_shaders, root};
 
 fn scratch(name: &str) -> PathBuf {
@@ -221,38 +223,6 @@ fn a_hostile_class_is_graded_to_the_end() {
         .contains("honest,10.00"));
 }
 
-/// A checkout as a fresh clone has it: the data without the known mistakes (a cache, not
-/// committed), the reference solutions and the corpus beside it.
-#[cfg(unix)]
-fn fresh_checkout(base: &Path) -> PathBuf {
-    fn copy_without_mistakes(from: &Path, to: &Path) {
-        std::fs::create_dir_all(to).unwrap();
-        for entry in std::fs::read_dir(from).unwrap() {
-            let path = entry.unwrap().path();
-            let target = to.join(path.file_name().unwrap());
-            if path.is_dir() && path.file_name().is_some_and(|n| n != "mistakes") {
-                copy_without_mistakes(&path, &target);
-            } else if path.is_file() {
-                std::fs::copy(&path, &target).unwrap();
-            }
-        }
-    }
-    let checkout = base.join("checkout");
-    copy_without_mistakes(&root().join("grader"), &checkout.join("grader"));
-    std::fs::create_dir_all(checkout.join("tests")).unwrap();
-    std::os::unix::fs::symlink(
-        root().join("reference_shaders"),
-        checkout.join("reference_shaders"),
-    )
-    .unwrap();
-    std::os::unix::fs::symlink(
-        root().join("tests/fidelity"),
-        checkout.join("tests/fidelity"),
-    )
-    .unwrap();
-    checkout
-}
-
 #[cfg(unix)]
 #[test]
 fn the_kit_has_no_solutions() {
@@ -260,7 +230,7 @@ fn the_kit_has_no_solutions() {
     let out = base.join("kit");
     // Goldens blessed on another device than this one's automatic choice still get their
     // known mistakes, rendered here.
-    let checkout = fresh_checkout(&base);
+    let checkout = fresh_checkout::fresh_checkout(&base, &root());
     let output = Command::new(env!("CARGO_BIN_EXE_grade"))
         .current_dir(&checkout)
         .arg("kit")

@@ -105,6 +105,10 @@ pub struct BatchConfig {
     /// The reference solutions the workers render the expected images from, into
     /// `expected`, before they grade; None where `expected` holds the goldens.
     pub reference: Option<PathBuf>,
+    /// The reference solutions the workers render the known mistakes over, beside the
+    /// expected images, before they grade: `reference`, or beside the goldens the
+    /// checkout's reference solutions where there are; None: those already rendered.
+    pub mistakes_over: Option<PathBuf>,
     pub rubric: rubric::Rubric,
     pub max_file_bytes: u64,
     /// The class overview's minijinja template.
@@ -551,7 +555,8 @@ fn plan_jobs(
 
 /// Grades the queue on `config.jobs` threads, each with a worker process of its own;
 /// returns the records in the order they finished. Where the expected images come from
-/// the reference, the workers first render them, each a share of the tasks, and none
+/// the reference, the workers first render them, each a share of the tasks, then the known
+/// mistakes beside them (beside the goldens too, where the reference is at hand), and none
 /// grades before all are rendered.
 fn grade_queue(
     config: &BatchConfig,
@@ -563,23 +568,26 @@ fn grade_queue(
     let tell = |event: Progress<'_>| (progress.lock().expect("the progress lock"))(event);
     // Each task to grade: its expected images from the reference, then its known mistakes,
     // in one worker, which renders the reference once for both.
-    let mut preparations = Vec::new();
-    if let Some(reference) = &config.reference {
-        let tasks = config
-            .tasks
-            .iter()
-            .filter(|task| queue.iter().any(|job| job.task.name == task.name));
-        preparations.extend(tasks.map(|task| {
-            let (task, reference) = (task.name.clone(), reference.clone());
-            [
-                WorkerJob::Prepare {
-                    task: task.clone(),
+    let preparations = config
+        .tasks
+        .iter()
+        .filter(|task| queue.iter().any(|job| job.task.name == task.name))
+        .map(|task| {
+            let expected = config.reference.iter().map(|reference| WorkerJob::Prepare {
+                task: task.name.clone(),
+                reference: reference.clone(),
+            });
+            let mistakes = config
+                .mistakes_over
+                .iter()
+                .map(|reference| WorkerJob::KnownMistakes {
+                    task: task.name.clone(),
                     reference: reference.clone(),
-                },
-                WorkerJob::KnownMistakes { task, reference },
-            ]
-        }));
-    }
+                });
+            expected.chain(mistakes).collect::<Vec<_>>()
+        })
+        .filter(|jobs| !jobs.is_empty())
+        .collect();
     // Two scopes, so that a thread that panics while preparing cannot leave the others
     // waiting for it: the workers the first one started go on to grade in the second.
     let (workers, refused) = prepare_all(config, preparations, &tell);
@@ -618,7 +626,7 @@ fn grade_queue(
 /// never a point, and is a warning). Returns each thread's worker, still running.
 fn prepare_all(
     config: &BatchConfig,
-    preparations: Vec<[WorkerJob; 2]>,
+    preparations: Vec<Vec<WorkerJob>>,
     tell: &(dyn Fn(Progress<'_>) + Sync),
 ) -> (Vec<Option<Worker>>, Option<BatchError>) {
     let jobs = Mutex::new(VecDeque::from(preparations));

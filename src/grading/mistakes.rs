@@ -2,7 +2,8 @@
 //! so that a student whose pictures are exactly a known mistake's reads its cause.
 //!
 //! They are a cache, not sources (a few megabytes per task): `grade bless` and `grade kit`
-//! write them, and a grading against the reference solutions writes them when they are
+//! write them, and a grading against the reference solutions (or against goldens the
+//! reference passes against here, blessed on another device) writes them when they are
 //! missing or stale. Stale means rendered for other expected images, or from another
 //! corpus: the folder is named by the [`fingerprint`] of the expected images they were
 //! rendered beside, so that they are invalidated with the expected images, and
@@ -42,6 +43,8 @@ pub enum MistakeError {
         "cannot render the known mistakes: the reference in {path} does not render: {message}"
     )]
     Render { path: String, message: String },
+    #[error("cannot read the expected images the known mistakes go beside: {message}")]
+    Expected { message: String },
     #[error("cannot stage the seeded bug {case}: {message}")]
     Stage { case: String, message: String },
     #[error(transparent)]

@@ -421,12 +421,21 @@ impl Grader {
                 .flatten()
             })
         };
+        // A batch's workers (goldens in a folder of their own) do not render them: the
+        // batch prepared them before any grading.
+        let reference = match expected {
+            Expected::Reference(reference) => Some(reference.clone()),
+            Expected::Goldens => self.data.default_reference_dir(),
+            Expected::GoldensIn(_) => None,
+        };
         let known = load()
             .or_else(|| {
-                let (Expected::Reference(reference), Some(corpus)) = (expected, &corpus) else {
+                let (Some(reference), Some(_)) = (reference, &corpus) else {
                     return None;
                 };
-                mistakes::bless(self, task, reference, corpus, &self.goldens_root(), false).ok()?;
+                self.prepare_known_mistakes(task, &reference, expected)
+                    .ok()
+                    .filter(|&current| current)?;
                 load()
             })
             .unwrap_or_default();
@@ -435,26 +444,43 @@ impl Grader {
         known
     }
 
-    /// Renders the task's known mistakes beside the goldens where they are missing or stale
-    /// for the reference in `reference` and the corpus beside the data (`grade batch` does
-    /// this once for its workers, which grade against a copy of the expected images).
+    /// Renders the task's known mistakes beside the expected images `beside` where they are
+    /// missing or stale, over the reference in `reference` and the corpus beside the data
+    /// (`grade batch` does this once for its workers, `grade kit` for its goldens). Goldens
+    /// blessed on another device are not this device's pixels: the mistakes are rendered
+    /// here beside them where the reference here passes against them. Returns false where
+    /// it does not (the goldens are stale): no mistake can be named beside them.
     pub fn prepare_known_mistakes(
         &self,
         task: &TaskSpec,
         reference: &Path,
-    ) -> Result<(), mistakes::MistakeError> {
+        beside: &Expected,
+    ) -> Result<bool, mistakes::MistakeError> {
         let Some(corpus) = self.data.default_corpus_dir().map(|c| c.join(&task.name)) else {
-            return Ok(());
+            return Ok(true);
         };
-        let expected = self.reference_rendering(task, reference).map_err(|p| {
+        let rendering = self.reference_rendering(task, reference).map_err(|p| {
             mistakes::MistakeError::Render {
                 path: reference.display().to_string(),
                 message: p.message,
             }
         })?;
+        let goldens = match beside {
+            Expected::Reference(_) => None,
+            Expected::Goldens => Some(self.load_goldens(task)),
+            Expected::GoldensIn(root) => Some(self.load_goldens_from(root, task)),
+        };
+        let goldens = goldens
+            .transpose()
+            .map_err(|p| mistakes::MistakeError::Expected { message: p.message })?;
+        let expected = match &goldens {
+            None => &rendering.images,
+            Some(goldens) if mistakes::same_pictures(task, &rendering.images, goldens) => goldens,
+            Some(_) => return Ok(false),
+        };
         let root = self.goldens_root();
-        mistakes::ensure_current(self, task, &expected.images, (reference, &corpus), &root)?;
-        Ok(())
+        mistakes::ensure_current(self, task, expected, (reference, &corpus), &root)?;
+        Ok(true)
     }
 
     /// The known mistakes a failed grading's pictures (`rendered`: the expected and the
