@@ -885,11 +885,16 @@ fn known_mistakes_for_kit(data: &GraderData) -> Result<shadergrade::batch::kit::
     let grader =
         Grader::new(Default::default(), data.clone()).context("cannot open a GPU device")?;
     for task in data.tasks()? {
-        if !grader.prepare_known_mistakes(&task, &reference, &Expected::Goldens)? {
+        // Without them the kit still grades: it only names no mistake.
+        let unnamed = match grader.prepare_known_mistakes(&task, &reference, &Expected::Goldens) {
+            Ok(true) => None,
+            Ok(false) => Some(stale_goldens(&task, &reference)),
+            Err(error) => Some(error.to_string()),
+        };
+        if let Some(why) = unnamed {
             eprintln!(
-                "warning: {}: {}: the kit names no mistake for it",
-                task.name,
-                stale_goldens(&task, &reference)
+                "warning: {}: {why}; the kit names no known mistake",
+                task.name
             );
         }
         let goldens = grader

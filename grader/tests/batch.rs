@@ -233,13 +233,18 @@ fn the_kit_has_no_solutions() {
     let checkout = fresh_checkout::fresh_checkout(&base, &root());
     let output = Command::new(env!("CARGO_BIN_EXE_grade"))
         .current_dir(&checkout)
+        .env_remove("WGPU_BACKEND")
         .arg("kit")
         .arg(&out)
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(0), "{stderr}");
-    assert!(!stderr.contains("warning"), "{stderr}");
+    // The grader's own warnings (a driver may print lines of its own).
+    assert!(
+        !stderr.lines().any(|l| l.starts_with("warning:")),
+        "{stderr}"
+    );
     assert!(out
         .join("student_shaders/reflection_fragment.glsl")
         .is_file());

@@ -701,7 +701,9 @@ fn prepare(
     if expected {
         Err(BatchError::Reference { task, message })
     } else {
-        Ok(Some(format!("{task}: no known mistakes: {message}")))
+        Ok(Some(format!(
+            "{task}: {message}; no known mistake is named"
+        )))
     }
 }
 

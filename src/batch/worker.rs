@@ -16,8 +16,9 @@ pub enum WorkerJob {
     /// `--expected` folder: once per task and class, before any grading, spread over the
     /// workers.
     Prepare { task: String, reference: PathBuf },
-    /// Bring a task's known mistakes up to date (rendered beside the goldens where they are
-    /// missing or stale), after its expected images.
+    /// Bring a task's known mistakes up to date beside the worker's `--expected` images (the
+    /// batch's rendering of the reference, or the goldens) where they are missing or stale,
+    /// after those images where the batch renders them.
     KnownMistakes { task: String, reference: PathBuf },
     /// Grade one submission's task.
     Grade(JobLine),

@@ -280,9 +280,7 @@ pub fn ensure_current(
     (reference_dir, corpus_dir): (&Path, &Path),
     root: &Path,
 ) -> Result<(), MistakeError> {
-    let fingerprint = fingerprint(expected);
-    let corpus = corpus_fingerprint(corpus_dir);
-    if load(root, &task.name, &fingerprint, Some(&corpus))?.is_none() {
+    if !current(root, task, expected, corpus_dir)? {
         bless_beside(
             grader,
             task,
@@ -293,6 +291,18 @@ pub fn ensure_current(
         )?;
     }
     Ok(())
+}
+
+/// Whether the known mistakes of `task` beside `expected` are in `root`, rendered from the
+/// corpus in `corpus_dir` as it is now.
+pub fn current(
+    root: &Path,
+    task: &TaskSpec,
+    expected: &[Rendered],
+    corpus_dir: &Path,
+) -> Result<bool, MistakeError> {
+    let corpus = corpus_fingerprint(corpus_dir);
+    Ok(load(root, &task.name, &fingerprint(expected), Some(&corpus))?.is_some())
 }
 
 /// Whether every image of `rendering` passes against `expected`'s by the task's thresholds

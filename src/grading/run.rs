@@ -459,26 +459,32 @@ impl Grader {
         let Some(corpus) = self.data.default_corpus_dir().map(|c| c.join(&task.name)) else {
             return Ok(true);
         };
+        let root = self.goldens_root();
+        let goldens = match beside {
+            Expected::Reference(_) => None,
+            Expected::Goldens => Some(self.load_goldens(task)),
+            Expected::GoldensIn(folder) => Some(self.load_goldens_from(folder, task)),
+        };
+        let goldens = goldens
+            .transpose()
+            .map_err(|p| mistakes::MistakeError::Expected { message: p.message })?;
+        // Current beside the goldens: nothing to render, whatever the reference does now.
+        if let Some(goldens) = &goldens {
+            if mistakes::current(&root, task, goldens, &corpus)? {
+                return Ok(true);
+            }
+        }
         let rendering = self.reference_rendering(task, reference).map_err(|p| {
             mistakes::MistakeError::Render {
                 path: reference.display().to_string(),
                 message: p.message,
             }
         })?;
-        let goldens = match beside {
-            Expected::Reference(_) => None,
-            Expected::Goldens => Some(self.load_goldens(task)),
-            Expected::GoldensIn(root) => Some(self.load_goldens_from(root, task)),
-        };
-        let goldens = goldens
-            .transpose()
-            .map_err(|p| mistakes::MistakeError::Expected { message: p.message })?;
         let expected = match &goldens {
             None => &rendering.images,
             Some(goldens) if mistakes::same_pictures(task, &rendering.images, goldens) => goldens,
             Some(_) => return Ok(false),
         };
-        let root = self.goldens_root();
         mistakes::ensure_current(self, task, expected, (reference, &corpus), &root)?;
         Ok(true)
     }
