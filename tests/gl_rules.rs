@@ -315,3 +315,62 @@ fn refused_cases_say_it_in_glsl_words() {
     }
     insta::assert_snapshot!("refused_cases", said);
 }
+
+#[derive(serde::Deserialize)]
+struct Probes {
+    probe: Vec<Probe>,
+}
+
+/// A small program of its own (tests/gl_rules/interface_probes.toml) on how the linker
+/// meets one stage's outputs with the next one's inputs, with Mesa's verdict.
+#[derive(serde::Deserialize)]
+struct Probe {
+    name: String,
+    mesa: String,
+    vertex: String,
+    geometry: Option<String>,
+    fragment: String,
+}
+
+#[test]
+fn interface_probes_get_mesas_verdict() {
+    use shadergrade::frontend::{self, InputLimits, SourceFile, Stage, StageFile};
+    let text =
+        std::fs::read_to_string(root().join("tests/gl_rules/interface_probes.toml")).unwrap();
+    let probes: Probes = toml::from_str(&text).unwrap();
+    let mut wrong = Vec::new();
+    for probe in &probes.probe {
+        let stages = [
+            (Stage::Vertex, Some(&probe.vertex)),
+            (Stage::Geometry, probe.geometry.as_ref()),
+            (Stage::Fragment, Some(&probe.fragment)),
+        ];
+        let files = stages
+            .into_iter()
+            .filter_map(|(stage, text)| {
+                let name = format!("{}_{stage}.glsl", probe.name);
+                Some(StageFile {
+                    file: SourceFile::new(name, text?.clone()),
+                    stage,
+                    student: true,
+                })
+            })
+            .collect();
+        let linked = frontend::parse_program(files, &InputLimits::default()).and_then(|parsed| {
+            let stages: Vec<_> = parsed.iter().collect();
+            shadergrade::render::program::link(&stages).map(|_| ())
+        });
+        let agrees = match (&linked, probe.mesa.as_str()) {
+            (Ok(()), "ok") => true,
+            (Err(error), mesa) if mesa != "ok" => error.is_student_error(),
+            _ => false,
+        };
+        if !agrees {
+            wrong.push(format!(
+                "{}: Mesa says {}, the grader {linked:?}",
+                probe.name, probe.mesa
+            ));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}

@@ -388,6 +388,8 @@ pub struct InterfaceBlock {
     pub name: String,
     pub instance: Option<String>,
     pub instance_is_array: bool,
+    /// The block's own `layout(location = N)`.
+    pub location: Option<u32>,
     pub declaration: Range<usize>,
     pub members: Vec<usize>,
 }
@@ -920,6 +922,10 @@ impl Declarations {
             name,
             instance,
             instance_is_array,
+            location: q
+                .layout
+                .value("location")
+                .and_then(|v| u32::try_from(v).ok()),
             declaration: range,
             members,
         });

@@ -607,8 +607,14 @@ fn link_diagnostics(stages: &[StageText<'_>], log: &str) -> Diagnostics {
 /// Mesa's preprocessor also joins a line ending in a backslash to the next in every
 /// version, where glslang refuses it before GLSL 4.20: the lines are joined for glslang,
 /// and as many empty lines follow the joined one, so every later line keeps its number.
+/// An extension glslang does not know is named as its equivalent ([`SAME_EXTENSIONS`]).
 fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
     let mut text = joined_continuations(&file.text);
+    for (drivers, glslangs) in SAME_EXTENSIONS {
+        if text.contains(drivers) {
+            text = text.replace(drivers, glslangs);
+        }
+    }
     if stage != Stage::Vertex {
         return text;
     }
@@ -647,6 +653,16 @@ fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
     }
     text
 }
+
+/// Extensions the lab's driver offers that glslang does not know, each with the one glslang
+/// knows that gives a shader the same (Mesa's llvmpipe offers both): AMD's lets a vertex
+/// shader write `gl_Layer`, as ARB's does (ARB's also gives `gl_ViewportIndex`, which no
+/// lab task draws with). The name is replaced for glslang (the directive's line keeps its
+/// number, and `#ifdef` finds the macro).
+const SAME_EXTENSIONS: [(&str, &str); 1] = [(
+    "GL_AMD_vertex_shader_layer",
+    "GL_ARB_shader_viewport_layer_array",
+)];
 
 /// `text` with each backslash-newline removed, and the newlines it removed put back after
 /// the end of the joined line.

@@ -14,6 +14,7 @@ pub mod diagnostic;
 pub mod geometry;
 pub mod gl_rules;
 pub mod inert;
+pub mod interfaces;
 pub mod lexer;
 pub mod limits;
 pub mod parse;
@@ -23,6 +24,7 @@ pub mod rewrite;
 pub mod source;
 pub mod splice;
 pub mod stage;
+pub mod streams;
 pub mod types;
 pub mod unroll;
 pub mod words;
@@ -397,54 +399,15 @@ fn parse_program_unguarded(
         .collect();
     let judged =
         gl_rules::check_program(&texts).map_err(|refused| refused_error(&files, refused))?;
+    let student: Vec<bool> = files.iter().map(|f| f.student).collect();
     let mut parsed = files
         .into_iter()
         .zip(judged.preprocessed)
         .map(|(f, preprocessed)| parse_accepted(f.file, f.stage, preprocessed, limits))
         .collect::<Result<Vec<_>, _>>()?;
-    link_by_location(&mut parsed);
+    interfaces::link_keys(&mut parsed);
+    interfaces::check(&parsed, &student)?;
     Ok(parsed)
-}
-
-/// GL links an input to the previous stage's output of the same `layout(location)`, whatever
-/// their names; the grader links by name, so such an input takes the output's name (its
-/// key) before anything links the stages. Stages are in pipeline order.
-fn link_by_location(stages: &mut [ParsedShader]) {
-    for next in 1..stages.len() {
-        let (before, after) = stages.split_at_mut(next);
-        let upstream = &before[next - 1];
-        let downstream = &mut after[0];
-        let outputs: Vec<(&str, Option<u32>)> = upstream
-            .declarations
-            .varyings(Direction::Out)
-            .map(|v| (v.key.as_str(), v.location))
-            .collect();
-        let mut renamed = Vec::new();
-        for input in downstream
-            .declarations
-            .varyings
-            .iter_mut()
-            .filter(|v| v.direction == Direction::In)
-        {
-            // Where both sides give a location, GL links by it, whatever the names.
-            let Some(location) = input.location else {
-                continue;
-            };
-            if let Some((key, _)) = outputs.iter().find(|(_, l)| *l == Some(location)) {
-                if *key != input.key {
-                    renamed.push((input.key.clone(), key.to_string()));
-                    input.key = key.to_string();
-                }
-            }
-        }
-        if let Some(geometry) = downstream.geometry.as_mut() {
-            for input in &mut geometry.inputs {
-                if let Some((_, key)) = renamed.iter().find(|(old, _)| *old == input.key) {
-                    input.key = key.clone();
-                }
-            }
-        }
-    }
 }
 
 /// What glslang's refusal means: the student's error, or the grader's own bug when a
@@ -500,6 +463,13 @@ fn parse_accepted(
         Ok(mut parsed) => {
             if let Some(diagnostic) = duplicate_block(&parsed) {
                 return Err(invalid(&parsed.file, vec![diagnostic]));
+            }
+            if stage == Stage::Geometry {
+                let output = parsed.geometry.as_ref().map(|g| g.output);
+                let constants = &parsed.declarations.constants;
+                if let Some(diagnostic) = streams::stream_rules(&parsed.unit, constants, output) {
+                    return Err(invalid(&parsed.file, vec![diagnostic]));
+                }
             }
             if let Some(diagnostic) = fall_through(&parsed) {
                 return Err(FrontendError::Unsupported(Diagnostics {

@@ -254,6 +254,9 @@ pub fn better_range(file: &SourceFile, message: &LogMessage) -> Option<Range<usi
     if text == "missing #endif" {
         return unclosed_if(file);
     }
+    if text.starts_with("block redeclaration has extra members") {
+        return extra_member(file, message.line?);
+    }
     let line = file.line_range(message.line?)?;
     let column = message.column?;
     let at = line.start + byte_column(&file.text[line.clone()], column);
@@ -397,6 +400,40 @@ fn clashing_member(file: &SourceFile, line: usize) -> Option<Range<usize>> {
             let offset = open + 1 + (member.as_ptr() as usize - body.as_ptr() as usize);
             let in_member = member.rfind(name)?;
             return Some(offset + in_member..offset + in_member + name.len());
+        }
+    }
+    None
+}
+
+/// The first member of the `gl_PerVertex` redeclared from `line` on that is not one of the
+/// block's built-in members (glslang points at the block's name).
+fn extra_member(file: &SourceFile, line: usize) -> Option<Range<usize>> {
+    const BUILT_IN: [&str; 4] = [
+        "gl_Position",
+        "gl_PointSize",
+        "gl_ClipDistance",
+        "gl_CullDistance",
+    ];
+    let start = file.line_range(line)?.start;
+    let tokens = super::lexer::tokens(&file.text);
+    let text = |t: &super::lexer::Token| &file.text[t.range.clone()];
+    let mut body = tokens
+        .iter()
+        .skip_while(|t| t.range.start < start)
+        .skip_while(|t| text(t) != "{")
+        .skip(1)
+        .take_while(|t| text(t) != "}");
+    let mut name = None;
+    for token in body.by_ref() {
+        match (token.kind, text(token)) {
+            (super::lexer::Kind::Word, _) => name = Some(token.range.clone()),
+            (_, ";") => match name.take() {
+                Some(member) if !BUILT_IN.contains(&&file.text[member.clone()]) => {
+                    return Some(member)
+                }
+                _ => {}
+            },
+            _ => {}
         }
     }
     None

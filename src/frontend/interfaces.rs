@@ -1,0 +1,344 @@
+//! How one stage's outputs meet the next stage's inputs, by the rules of the lab's driver
+//! (Mesa), which glslang's linker does not check for a desktop program:
+//!
+//! - an input block is found among the previous stage's output blocks by its
+//!   `layout(location)` where it has one, else by its block name, and an output block is
+//!   found so only by the same key: a block read with no such output does not link;
+//! - blocks that meet have the same members, in order, of the same types, with the same
+//!   `centroid` and `sample` (`flat` and `noperspective` may differ);
+//! - a plain output and the input it links to agree on `sample`;
+//! - a nameless output block's members link to the next stage's plain inputs of their
+//!   names (not the other way round), and an input with a location links to the output
+//!   with that location, whatever their names: such an input takes the output's key, by
+//!   which the grader links.
+//!
+//! Each verdict was checked natively: `tests/gl_rules/interface_probes.py`.
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use super::declarations::{Direction, InterfaceBlock, Varying};
+use super::diagnostic::{Diagnostic, Diagnostics};
+use super::{lexer, FrontendError, ParsedShader};
+
+/// Refuses, as OpenGL's linker does, the first pair of neighbouring stages whose blocks or
+/// `sample` qualifiers do not meet. `student` says which stages a student wrote: the
+/// diagnostic goes on the file of the pair where the fix belongs, a student's.
+pub fn check(stages: &[ParsedShader], student: &[bool]) -> Result<(), FrontendError> {
+    for next in 1..stages.len() {
+        let (producer, consumer) = (&stages[next - 1], &stages[next]);
+        let Some(mismatch) =
+            blocks_meet(producer, consumer).or_else(|| samples_agree(producer, consumer))
+        else {
+            continue;
+        };
+        let on_producer = mismatch
+            .on_producer
+            .filter(|_| student[next - 1] && (mismatch.at_producer || !student[next]));
+        let (shader, diagnostic) = match on_producer {
+            Some(diagnostic) => (producer, diagnostic),
+            None => (consumer, mismatch.on_consumer),
+        };
+        return Err(FrontendError::Unlinked(Diagnostics {
+            file: shader.file.clone(),
+            items: vec![diagnostic],
+        }));
+    }
+    Ok(())
+}
+
+/// Two stages that do not meet, said on the consumer's file, and where it can be said so on
+/// the producer's; `at_producer`: the producer's side is where it differs from the usual.
+struct Mismatch {
+    on_consumer: Diagnostic,
+    on_producer: Option<Diagnostic>,
+    at_producer: bool,
+}
+
+impl Mismatch {
+    fn on_consumer(diagnostic: Diagnostic) -> Self {
+        Mismatch {
+            on_consumer: diagnostic,
+            on_producer: None,
+            at_producer: false,
+        }
+    }
+}
+
+/// Where a block is looked for: its location, else its name.
+#[derive(PartialEq, Eq, Hash)]
+enum BlockKey<'a> {
+    Location(u32),
+    Name(&'a str),
+}
+
+fn key(block: &InterfaceBlock) -> BlockKey<'_> {
+    match block.location {
+        Some(location) => BlockKey::Location(location),
+        None => BlockKey::Name(&block.name),
+    }
+}
+
+fn blocks(shader: &ParsedShader, direction: Direction) -> impl Iterator<Item = &InterfaceBlock> {
+    shader
+        .declarations
+        .interface_blocks
+        .iter()
+        .filter(move |b| b.direction == direction)
+}
+
+fn members<'a>(shader: &'a ParsedShader, block: &InterfaceBlock) -> Vec<&'a Varying> {
+    block
+        .members
+        .iter()
+        .map(|&i| &shader.declarations.varyings[i])
+        .collect()
+}
+
+/// The first input block of `consumer` that does not meet `producer`'s outputs.
+fn blocks_meet(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Mismatch> {
+    let outputs: HashMap<BlockKey<'_>, &InterfaceBlock> = blocks(producer, Direction::Out)
+        .map(|b| (key(b), b))
+        .collect();
+    let (from, to) = (producer.stage, consumer.stage);
+    for input in blocks(consumer, Direction::In) {
+        let Some(output) = outputs.get(&key(input)) else {
+            if !is_read(consumer, input) {
+                continue;
+            }
+            let mut diagnostic = Diagnostic::error(format!(
+                "the {to} shader reads the block `{}`, which the {from} shader does not output",
+                input.name
+            ))
+            .with_primary(
+                input.declaration.clone(),
+                "no output block of the previous stage matches this",
+            );
+            let same_name = blocks(producer, Direction::Out).find(|b| b.name == input.name);
+            if let Some(output) = same_name {
+                diagnostic = diagnostic.with_note(format!(
+                    "an input block with `layout(location = N)` matches only an output block with the same location, and one without only one without (GLSL 4.50, section 4.4.1): this one has {}, the {from} shader's `{}` has {}; give both the same location, or neither",
+                    location_words(input.location),
+                    output.name,
+                    location_words(output.location)
+                ));
+            }
+            return Some(Mismatch::on_consumer(diagnostic));
+        };
+        if let Some(diagnostic) = members_differ(producer, output, consumer, input) {
+            return Some(Mismatch::on_consumer(diagnostic));
+        }
+    }
+    None
+}
+
+fn location_words(location: Option<u32>) -> String {
+    match location {
+        Some(n) => format!("`layout(location = {n})`"),
+        None => "no location".to_owned(),
+    }
+}
+
+/// Whether `consumer` reads the block anywhere outside its declaration: its instance's
+/// name, or for a nameless block one of its members' names.
+fn is_read(consumer: &ParsedShader, block: &InterfaceBlock) -> bool {
+    let text = &consumer.file.text;
+    let names: Vec<&str> = match &block.instance {
+        Some(instance) => vec![instance.as_str()],
+        None => members(consumer, block)
+            .iter()
+            .map(|m| member_name(m))
+            .collect(),
+    };
+    lexer::tokens(text)
+        .iter()
+        .any(|t| !overlaps(&t.range, &block.declaration) && names.contains(&&text[t.range.clone()]))
+}
+
+fn overlaps(a: &Range<usize>, b: &Range<usize>) -> bool {
+    a.start < b.end && b.start < a.end
+}
+
+fn member_name(member: &Varying) -> &str {
+    member.key.rsplit('.').next().unwrap_or(&member.key)
+}
+
+/// The qualifiers Mesa holds blocks that meet to.
+fn auxiliary(member: &Varying) -> Vec<&'static str> {
+    ["centroid", "sample"]
+        .into_iter()
+        .filter(|q| member.interpolation.contains(q))
+        .collect()
+}
+
+fn plain_type(member: &Varying) -> String {
+    member.type_text.split_whitespace().collect()
+}
+
+/// Where the input block `input` and the output block `output` it meets differ: the first
+/// member that differs, said on the consumer's file.
+fn members_differ(
+    producer: &ParsedShader,
+    output: &InterfaceBlock,
+    consumer: &ParsedShader,
+    input: &InterfaceBlock,
+) -> Option<Diagnostic> {
+    let (outs, ins) = (members(producer, output), members(consumer, input));
+    let note = "blocks of two stages that meet have the same members, in the same order, of the same types, with the same `centroid` and `sample` qualifiers (GLSL 4.50, section 4.3.9)";
+    let (from, to) = (producer.stage, consumer.stage);
+    let title = format!(
+        "the {to} shader's input block `{}` does not match the {from} shader's output block `{}`",
+        input.name, output.name
+    );
+    for (k, inside) in ins.iter().enumerate() {
+        let said = match outs.get(k) {
+            None => format!("the {from} shader's block has no member here"),
+            Some(out) if member_name(out) != member_name(inside) => {
+                format!("the {from} shader's block has `{}` here", member_name(out))
+            }
+            Some(out) if plain_type(out) != plain_type(inside) => {
+                format!(
+                    "the {from} shader's `{}` is a `{}`",
+                    member_name(out),
+                    out.type_text
+                )
+            }
+            Some(out) if auxiliary(out) != auxiliary(inside) => {
+                let words = |m: &Varying| match auxiliary(m).as_slice() {
+                    [] => "no `centroid` or `sample`".to_owned(),
+                    qualifiers => qualifiers
+                        .iter()
+                        .map(|q| format!("`{q}`"))
+                        .collect::<Vec<_>>()
+                        .join(" and "),
+                };
+                format!(
+                    "{} here, {} in the {from} shader",
+                    words(inside),
+                    words(out)
+                )
+            }
+            Some(_) => continue,
+        };
+        return Some(
+            Diagnostic::error(title)
+                .with_primary(inside.range.clone(), said)
+                .with_note(note),
+        );
+    }
+    (outs.len() > ins.len()).then(|| {
+        Diagnostic::error(title)
+            .with_primary(
+                input.declaration.clone(),
+                format!(
+                    "the {from} shader's block has {} members, this one {}",
+                    outs.len(),
+                    ins.len()
+                ),
+            )
+            .with_note(note)
+    })
+}
+
+/// The first plain input of `consumer` whose output in `producer` (by key) disagrees with
+/// it on `sample`; at the producer where its output is the one with `sample`.
+fn samples_agree(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Mismatch> {
+    let (from, to) = (producer.stage, consumer.stage);
+    let outputs: HashMap<&str, &Varying> = producer
+        .declarations
+        .varyings(Direction::Out)
+        .filter(|v| v.block.is_none())
+        .map(|v| (v.key.as_str(), v))
+        .collect();
+    consumer
+        .declarations
+        .varyings(Direction::In)
+        .filter(|v| v.block.is_none())
+        .find_map(|input| {
+            let output = outputs.get(input.key.as_str())?;
+            let sample = |v: &Varying| v.interpolation.contains(&"sample");
+            if sample(input) == sample(output) {
+                return None;
+            }
+            let title = format!(
+                "the {from} shader's output `{}` and the {to} shader's input disagree on `sample`",
+                input.key
+            );
+            let note = "an output and the input it links to are both `sample` or neither (the lab's OpenGL driver refuses the program otherwise)";
+            let (with, without) = if sample(input) { (to, from) } else { (from, to) };
+            let label = |side| {
+                if side == with {
+                    format!("`sample` here, not in the {without} shader")
+                } else {
+                    format!("no `sample` here, as in the {with} shader")
+                }
+            };
+            let said = |range: Range<usize>, side| {
+                Diagnostic::error(title.clone())
+                    .with_primary(range, label(side))
+                    .with_note(note)
+            };
+            Some(Mismatch {
+                on_consumer: said(input.range.clone(), to),
+                on_producer: Some(said(output.range.clone(), from)),
+                at_producer: sample(output),
+            })
+        })
+}
+
+/// Gives each input the key of the output it links to, where GL links them by other than
+/// the name the grader links by: an input with a location and the output with that
+/// location, and a plain input and the member of that name of a nameless output block.
+/// Stages are in pipeline order.
+pub fn link_keys(stages: &mut [ParsedShader]) {
+    for next in 1..stages.len() {
+        let (before, after) = stages.split_at_mut(next);
+        let upstream = &before[next - 1];
+        let downstream = &mut after[0];
+        let outputs: Vec<(&str, Option<u32>)> = upstream
+            .declarations
+            .varyings(Direction::Out)
+            .map(|v| (v.key.as_str(), v.location))
+            .collect();
+        let nameless: HashMap<&str, &str> = upstream
+            .declarations
+            .varyings(Direction::Out)
+            .filter(|v| {
+                v.block
+                    .is_some_and(|b| upstream.declarations.interface_blocks[b].instance.is_none())
+            })
+            .map(|v| (member_name(v), v.key.as_str()))
+            .collect();
+        let mut renamed = Vec::new();
+        for input in downstream
+            .declarations
+            .varyings
+            .iter_mut()
+            .filter(|v| v.direction == Direction::In)
+        {
+            let by_location = input
+                .location
+                .and_then(|location| outputs.iter().find(|(_, l)| *l == Some(location)))
+                .map(|(key, _)| *key);
+            let by_member = || {
+                let written = outputs.iter().any(|(key, _)| *key == input.key);
+                (input.block.is_none() && !written)
+                    .then(|| nameless.get(input.key.as_str()).copied())
+                    .flatten()
+            };
+            if let Some(key) = by_location.or_else(by_member) {
+                if key != input.key {
+                    renamed.push((input.key.clone(), key.to_owned()));
+                    input.key = key.to_owned();
+                }
+            }
+        }
+        if let Some(geometry) = downstream.geometry.as_mut() {
+            for input in &mut geometry.inputs {
+                if let Some((_, key)) = renamed.iter().find(|(old, _)| *old == input.key) {
+                    input.key = key.clone();
+                }
+            }
+        }
+    }
+}
