@@ -31,6 +31,8 @@ struct RuleCase {
     /// as the grader's limitation; `refuses`: a compile or link failure), and `why`.
     grader: Option<String>,
     why: Option<String>,
+    /// For an accepted case that draws other pictures than the reference: "wrong".
+    renders: Option<String>,
 }
 
 #[derive(serde::Deserialize)]
@@ -130,8 +132,15 @@ fn mesas_verdict(case: &RuleCase, result: &TaskResult) -> Option<String> {
         .find(|p| matches!(p.kind, ProblemKind::Compile | ProblemKind::Link));
     if case.expect == "ok" {
         // Accepted by OpenGL: graded on its pictures, never refused or left ungraded.
+        // A correct solution in a form that looks suspicious passes; one that draws other
+        // pictures (`renders = "wrong"`) fails on them, never on GL's rules.
+        let drawn = match case.renders.as_deref() {
+            None => Status::Passed,
+            Some("wrong") => Status::Failed,
+            Some(other) => panic!("{}: unknown `renders = \"{other}\"`", case.name),
+        };
         return match (refused, result.status) {
-            (None, Status::Passed | Status::Failed) => None,
+            (None, status) if status == drawn => None,
             _ => Some(format!(
                 "OpenGL accepts it, but: {:?}: {}",
                 result.status, result.summary
@@ -173,8 +182,17 @@ fn mesas_verdict(case: &RuleCase, result: &TaskResult) -> Option<String> {
 }
 
 #[test]
-fn every_case_gets_mesas_verdict() {
-    let grader = grader(BackendChoice::Vulkan);
+fn every_case_gets_mesas_verdict_on_vulkan() {
+    rule_corpus(BackendChoice::Vulkan);
+}
+
+#[test]
+fn every_case_gets_mesas_verdict_on_gl() {
+    rule_corpus(BackendChoice::Gl);
+}
+
+fn rule_corpus(backend: BackendChoice) {
+    let grader = grader(backend);
     let folder = root().join("tests/gl_rules");
     let text = std::fs::read_to_string(folder.join("cases.toml")).unwrap();
     let cases: RuleCases = toml::from_str(&text).unwrap();
