@@ -22,9 +22,9 @@ use super::diagnostic::{Diagnostic, Diagnostics};
 use super::{lexer, FrontendError, ParsedShader};
 
 /// Refuses, as OpenGL's linker does, the first pair of neighbouring stages whose blocks or
-/// `sample` qualifiers do not meet. `student` says which stages a student wrote: the
-/// diagnostic goes on the file of the pair where the fix belongs, a student's.
-pub fn check(stages: &[ParsedShader], student: &[bool]) -> Result<(), FrontendError> {
+/// `sample` qualifiers do not meet; the diagnostic goes on the file of the pair where the
+/// fix belongs, a student's.
+pub fn check(stages: &[ParsedShader]) -> Result<(), FrontendError> {
     for next in 1..stages.len() {
         let (producer, consumer) = (&stages[next - 1], &stages[next]);
         let Some(mismatch) =
@@ -34,7 +34,7 @@ pub fn check(stages: &[ParsedShader], student: &[bool]) -> Result<(), FrontendEr
         };
         let on_producer = mismatch
             .on_producer
-            .filter(|_| student[next - 1] && (mismatch.at_producer || !student[next]));
+            .filter(|_| producer.student && (mismatch.at_producer || !consumer.student));
         let (shader, diagnostic) = match on_producer {
             Some(diagnostic) => (producer, diagnostic),
             None => (consumer, mismatch.on_consumer),

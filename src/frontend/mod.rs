@@ -103,6 +103,9 @@ pub struct ParsedShader {
     /// Whether glslang accepted the program this shader belongs to: a refusal after that
     /// is the grader's limitation ([`FrontendError::Unsupported`]), not the student's.
     accepted_by_gl: bool,
+    /// Whether a student wrote it (a program's framework files are the grader's own): a
+    /// link error goes on the file where the fix belongs.
+    pub student: bool,
 }
 
 /// A shader validated by naga, with its generated text and its reflection.
@@ -333,6 +336,7 @@ pub fn parse_shader(
         version,
         geometry,
         accepted_by_gl: false,
+        student: false,
     })
 }
 
@@ -405,8 +409,11 @@ fn parse_program_unguarded(
         .zip(judged.preprocessed)
         .map(|(f, preprocessed)| parse_accepted(f.file, f.stage, preprocessed, limits))
         .collect::<Result<Vec<_>, _>>()?;
+    for (shader, student) in parsed.iter_mut().zip(&student) {
+        shader.student = *student;
+    }
     interfaces::link_keys(&mut parsed);
-    interfaces::check(&parsed, &student)?;
+    interfaces::check(&parsed)?;
     Ok(parsed)
 }
 

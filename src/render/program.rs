@@ -137,6 +137,52 @@ fn link_error(
     })
 }
 
+/// A plain input that the previous stage writes as a member of a block with an instance
+/// name, which links only to an input block of that name: said on the reader's input where
+/// a student wrote it, else on the writer's member (the framework's file is not the
+/// student's to change).
+fn member_of_named_block(
+    previous: &ParsedShader,
+    reader: &ParsedShader,
+    input: &crate::frontend::declarations::Varying,
+) -> Option<FrontendError> {
+    if input.block.is_some() {
+        return None;
+    }
+    let declarations = &previous.declarations;
+    let (member, block) = declarations.varyings(Direction::Out).find_map(|v| {
+        let block = &declarations.interface_blocks[v.block?];
+        let name = v.key.rsplit('.').next()?;
+        (name == input.key && block.instance.is_some()).then_some((v, block))
+    })?;
+    let (from, to) = (previous.stage, reader.stage);
+    let message = format!(
+        "the {to} shader reads `{}`, which the {from} shader writes only inside the block `{}`",
+        input.key, block.name
+    );
+    Some(if reader.student {
+        link_error(
+            &reader.file,
+            input.range.clone(),
+            message,
+            format!(
+                "a block with an instance name links only to an input block of the same name: read it through `in {} {{ ... }}` here, as the {from} shader declares it",
+                block.name
+            ),
+        )
+    } else {
+        link_error(
+            &previous.file,
+            member.range.clone(),
+            message,
+            format!(
+                "a block with an instance name links only to an input block of the same name: write it as a plain `out {} {};`, or leave the block without an instance name (`out {} {{ ... }};`), whose members link by their own names",
+                input.type_text, input.key, block.name
+            ),
+        )
+    })
+}
+
 /// Links a chain of stages the way GL links a program: each stage's inputs take the
 /// locations of the previous stage's outputs of the same name; textures and uniform blocks
 /// of the same name share a binding. Returns one plan per stage.
@@ -215,6 +261,9 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
                         continue;
                     }
                     let Some(output) = outputs.get(input.key.as_str()) else {
+                        if let Some(error) = member_of_named_block(previous, stage, input) {
+                            return Err(error);
+                        }
                         // In declaration order, so the message is the same every time.
                         let written: Vec<&str> = previous
                             .declarations
