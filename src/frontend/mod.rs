@@ -17,6 +17,7 @@ pub mod inert;
 pub mod interfaces;
 pub mod lexer;
 pub mod limits;
+pub mod naga_ir;
 pub mod parse;
 pub mod passthrough;
 pub mod reflect;
@@ -128,9 +129,7 @@ fn unrolled_module(
     stage: naga::ShaderStage,
 ) -> Option<(naga::Module, naga::valid::ModuleInfo)> {
     let unrolled = unroll::unroll_constant_loops(text)?;
-    let module = naga::front::glsl::Frontend::default()
-        .parse(&naga::front::glsl::Options::from(stage), &unrolled)
-        .ok()?;
+    let module = naga_ir::parse(&naga::front::glsl::Options::from(stage), &unrolled).ok()?;
     let info = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
         validation_capabilities(),
@@ -617,30 +616,22 @@ impl ParsedShader {
             self.stage.naga_stage()
         };
         let options = naga::front::glsl::Options::from(naga_stage);
-        let module = naga::front::glsl::Frontend::default()
-            .parse(&options, &generated.text)
-            .map_err(|errors| {
-                let translated = errors
-                    .errors
-                    .iter()
-                    .map(|e| {
-                        let spans: Vec<_> = e
-                            .meta
-                            .to_range()
-                            .map(|r| (r, String::new()))
-                            .into_iter()
-                            .collect();
-                        diagnostic::translate(
-                            &self.file,
-                            &generated,
-                            &e.kind.to_string(),
-                            &spans,
-                            &[],
-                        )
-                    })
-                    .collect();
-                self.collect_translated(translated, &generated)
-            })?;
+        let module = naga_ir::parse(&options, &generated.text).map_err(|errors| {
+            let translated = errors
+                .errors
+                .iter()
+                .map(|e| {
+                    let spans: Vec<_> = e
+                        .meta
+                        .to_range()
+                        .map(|r| (r, String::new()))
+                        .into_iter()
+                        .collect();
+                    diagnostic::translate(&self.file, &generated, &e.kind.to_string(), &spans, &[])
+                })
+                .collect();
+            self.collect_translated(translated, &generated)
+        })?;
         let mut validator = naga::valid::Validator::new(
             naga::valid::ValidationFlags::all(),
             validation_capabilities(),

@@ -238,9 +238,14 @@ impl Grader {
         label: &str,
         student_dir: &Path,
     ) -> Result<Box<dyn UnderTest>, Problem> {
-        task.method
-            .implementation()
-            .build(self, task, label, student_dir)
+        let method = task.method.implementation();
+        super::contained::contained(|| method.build(self, task, label, student_dir))
+            .unwrap_or_else(|panic| {
+                Err(internal(format!(
+                    "OpenGL accepts this program ({label}), but shadergrade failed translating it for {} ({panic}): a limitation of the grader, not a mistake in the shader; please report it",
+                    self.gpu.adapter
+                )))
+            })
     }
 
     /// Whether the method is timed in a task's scene `index`: its first, where timing is

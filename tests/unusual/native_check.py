@@ -133,7 +133,7 @@ def check_task(name, show_log=False):
 if __name__ == "__main__":
     args = sys.argv[1:]
     show_log = "--log" in args
-    names = [a for a in args if a != "--log"] or ["task1", "task2", "task2-skybox", "task3", "task3-skybox", "task4", "task4-skybox", "task5", "task5-skybox"]
+    names = [a for a in args if a != "--log"] or ["task1", "task2", "task2-skybox", "task3", "task3-skybox", "task4", "task4-skybox", "task5", "task5-skybox", "billboards"]
     results = [check_task(n, show_log) for n in names]
     total, cases = sum(r[0] for r in results), sum(r[1] for r in results)
     print(f"{cases} case(s) checked, {total} with an unexpected verdict")

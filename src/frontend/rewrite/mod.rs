@@ -7,6 +7,7 @@
 //! bindings, loose uniforms, combined samplers), the in and out variables, the function
 //! bodies, and the generated declarations.
 
+mod arrays;
 mod bodies;
 mod prelude;
 mod uniforms;
@@ -155,6 +156,7 @@ pub fn rewrite(
         refusals: Vec::new(),
     };
     rewriter.version_line();
+    rewriter.array_sizes();
     rewriter.texture_units();
     rewriter.block_bindings();
     rewriter.loose_uniforms();

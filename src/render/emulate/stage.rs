@@ -137,8 +137,7 @@ fn generated_module(
     text: &str,
     what: &str,
 ) -> Result<naga::Module, ProgramError> {
-    let module = naga::front::glsl::Frontend::default()
-        .parse(&naga::front::glsl::Options::from(stage), text)
+    let module = crate::frontend::naga_ir::parse(&naga::front::glsl::Options::from(stage), text)
         .map_err(|e| ProgramError::Device {
             what: format!("generated {what}"),
             message: e.emit_to_string(text),
