@@ -172,10 +172,11 @@ fn mesas_verdict(case: &RuleCase, result: &TaskResult) -> Option<String> {
     match position {
         Some(p) if on_file && (p.line == line || Some(p.line) == mesa_line) => None,
         _ => Some(format!(
-            "Mesa points at {file}:{line} ({}), the grader at {}:{:?}:\n{}",
+            "Mesa points at {file}:{line} ({}), the grader at {}:{:?} ({}):\n{}",
             case.mesa,
             diagnostics.file.name,
             position.map(|p| p.line),
+            problem.message,
             problem.rendered.as_deref().unwrap_or("")
         )),
     }
@@ -200,7 +201,8 @@ fn rule_corpus(backend: BackendChoice) {
     let mut wrong = Vec::new();
     for case in &cases.case {
         let task = task(&grader, &case.task);
-        let result = grade_case(&grader, &task, &folder.join(&case.name), "gl-rules");
+        let tag = format!("gl-rules-{backend:?}");
+        let result = grade_case(&grader, &task, &folder.join(&case.name), &tag);
         if let Some(problem) = disagreement(case, &result) {
             wrong.push(format!("{} [{}]: {problem}", case.name, case.task));
         }

@@ -860,6 +860,28 @@ mod tests {
     }
 
     #[test]
+    fn glslang_says_the_same_from_several_threads() {
+        let text: &'static str = Box::leak(
+            std::fs::read_to_string(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/tests/gl_rules/t1_macro_redefined/reflection_fragment.glsl"
+            ))
+            .unwrap()
+            .into_boxed_str(),
+        );
+        let said = move || refused(text, Stage::Fragment).unwrap();
+        let first = said();
+        let threads: Vec<_> = (0..8)
+            .map(|_| std::thread::spawn(move || (0..40).map(|_| said()).collect::<Vec<_>>()))
+            .collect();
+        for thread in threads {
+            for other in thread.join().unwrap() {
+                assert_eq!(other, first);
+            }
+        }
+    }
+
+    #[test]
     fn the_drivers_extension_macro_is_defined() {
         assert!(refused(
             "#version 450 core\n#ifndef GL_ARB_shader_viewport_layer_array\n#error no layer\n#endif\nvoid main() {}\n",

@@ -6,6 +6,8 @@
 //!   found so only by the same key: a block read with no such output does not link;
 //! - blocks that meet have the same members, in order, of the same types, with the same
 //!   `centroid` and `sample` (`flat` and `noperspective` may differ);
+//! - a plain input with a location links only to the output with that location, one
+//!   without only to an output without, of its name;
 //! - a plain output and the input it links to agree on `sample`;
 //! - a nameless output block's members link to the next stage's plain inputs of their
 //!   names (not the other way round), and an input with a location links to the output
@@ -27,9 +29,10 @@ use super::{lexer, FrontendError, ParsedShader};
 pub fn check(stages: &[ParsedShader]) -> Result<(), FrontendError> {
     for next in 1..stages.len() {
         let (producer, consumer) = (&stages[next - 1], &stages[next]);
-        let Some(mismatch) =
-            blocks_meet(producer, consumer).or_else(|| samples_agree(producer, consumer))
-        else {
+        let mismatch = blocks_meet(producer, consumer)
+            .or_else(|| locations_meet(producer, consumer))
+            .or_else(|| samples_agree(producer, consumer));
+        let Some(mismatch) = mismatch else {
             continue;
         };
         let on_producer = mismatch
@@ -238,6 +241,79 @@ fn members_differ(
             )
             .with_note(note)
     })
+}
+
+/// The first plain input of `consumer` that it reads and that does not meet its output by
+/// location: one with `layout(location = N)` meets only an output with that location, one
+/// without only an output without (of its name).
+fn locations_meet(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Mismatch> {
+    let (from, to) = (producer.stage, consumer.stage);
+    let outputs: Vec<&Varying> = producer
+        .declarations
+        .varyings(Direction::Out)
+        .filter(|v| v.block.is_none())
+        .collect();
+    let tokens = lexer::tokens(&consumer.file.text);
+    let read = |input: &Varying| {
+        tokens
+            .iter()
+            .filter(|t| consumer.file.text[t.range.clone()] == *input.variable)
+            .count()
+            > 1
+    };
+    consumer
+        .declarations
+        .varyings(Direction::In)
+        // A nameless block's member it links to has the block's key.
+        .filter(|v| v.block.is_none() && !v.key.contains('.'))
+        .filter(|v| read(v))
+        .find_map(|input| {
+            let title = format!(
+                "the {to} shader's input `{}` has no matching output in the {from} shader",
+                input.key
+            );
+            let named = outputs.iter().find(|o| o.key == input.key);
+            let said = |range: Range<usize>, label: String, note: &str| {
+                Diagnostic::error(title.clone())
+                    .with_primary(range, label)
+                    .with_note(note.to_owned())
+            };
+            match input.location {
+                Some(location) if !outputs.iter().any(|o| o.location == Some(location)) => {
+                    let note = format!("an input with a location links only to the output with that location, whatever its name: give the {from} shader's output the same location, or leave both without");
+                    Some(Mismatch {
+                        on_consumer: said(
+                            input.range.clone(),
+                            format!("no output of the {from} shader has `layout(location = {location})`"),
+                            &note,
+                        ),
+                        on_producer: named.map(|o| {
+                            said(o.range.clone(), format!("the {to} shader reads this at `layout(location = {location})`"), &note)
+                        }),
+                        at_producer: false,
+                    })
+                }
+                None => {
+                    let output = named?;
+                    let location = output.location?;
+                    let note = "an input without a location links only to an output without one: give both the same location, or neither";
+                    Some(Mismatch {
+                        on_consumer: said(
+                            input.range.clone(),
+                            format!("the {from} shader's `{}` has `layout(location = {location})`, this input none", input.key),
+                            note,
+                        ),
+                        on_producer: Some(said(
+                            output.range.clone(),
+                            format!("`layout(location = {location})` here, none on the {to} shader's input"),
+                            note,
+                        )),
+                        at_producer: true,
+                    })
+                }
+                Some(_) => None,
+            }
+        })
 }
 
 /// The first plain input of `consumer` whose output in `producer` (by key) disagrees with

@@ -182,16 +182,30 @@ pub fn compile_message(message: &LogMessage, stage: Stage) -> Said {
         "no matching overloaded function found" => {
             format!("no function `{token}` takes these arguments")
         }
+        _ if token == "filename-based #line" => {
+            notes.push("OpenGL's `#line` takes a line number and, optionally, a source-string number: `#line 5` or `#line 5 0` (GLSL 4.50, section 3.3); a file name needs GL_ARB_shading_language_include".into());
+            "`#line` with a file name is not GLSL".to_owned()
+        }
         _ if text.starts_with("required extension not requested") => {
             let extension = message
                 .details
                 .first()
                 .map(|d| d.trim().to_owned())
                 .unwrap_or_default();
-            notes.push(format!(
-                "add `#extension {extension} : require` right after `#version`"
-            ));
-            format!("`{token}` needs the extension `{extension}`, which the shader does not enable")
+            if extension.is_empty() {
+                format!("`{token}` needs an extension the shader does not enable")
+            } else {
+                notes.push(format!(
+                    "add `#extension {extension} : require` right after `#version`"
+                ));
+                format!(
+                    "`{token}` needs the extension `{extension}`, which the shader does not enable"
+                )
+            }
+        }
+        _ if text.starts_with("redeclaration only allowed for") && text.ends_with("gl_Layer") => {
+            notes.push("a built-in output is written where it is needed, never declared (only `gl_PerVertex` may be redeclared, as a block)".into());
+            "`gl_Layer` is built in: it may not be declared".to_owned()
         }
         "not supported in this stage: fragment" if token == "output block" => {
             "an `out` block is not allowed in a fragment shader".to_owned()

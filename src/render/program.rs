@@ -407,18 +407,13 @@ pub(crate) fn render_pipeline(
     samples: u32,
 ) -> Result<wgpu::RenderPipeline, ProgramError> {
     let fragment_module = shader_module(gpu, &format!("{label} fragment"), &fragment.module)?;
-    let targets: Vec<Option<wgpu::ColorTargetState>> = fragment
-        .reflection
-        .outputs
-        .iter()
-        .map(|_| {
-            Some(wgpu::ColorTargetState {
-                format: COLOR_FORMAT,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })
-        })
-        .collect();
+    // Every framebuffer the lab draws into has one colour attachment, location 0: GL
+    // drops what a fragment shader writes to other locations, and so does the pipeline.
+    let targets = [Some(wgpu::ColorTargetState {
+        format: COLOR_FORMAT,
+        blend: None,
+        write_mask: wgpu::ColorWrites::ALL,
+    })];
     let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
     let pipeline = gpu
         .device

@@ -9,6 +9,7 @@
 
 mod arrays;
 mod bodies;
+mod globals;
 mod prelude;
 mod uniforms;
 mod varyings;
@@ -157,6 +158,7 @@ pub fn rewrite(
     };
     rewriter.version_line();
     rewriter.array_sizes();
+    rewriter.global_initialisers();
     rewriter.texture_units();
     rewriter.block_bindings();
     rewriter.loose_uniforms();
