@@ -727,6 +727,15 @@ fn save_generated(name: &str, text: &str) -> Option<PathBuf> {
     std::fs::write(&path, text).ok().map(|_| path)
 }
 
+/// What a caught panic said.
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic".into())
+}
+
 /// Runs front-end work on a thread of its own with a large stack and a time limit, so a
 /// pathological file can neither overflow the caller's stack nor hang the grader. A thread
 /// that runs past the limit is abandoned; the process exits without waiting for it.
@@ -753,11 +762,7 @@ pub fn guarded<T: Send + 'static>(
     match receiver.recv_timeout(limits.time_limit) {
         Ok(Ok(result)) => result,
         Ok(Err(panic)) => {
-            let message = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "panic".into());
+            let message = panic_message(panic.as_ref());
             Err(FrontendError::Internal {
                 path: name.to_owned(),
                 message: format!("the front end panicked: {message}"),

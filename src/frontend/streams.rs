@@ -22,8 +22,7 @@ pub fn stream_rules(
     constants: &Constants,
     output: Option<OutputPrimitive>,
 ) -> Option<Diagnostic> {
-    let mut consts = ConstNames(HashSet::new());
-    unit.visit(&mut consts);
+    let consts = ConstNames::of(unit);
     let mut calls = Calls(Vec::new());
     unit.visit(&mut calls);
     calls.0.into_iter().find_map(|(name, call, argument)| {
@@ -39,7 +38,7 @@ pub fn stream_rules(
             ),
             Some(_) => None,
             // A name that no `const` declares (or a call of a function): not a constant.
-            None if !is_constant(&argument, &consts.0) => Some(
+            None if !is_constant(&argument, &consts) => Some(
                 Diagnostic::error(format!(
                     "the stream of `{name}` must be a constant integral expression"
                 ))
@@ -53,36 +52,62 @@ pub fn stream_rules(
     })
 }
 
-/// Whether `expr` may be a constant expression: literals, `const` names, built-in names
-/// (`gl_MaxVertexStreams`), constructors and operators over them. A name no `const`
-/// declares, or a call of the shader's own function, is not.
-fn is_constant(expr: &ast::Expr, consts: &HashSet<String>) -> bool {
+/// Whether `expr` may be a constant expression: literals, `const` names, the built-in
+/// constants (`gl_MaxVertexStreams`), constructors, built-in functions and operators over
+/// them. A name no `const` declares, another built-in variable (`gl_InvocationID`), or a
+/// call of the shader's own function is not.
+pub(crate) fn is_constant(expr: &ast::Expr, consts: &ConstNames) -> bool {
+    let constant = |e: &ast::Expr| is_constant(e, consts);
     match &expr.content {
         ExprData::Variable(name) => {
-            consts.contains(name.as_str()) || name.as_str().starts_with("gl_")
+            consts.names.contains(name.as_str()) || name.as_str().starts_with("gl_Max")
         }
         ExprData::IntConst(_)
         | ExprData::UIntConst(_)
         | ExprData::BoolConst(_)
         | ExprData::FloatConst(_)
         | ExprData::DoubleConst(_) => true,
-        ExprData::Unary(_, inner) => is_constant(inner, consts),
-        ExprData::Binary(_, a, b) => is_constant(a, consts) && is_constant(b, consts),
-        ExprData::Ternary(c, a, b) => {
-            is_constant(c, consts) && is_constant(a, consts) && is_constant(b, consts)
-        }
+        ExprData::Unary(_, inner) => constant(inner),
+        ExprData::Binary(_, a, b) => constant(a) && constant(b),
+        ExprData::Ternary(c, a, b) => constant(c) && constant(a) && constant(b),
         ExprData::FunCall(callee, arguments) => {
-            matches!(callee.content, ast::FunIdentifierData::TypeSpecifier(_))
-                && arguments.iter().all(|a| is_constant(a, consts))
+            let own_function = match &callee.content {
+                ast::FunIdentifierData::TypeSpecifier(_) => false,
+                ast::FunIdentifierData::Expr(callee) => match &callee.content {
+                    ExprData::Variable(name) => consts.functions.contains(name.as_str()),
+                    _ => true,
+                },
+            };
+            !own_function && arguments.iter().all(constant)
         }
         _ => false,
     }
 }
 
-/// Every name a `const` declaration declares, at any scope.
-struct ConstNames(HashSet<String>);
+/// Every name a `const` declaration declares, at any scope, and the shader's own
+/// functions.
+pub(crate) struct ConstNames {
+    names: HashSet<String>,
+    functions: HashSet<String>,
+}
+
+impl ConstNames {
+    pub(crate) fn of(unit: &ast::TranslationUnit) -> Self {
+        let mut found = ConstNames {
+            names: HashSet::new(),
+            functions: HashSet::new(),
+        };
+        unit.visit(&mut found);
+        found
+    }
+}
 
 impl Visitor for ConstNames {
+    fn visit_function_prototype(&mut self, prototype: &ast::FunctionPrototype) -> Visit {
+        self.functions.insert(prototype.name.as_str().to_owned());
+        Visit::Children
+    }
+
     fn visit_init_declarator_list(&mut self, list: &ast::InitDeclaratorList) -> Visit {
         let constant = list.head.ty.qualifier.as_ref().is_some_and(|q| {
             q.qualifiers.iter().any(|q| {
@@ -96,7 +121,7 @@ impl Visitor for ConstNames {
         if constant {
             let head = list.head.name.iter().map(|n| n.as_str().to_owned());
             let tail = list.tail.iter().map(|t| t.ident.ident.as_str().to_owned());
-            self.0.extend(head.chain(tail));
+            self.names.extend(head.chain(tail));
         }
         Visit::Children
     }

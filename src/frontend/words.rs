@@ -438,9 +438,13 @@ fn extra_member(file: &SourceFile, line: usize) -> Option<Range<usize>> {
         .skip(1)
         .take_while(|t| text(t) != "}");
     let mut name = None;
+    // The member's name is its last word outside brackets (`float gl_ClipDistance[N];`).
+    let mut depth = 0usize;
     for token in body.by_ref() {
         match (token.kind, text(token)) {
-            (super::lexer::Kind::Word, _) => name = Some(token.range.clone()),
+            (_, "[") => depth += 1,
+            (_, "]") => depth = depth.saturating_sub(1),
+            (super::lexer::Kind::Word, _) if depth == 0 => name = Some(token.range.clone()),
             (_, ";") => match name.take() {
                 Some(member) if !BUILT_IN.contains(&&file.text[member.clone()]) => {
                     return Some(member)

@@ -25,13 +25,7 @@ pub fn contained<T>(work: impl FnOnce() -> T) -> Result<T, String> {
     let was = CONTAINED.with(|c| c.replace(true));
     let result = panic::catch_unwind(AssertUnwindSafe(work));
     CONTAINED.with(|c| c.set(was));
-    result.map_err(|payload| {
-        payload
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| payload.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "a panic".into())
-    })
+    result.map_err(|payload| crate::frontend::panic_message(payload.as_ref()))
 }
 
 #[cfg(test)]

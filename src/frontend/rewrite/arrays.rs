@@ -1,6 +1,6 @@
 //! Arrays sized by their initialisers: GLSL lets `vec2 c[] = vec2[](a, b);` (or `vec2[]
 //! c = ...`) take its length from the initialiser; naga wants it written. The length is
-//! the constructor's own (`vec2[4](...)`), else its arguments' count, put in the `[]`.
+//! the constructor's arguments' count (its own size, where it has one), put in the `[]`.
 
 use glsl_lang::ast::{self, ExprData};
 use glsl_lang::visitor::{Host, Visit, Visitor};
@@ -35,7 +35,8 @@ impl Visitor for Unsized {
             .iter()
             .map(|t| (t.ident.array_spec.as_ref(), t.initializer.as_ref()));
         for (own_array, initializer) in std::iter::once(head).chain(tail) {
-            let Some(array) = own_array.or(type_array) else {
+            // A `[]` on the type is every declarator's: sized only where there is one.
+            let Some(array) = own_array.or(type_array.filter(|_| list.tail.is_empty())) else {
                 continue;
             };
             let [dimension] = array.dimensions.as_slice() else {
@@ -57,8 +58,9 @@ impl Visitor for Unsized {
     }
 }
 
-/// The length an array constructor gives: its own size, else its arguments' count.
-fn constructed_length(initializer: &ast::Initializer) -> Option<usize> {
+/// The length an array constructor gives: its arguments' count, which GLSL requires to be
+/// its size where it has one (GLSL 4.50 section 5.4.4).
+pub(super) fn constructed_length(initializer: &ast::Initializer) -> Option<usize> {
     let ast::InitializerData::Simple(expr) = &initializer.content else {
         return None;
     };
@@ -68,15 +70,8 @@ fn constructed_length(initializer: &ast::Initializer) -> Option<usize> {
     let ast::FunIdentifierData::TypeSpecifier(ty) = &callee.content else {
         return None;
     };
-    let [dimension] = ty.array_specifier.as_ref()?.dimensions.as_slice() else {
+    let [_] = ty.array_specifier.as_ref()?.dimensions.as_slice() else {
         return None;
     };
-    match &dimension.content {
-        ast::ArraySpecifierDimensionData::Unsized => Some(arguments.len()),
-        ast::ArraySpecifierDimensionData::ExplicitlySized(size) => match size.content {
-            ExprData::IntConst(n) => usize::try_from(n).ok(),
-            ExprData::UIntConst(n) => usize::try_from(n).ok(),
-            _ => None,
-        },
-    }
+    Some(arguments.len())
 }

@@ -51,13 +51,24 @@ impl Rewriter<'_, '_> {
                         );
                     }
                 }
-                ExternalDeclarationData::Declaration(declaration) => {
-                    if let ast::DeclarationData::FunctionPrototype(prototype) = &declaration.content
-                    {
+                ExternalDeclarationData::Declaration(declaration) => match &declaration.content {
+                    ast::DeclarationData::FunctionPrototype(prototype) => {
                         walker.parameter_samplers.clear();
                         walker.prototype(prototype);
                     }
-                }
+                    // An initialiser the globals pass made a function's body is code too.
+                    ast::DeclarationData::InitDeclaratorList(list)
+                        if !super::globals::initialised_globals(list, text).is_empty() =>
+                    {
+                        walker.parameter_samplers.clear();
+                        let initializers = std::iter::once(&list.head.initializer)
+                            .chain(list.tail.iter().map(|t| &t.initializer));
+                        for initializer in initializers.flatten() {
+                            initializer.visit(&mut walker);
+                        }
+                    }
+                    _ => {}
+                },
                 ExternalDeclarationData::Preprocessor(_) => {}
             }
         }
