@@ -58,16 +58,6 @@ struct Mismatch {
     at_producer: bool,
 }
 
-impl Mismatch {
-    fn on_consumer(diagnostic: Diagnostic) -> Self {
-        Mismatch {
-            on_consumer: diagnostic,
-            on_producer: None,
-            at_producer: false,
-        }
-    }
-}
-
 /// Where a block is looked for: its location, else its name.
 #[derive(PartialEq, Eq, Hash)]
 enum BlockKey<'a> {
@@ -118,21 +108,57 @@ fn blocks_meet(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Misma
                 "no output block of the previous stage matches this",
             );
             let same_name = blocks(producer, Direction::Out).find(|b| b.name == input.name);
+            let mut on_producer = None;
             if let Some(output) = same_name {
-                diagnostic = diagnostic.with_note(format!(
-                    "an input block with `layout(location = N)` matches only an output block with the same location, and one without only one without (GLSL 4.50, section 4.4.1): this one has {}, the {from} shader's `{}` has {}; give both the same location, or neither",
+                let note = format!(
+                    "an input block with `layout(location = N)` matches only an output block with the same location, and one without only one without (GLSL 4.50, section 4.4.1): the {to} shader's `{}` has {}, the {from} shader's has {}; give both the same location, or neither",
+                    input.name,
                     location_words(input.location),
-                    output.name,
                     location_words(output.location)
-                ));
+                );
+                diagnostic = diagnostic.with_note(note.clone());
+                on_producer = Some(
+                    Diagnostic::error(diagnostic.message.clone())
+                        .with_primary(output.declaration.clone(), "its location differs")
+                        .with_note(note),
+                );
+            } else if let Some(renamed) = same_members(producer, consumer, input) {
+                on_producer = Some(
+                    Diagnostic::error(diagnostic.message.clone())
+                        .with_primary(
+                            renamed.declaration.clone(),
+                            format!("the {to} shader reads this block as `{}`", input.name),
+                        )
+                        .with_note("blocks link by their block names (GLSL 4.50, section 4.3.9): give this one the name the next stage reads"),
+                );
             }
-            return Some(Mismatch::on_consumer(diagnostic));
+            return Some(Mismatch {
+                on_consumer: diagnostic,
+                on_producer,
+                at_producer: false,
+            });
         };
-        if let Some(diagnostic) = members_differ(producer, output, consumer, input) {
-            return Some(Mismatch::on_consumer(diagnostic));
+        if let Some(mismatch) = members_differ(producer, output, consumer, input) {
+            return Some(mismatch);
         }
     }
     None
+}
+
+/// An output block of `producer` with the members of `input`, under another name.
+fn same_members<'a>(
+    producer: &'a ParsedShader,
+    consumer: &ParsedShader,
+    input: &InterfaceBlock,
+) -> Option<&'a InterfaceBlock> {
+    let names = |shader: &ParsedShader, block: &InterfaceBlock| -> Vec<String> {
+        members(shader, block)
+            .iter()
+            .map(|m| member_name(m).to_owned())
+            .collect()
+    };
+    let wanted = names(consumer, input);
+    blocks(producer, Direction::Out).find(|b| names(producer, b) == wanted)
 }
 
 fn location_words(location: Option<u32>) -> String {
@@ -179,13 +205,13 @@ fn plain_type(member: &Varying) -> String {
 }
 
 /// Where the input block `input` and the output block `output` it meets differ: the first
-/// member that differs, said on the consumer's file.
+/// member that differs, said on either side.
 fn members_differ(
     producer: &ParsedShader,
     output: &InterfaceBlock,
     consumer: &ParsedShader,
     input: &InterfaceBlock,
-) -> Option<Diagnostic> {
+) -> Option<Mismatch> {
     let (outs, ins) = (members(producer, output), members(consumer, input));
     let note = "blocks of two stages that meet have the same members, in the same order, of the same types, with the same `centroid` and `sample` qualifiers (GLSL 4.50, section 4.3.9)";
     let (from, to) = (producer.stage, consumer.stage);
@@ -193,54 +219,61 @@ fn members_differ(
         "the {to} shader's input block `{}` does not match the {from} shader's output block `{}`",
         input.name, output.name
     );
-    for (k, inside) in ins.iter().enumerate() {
-        let said = match outs.get(k) {
-            None => format!("the {from} shader's block has no member here"),
-            Some(out) if member_name(out) != member_name(inside) => {
-                format!("the {from} shader's block has `{}` here", member_name(out))
-            }
-            Some(out) if plain_type(out) != plain_type(inside) => {
+    let said = |range: Range<usize>, label: String| {
+        Diagnostic::error(title.clone())
+            .with_primary(range, label)
+            .with_note(note)
+    };
+    let words = |m: &Varying| match auxiliary(m).as_slice() {
+        [] => "no `centroid` or `sample`".to_owned(),
+        qualifiers => qualifiers
+            .iter()
+            .map(|q| format!("`{q}`"))
+            .collect::<Vec<_>>()
+            .join(" and "),
+    };
+    for k in 0..ins.len().max(outs.len()) {
+        let (inside, out) = (ins.get(k), outs.get(k));
+        let (here, there) = match (inside, out) {
+            (Some(_), None) => (
+                format!("the {from} shader's block has no member here"),
+                format!("the {to} shader's block has more members"),
+            ),
+            (None, Some(_)) => (
+                format!("the {from} shader's block has more members"),
+                format!("the {to} shader's block has no member here"),
+            ),
+            (Some(i), Some(o)) if member_name(o) != member_name(i) => (
+                format!("the {from} shader's block has `{}` here", member_name(o)),
+                format!("the {to} shader's block has `{}` here", member_name(i)),
+            ),
+            (Some(i), Some(o)) if plain_type(o) != plain_type(i) => (
                 format!(
                     "the {from} shader's `{}` is a `{}`",
-                    member_name(out),
-                    out.type_text
-                )
-            }
-            Some(out) if auxiliary(out) != auxiliary(inside) => {
-                let words = |m: &Varying| match auxiliary(m).as_slice() {
-                    [] => "no `centroid` or `sample`".to_owned(),
-                    qualifiers => qualifiers
-                        .iter()
-                        .map(|q| format!("`{q}`"))
-                        .collect::<Vec<_>>()
-                        .join(" and "),
-                };
-                format!(
-                    "{} here, {} in the {from} shader",
-                    words(inside),
-                    words(out)
-                )
-            }
-            Some(_) => continue,
-        };
-        return Some(
-            Diagnostic::error(title)
-                .with_primary(inside.range.clone(), said)
-                .with_note(note),
-        );
-    }
-    (outs.len() > ins.len()).then(|| {
-        Diagnostic::error(title)
-            .with_primary(
-                input.declaration.clone(),
-                format!(
-                    "the {from} shader's block has {} members, this one {}",
-                    outs.len(),
-                    ins.len()
+                    member_name(o),
+                    o.type_text
                 ),
-            )
-            .with_note(note)
-    })
+                format!(
+                    "the {to} shader's `{}` is a `{}`",
+                    member_name(i),
+                    i.type_text
+                ),
+            ),
+            (Some(i), Some(o)) if auxiliary(o) != auxiliary(i) => (
+                format!("{} here, {} in the {from} shader", words(i), words(o)),
+                format!("{} here, {} in the {to} shader", words(o), words(i)),
+            ),
+            _ => continue,
+        };
+        let consumer_range = inside.map_or(input.declaration.clone(), |m| m.range.clone());
+        let producer_range = out.map_or(output.declaration.clone(), |m| m.range.clone());
+        return Some(Mismatch {
+            on_consumer: said(consumer_range, here),
+            on_producer: Some(said(producer_range, there)),
+            at_producer: false,
+        });
+    }
+    None
 }
 
 /// The first plain input of `consumer` that it reads and that does not meet its output by
