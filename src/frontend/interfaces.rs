@@ -188,6 +188,30 @@ fn overlaps(a: &Range<usize>, b: &Range<usize>) -> bool {
     a.start < b.end && b.start < a.end
 }
 
+/// The outputs of `producer` that link as plain variables: its plain outputs and the
+/// members of its nameless blocks, each with its location (a member's own, else its
+/// block's plus its place; a member takes one location, as the lab's types do).
+fn loose_outputs(producer: &ParsedShader) -> Vec<(&Varying, Option<u32>)> {
+    let declarations = &producer.declarations;
+    declarations
+        .varyings(Direction::Out)
+        .filter_map(|v| match v.block {
+            None => Some((v, v.location)),
+            Some(b) => {
+                let block = &declarations.interface_blocks[b];
+                let place = block
+                    .members
+                    .iter()
+                    .position(|&m| std::ptr::eq(&declarations.varyings[m], v))?;
+                let location = v
+                    .location
+                    .or_else(|| block.location.map(|l| l + place as u32));
+                block.instance.is_none().then_some((v, location))
+            }
+        })
+        .collect()
+}
+
 fn member_name(member: &Varying) -> &str {
     member.key.rsplit('.').next().unwrap_or(&member.key)
 }
@@ -281,11 +305,13 @@ fn members_differ(
 /// without only an output without (of its name).
 fn locations_meet(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Mismatch> {
     let (from, to) = (producer.stage, consumer.stage);
-    let outputs: Vec<&Varying> = producer
-        .declarations
-        .varyings(Direction::Out)
-        .filter(|v| v.block.is_none())
+    let loose = loose_outputs(producer);
+    let outputs: Vec<&Varying> = loose
+        .iter()
+        .filter(|(v, _)| v.block.is_none())
+        .map(|(v, _)| *v)
         .collect();
+    let located = |location: u32| loose.iter().any(|(_, l)| *l == Some(location));
     let tokens = lexer::tokens(&consumer.file.text);
     let read = |input: &Varying| {
         tokens
@@ -312,7 +338,7 @@ fn locations_meet(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Mi
                     .with_note(note.to_owned())
             };
             match input.location {
-                Some(location) if !outputs.iter().any(|o| o.location == Some(location)) => {
+                Some(location) if !located(location) => {
                     let note = format!("an input with a location links only to the output with that location, whatever its name: give the {from} shader's output the same location, or leave both without");
                     Some(Mismatch {
                         on_consumer: said(
@@ -353,11 +379,9 @@ fn locations_meet(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Mi
 /// it on `sample`; at the producer where its output is the one with `sample`.
 fn samples_agree(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Mismatch> {
     let (from, to) = (producer.stage, consumer.stage);
-    let outputs: HashMap<&str, &Varying> = producer
-        .declarations
-        .varyings(Direction::Out)
-        .filter(|v| v.block.is_none())
-        .map(|v| (v.key.as_str(), v))
+    let outputs: HashMap<&str, &Varying> = loose_outputs(producer)
+        .into_iter()
+        .map(|(v, _)| (v.key.as_str(), v))
         .collect();
     consumer
         .declarations
@@ -371,7 +395,7 @@ fn samples_agree(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Mis
             }
             let title = format!(
                 "the {from} shader's output `{}` and the {to} shader's input disagree on `sample`",
-                input.key
+                input.variable
             );
             let note = "an output and the input it links to are both `sample` or neither (the lab's OpenGL driver refuses the program otherwise)";
             let (with, without) = if sample(input) { (to, from) } else { (from, to) };
@@ -404,19 +428,25 @@ pub fn link_keys(stages: &mut [ParsedShader]) {
         let (before, after) = stages.split_at_mut(next);
         let upstream = &before[next - 1];
         let downstream = &mut after[0];
+        // Every output's key with its location; a nameless block's members take theirs
+        // from the block where they give none.
+        let loose = loose_outputs(upstream);
         let outputs: Vec<(&str, Option<u32>)> = upstream
             .declarations
             .varyings(Direction::Out)
-            .map(|v| (v.key.as_str(), v.location))
-            .collect();
-        let nameless: HashMap<&str, &str> = upstream
-            .declarations
-            .varyings(Direction::Out)
-            .filter(|v| {
-                v.block
-                    .is_some_and(|b| upstream.declarations.interface_blocks[b].instance.is_none())
+            .map(|v| {
+                let location = loose
+                    .iter()
+                    .find(|(l, _)| std::ptr::eq(*l, v))
+                    .map_or(v.location, |(_, location)| *location);
+                (v.key.as_str(), location)
             })
-            .map(|v| (member_name(v), v.key.as_str()))
+            .collect();
+        // By name only where the member has no location: one with a location links by it.
+        let nameless: HashMap<&str, &str> = loose_outputs(upstream)
+            .into_iter()
+            .filter(|(v, location)| v.block.is_some() && location.is_none())
+            .map(|(v, _)| (member_name(v), v.key.as_str()))
             .collect();
         let mut renamed = Vec::new();
         for input in downstream
