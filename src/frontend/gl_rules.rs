@@ -615,6 +615,12 @@ fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
             text = text.replace(drivers, glslangs);
         }
     }
+    // glslang knows it, the driver does not: enabling it enables nothing.
+    for missing in MISSING_EXTENSIONS {
+        if text.contains(missing) {
+            text = text.replace(missing, "GL_not_offered_by_the_driver");
+        }
+    }
     if stage != Stage::Vertex {
         return text;
     }
@@ -663,6 +669,10 @@ const SAME_EXTENSIONS: [(&str, &str); 1] = [(
     "GL_AMD_vertex_shader_layer",
     "GL_ARB_shader_viewport_layer_array",
 )];
+
+/// Extensions glslang knows that the lab's driver (Mesa's llvmpipe) does not offer: Mesa
+/// refuses `#extension NAME : require` ("unsupported"), and `enable` enables nothing.
+const MISSING_EXTENSIONS: [&str; 1] = ["GL_NV_viewport_array2"];
 
 /// `text` with each backslash-newline removed, and the newlines it removed put back after
 /// the end of the joined line.
@@ -772,6 +782,26 @@ fn driver_rules(file: &SourceFile) -> Option<Diagnostic> {
         .filter(|(_, active)| *active == Some(false))
         .map(|(range, _)| range)
         .collect();
+    let missing = directives.iter().find(|d| {
+        let words = words(d);
+        words.first() == Some(&"extension")
+            && words
+                .get(1)
+                .is_some_and(|name| MISSING_EXTENSIONS.contains(name))
+            && words.iter().skip(2).take(2).any(|w| *w == "require")
+    });
+    if let Some(directive) = missing {
+        let name = words(directive)
+            .get(1)
+            .copied()
+            .unwrap_or_default()
+            .to_owned();
+        return Some(
+            Diagnostic::error(format!("the lab's OpenGL driver does not offer `{name}`"))
+                .with_primary(directive.clone(), "")
+                .with_note("`gl_Layer` in a vertex shader needs `#extension GL_ARB_shader_viewport_layer_array : require`"),
+        );
+    }
     let late = directives.iter().find(|d| {
         words(d).first() == Some(&"extension")
             && first_code.is_some_and(|code| code < d.start)
