@@ -449,12 +449,32 @@ pub fn link_keys(stages: &mut [ParsedShader]) {
             .map(|(v, _)| (member_name(v), v.key.as_str()))
             .collect();
         let mut renamed = Vec::new();
-        for input in downstream
-            .declarations
-            .varyings
-            .iter_mut()
-            .filter(|v| v.direction == Direction::In)
-        {
+        // A block found by its location links member by member, whatever its name.
+        let block_renames: HashMap<usize, String> = blocks(downstream, Direction::In)
+            .filter_map(|input| {
+                let location = input.location?;
+                let output = blocks(upstream, Direction::Out)
+                    .find(|b| b.location == Some(location) && b.name != input.name)?;
+                let outs = members(upstream, output);
+                let pairs: Vec<(usize, String)> = input
+                    .members
+                    .iter()
+                    .zip(&outs)
+                    .map(|(&i, out)| (i, out.key.clone()))
+                    .collect();
+                (input.members.len() == outs.len()).then_some(pairs)
+            })
+            .flatten()
+            .collect();
+        for (index, input) in downstream.declarations.varyings.iter_mut().enumerate() {
+            if input.direction != Direction::In {
+                continue;
+            }
+            if let Some(key) = block_renames.get(&index) {
+                renamed.push((input.key.clone(), key.clone()));
+                input.key = key.clone();
+                continue;
+            }
             let by_location = input
                 .location
                 .and_then(|location| outputs.iter().find(|(_, l)| *l == Some(location)))
