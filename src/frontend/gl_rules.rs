@@ -621,6 +621,9 @@ fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
             text = text.replace(missing, "GL_not_offered_by_the_driver");
         }
     }
+    if stage == Stage::Geometry {
+        text = signed_streams(&text);
+    }
     if stage != Stage::Vertex {
         return text;
     }
@@ -669,6 +672,31 @@ const SAME_EXTENSIONS: [(&str, &str); 1] = [(
     "GL_AMD_vertex_shader_layer",
     "GL_ARB_shader_viewport_layer_array",
 )];
+
+/// `text` with an unsigned literal stream (`EmitStreamVertex(0u)`) written as a signed one
+/// in place (`0 `): Mesa takes either, glslang only an `int`.
+fn signed_streams(text: &str) -> String {
+    let mut out = text.to_owned();
+    for function in ["EmitStreamVertex", "EndStreamPrimitive"] {
+        for (at, _) in text.match_indices(function) {
+            let rest = &text[at + function.len()..];
+            let open = rest.len() - rest.trim_start().len();
+            let Some(inside) = rest[open..].strip_prefix('(') else {
+                continue;
+            };
+            let lead = inside.len() - inside.trim_start().len();
+            let digits = inside[lead..]
+                .bytes()
+                .take_while(u8::is_ascii_digit)
+                .count();
+            let suffix = at + function.len() + open + 1 + lead + digits;
+            if digits > 0 && matches!(text.as_bytes().get(suffix), Some(b'u' | b'U')) {
+                out.replace_range(suffix..suffix + 1, " ");
+            }
+        }
+    }
+    out
+}
 
 /// Extensions glslang knows that the lab's driver (Mesa's llvmpipe) does not offer: Mesa
 /// refuses `#extension NAME : require` ("unsupported"), and `enable` enables nothing.

@@ -80,7 +80,7 @@ pub fn blank_inert(text: &str) -> Option<String> {
                 let stream_zero = punct(tokens.get(i + 1), "(")
                     && tokens
                         .get(i + 2)
-                        .is_some_and(|z| &text[z.range.clone()] == "0")
+                        .is_some_and(|z| matches!(&text[z.range.clone()], "0" | "0u" | "0U"))
                     && punct(tokens.get(i + 3), ")");
                 if stream_zero {
                     let plain = if name == "EmitStreamVertex" {
