@@ -9,6 +9,7 @@
 //! geometry shader recognised as a pass-through.
 
 pub mod bindings;
+pub mod contained;
 pub mod declarations;
 pub mod diagnostic;
 pub mod geometry;
@@ -749,8 +750,7 @@ pub fn guarded<T: Send + 'static>(
         .name("shadergrade-frontend".into())
         .stack_size(256 << 20)
         .spawn(move || {
-            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work));
-            let _ = sender.send(result);
+            let _ = sender.send(contained::contained(work));
         });
     if let Err(error) = spawned {
         return Err(FrontendError::Internal {
@@ -761,14 +761,11 @@ pub fn guarded<T: Send + 'static>(
     }
     match receiver.recv_timeout(limits.time_limit) {
         Ok(Ok(result)) => result,
-        Ok(Err(panic)) => {
-            let message = panic_message(panic.as_ref());
-            Err(FrontendError::Internal {
-                path: name.to_owned(),
-                message: format!("the front end panicked: {message}"),
-                generated: None,
-            })
-        }
+        Ok(Err(message)) => Err(FrontendError::Internal {
+            path: name.to_owned(),
+            message: format!("the front end panicked: {message}"),
+            generated: None,
+        }),
         Err(_) => Err(FrontendError::TimedOut {
             path: name.to_owned(),
             seconds: limits.time_limit.as_secs().max(1),

@@ -1,7 +1,6 @@
 //! Grading: tasks as data, run on a device, judged by the comparison. Nothing here prints;
 //! the CLI turns results into output and exit codes.
 
-mod contained;
 pub mod corpus;
 pub mod data;
 pub mod golden;

@@ -239,7 +239,7 @@ impl Grader {
         student_dir: &Path,
     ) -> Result<Box<dyn UnderTest>, Problem> {
         let method = task.method.implementation();
-        super::contained::contained(|| method.build(self, task, label, student_dir))
+        crate::frontend::contained::contained(|| method.build(self, task, label, student_dir))
             .unwrap_or_else(|panic| {
                 Err(internal(format!(
                     "OpenGL accepts this program ({label}), but shadergrade failed translating it for {} ({panic}): a limitation of the grader, not a mistake in the shader; please report it",

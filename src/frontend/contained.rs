@@ -1,7 +1,8 @@
-//! A panic inside a library the grader drives while it builds a program (naga's shader
-//! writers have reached `unreachable!` on programs OpenGL accepts), caught and told as the
-//! grader's limitation on that program instead of ending the run; the panic hook stays
-//! quiet for it, so that a student reads the verdict, not a backtrace.
+//! A panic inside a library the grader drives (the front end's parsers on its own thread,
+//! naga's shader writers while a program is built: they have reached `unreachable!` on
+//! programs OpenGL accepts), caught and told as the grader's limitation on that program
+//! instead of ending the run; the panic hook stays quiet for it, so that a student reads
+//! the verdict, not a backtrace.
 
 use std::cell::Cell;
 use std::panic::{self, AssertUnwindSafe};
@@ -25,7 +26,7 @@ pub fn contained<T>(work: impl FnOnce() -> T) -> Result<T, String> {
     let was = CONTAINED.with(|c| c.replace(true));
     let result = panic::catch_unwind(AssertUnwindSafe(work));
     CONTAINED.with(|c| c.set(was));
-    result.map_err(|payload| crate::frontend::panic_message(payload.as_ref()))
+    result.map_err(|payload| super::panic_message(payload.as_ref()))
 }
 
 #[cfg(test)]
