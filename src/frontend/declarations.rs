@@ -306,6 +306,14 @@ pub struct Varying {
     pub block: Option<usize>,
 }
 
+impl Varying {
+    /// Its own name: a block member's without the block (`tex_coord` of
+    /// `VertexData.tex_coord`), a plain variable's as it is.
+    pub fn member_name(&self) -> &str {
+        self.key.rsplit('.').next().unwrap_or(&self.key)
+    }
+}
+
 /// One declarator of a list of variables (`vec3 a, b[2] = ...;`).
 struct Declarator {
     name: String,

@@ -607,18 +607,19 @@ fn link_diagnostics(stages: &[StageText<'_>], log: &str) -> Diagnostics {
 /// Mesa's preprocessor also joins a line ending in a backslash to the next in every
 /// version, where glslang refuses it before GLSL 4.20: the lines are joined for glslang,
 /// and as many empty lines follow the joined one, so every later line keeps its number.
-/// An extension glslang does not know is named as its equivalent ([`SAME_EXTENSIONS`]).
+/// An extension glslang does not know is named as its equivalent ([`SAME_EXTENSIONS`]), one
+/// the driver lacks as one nobody offers ([`MISSING_EXTENSIONS`]), and a geometry shader's
+/// unsigned literal stream as a signed one ([`signed_streams`]).
 fn as_mesa_reads(file: &SourceFile, stage: Stage) -> String {
     let mut text = joined_continuations(&file.text);
-    for (drivers, glslangs) in SAME_EXTENSIONS {
+    // glslang knows a missing one, the driver does not: enabling it enables nothing.
+    let renamed = SAME_EXTENSIONS
+        .iter()
+        .copied()
+        .chain(MISSING_EXTENSIONS.map(|missing| (missing, "GL_not_offered_by_the_driver")));
+    for (drivers, glslangs) in renamed {
         if text.contains(drivers) {
             text = text.replace(drivers, glslangs);
-        }
-    }
-    // glslang knows it, the driver does not: enabling it enables nothing.
-    for missing in MISSING_EXTENSIONS {
-        if text.contains(missing) {
-            text = text.replace(missing, "GL_not_offered_by_the_driver");
         }
     }
     if stage == Stage::Geometry {

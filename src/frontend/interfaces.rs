@@ -19,7 +19,7 @@
 use std::collections::HashMap;
 use std::ops::Range;
 
-use super::declarations::{Direction, InterfaceBlock, Varying};
+use super::declarations::{Declarations, Direction, InterfaceBlock, Varying};
 use super::diagnostic::{Diagnostic, Diagnostics};
 use super::{lexer, FrontendError, ParsedShader};
 
@@ -96,7 +96,7 @@ fn blocks_meet(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Misma
     let (from, to) = (producer.stage, consumer.stage);
     for input in blocks(consumer, Direction::In) {
         let Some(output) = outputs.get(&key(input)) else {
-            if !is_read(consumer, input) {
+            if !block_is_read(consumer, input) {
                 continue;
             }
             let mut diagnostic = Diagnostic::error(format!(
@@ -154,7 +154,7 @@ fn same_members<'a>(
     let names = |shader: &ParsedShader, block: &InterfaceBlock| -> Vec<String> {
         members(shader, block)
             .iter()
-            .map(|m| member_name(m).to_owned())
+            .map(|m| m.member_name().to_owned())
             .collect()
     };
     let wanted = names(consumer, input);
@@ -170,50 +170,60 @@ fn location_words(location: Option<u32>) -> String {
 
 /// Whether `consumer` reads the block anywhere outside its declaration: its instance's
 /// name, or for a nameless block one of its members' names.
-fn is_read(consumer: &ParsedShader, block: &InterfaceBlock) -> bool {
-    let text = &consumer.file.text;
+fn block_is_read(consumer: &ParsedShader, block: &InterfaceBlock) -> bool {
     let names: Vec<&str> = match &block.instance {
         Some(instance) => vec![instance.as_str()],
         None => members(consumer, block)
             .iter()
-            .map(|m| member_name(m))
+            .map(|m| m.member_name())
             .collect(),
     };
+    is_read(consumer, &names, &block.declaration)
+}
+
+/// Whether `shader` names one of `names` outside `declaration` (comments do not count):
+/// the driver links an input nothing reads whether or not anything writes it. A token
+/// test, as Mesa's is a test of any reference, dead code's too.
+pub fn is_read(shader: &ParsedShader, names: &[&str], declaration: &Range<usize>) -> bool {
+    let text = &shader.file.text;
     lexer::tokens(text)
         .iter()
-        .any(|t| !overlaps(&t.range, &block.declaration) && names.contains(&&text[t.range.clone()]))
+        .any(|t| !overlaps(&t.range, declaration) && names.contains(&&text[t.range.clone()]))
 }
 
 fn overlaps(a: &Range<usize>, b: &Range<usize>) -> bool {
     a.start < b.end && b.start < a.end
 }
 
+/// The location an output links by: its own, or for a member of a nameless block without
+/// one its block's plus its place (a member takes one location, as the lab's types do).
+fn linking_location(declarations: &Declarations, index: usize) -> Option<u32> {
+    let output = &declarations.varyings[index];
+    let block = output.block.map(|b| &declarations.interface_blocks[b]);
+    match block {
+        Some(block) if output.location.is_none() && block.instance.is_none() => {
+            let place = block.members.iter().position(|&m| m == index)?;
+            block.location.map(|l| l + place as u32)
+        }
+        _ => output.location,
+    }
+}
+
 /// The outputs of `producer` that link as plain variables: its plain outputs and the
-/// members of its nameless blocks, each with its location (a member's own, else its
-/// block's plus its place; a member takes one location, as the lab's types do).
+/// members of its nameless blocks, each with the location it links by.
 fn loose_outputs(producer: &ParsedShader) -> Vec<(&Varying, Option<u32>)> {
     let declarations = &producer.declarations;
     declarations
-        .varyings(Direction::Out)
-        .filter_map(|v| match v.block {
-            None => Some((v, v.location)),
-            Some(b) => {
-                let block = &declarations.interface_blocks[b];
-                let place = block
-                    .members
-                    .iter()
-                    .position(|&m| std::ptr::eq(&declarations.varyings[m], v))?;
-                let location = v
-                    .location
-                    .or_else(|| block.location.map(|l| l + place as u32));
-                block.instance.is_none().then_some((v, location))
-            }
+        .varyings
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.direction == Direction::Out)
+        .filter(|(_, v)| {
+            v.block
+                .is_none_or(|b| declarations.interface_blocks[b].instance.is_none())
         })
+        .map(|(index, v)| (v, linking_location(declarations, index)))
         .collect()
-}
-
-fn member_name(member: &Varying) -> &str {
-    member.key.rsplit('.').next().unwrap_or(&member.key)
 }
 
 /// The qualifiers Mesa holds blocks that meet to.
@@ -267,19 +277,19 @@ fn members_differ(
                 format!("the {from} shader's block has more members"),
                 format!("the {to} shader's block has no member here"),
             ),
-            (Some(i), Some(o)) if member_name(o) != member_name(i) => (
-                format!("the {from} shader's block has `{}` here", member_name(o)),
-                format!("the {to} shader's block has `{}` here", member_name(i)),
+            (Some(i), Some(o)) if o.member_name() != i.member_name() => (
+                format!("the {from} shader's block has `{}` here", o.member_name()),
+                format!("the {to} shader's block has `{}` here", i.member_name()),
             ),
             (Some(i), Some(o)) if plain_type(o) != plain_type(i) => (
                 format!(
                     "the {from} shader's `{}` is a `{}`",
-                    member_name(o),
+                    o.member_name(),
                     o.type_text
                 ),
                 format!(
                     "the {to} shader's `{}` is a `{}`",
-                    member_name(i),
+                    i.member_name(),
                     i.type_text
                 ),
             ),
@@ -312,14 +322,7 @@ fn locations_meet(producer: &ParsedShader, consumer: &ParsedShader) -> Option<Mi
         .map(|(v, _)| *v)
         .collect();
     let located = |location: u32| loose.iter().any(|(_, l)| *l == Some(location));
-    let tokens = lexer::tokens(&consumer.file.text);
-    let read = |input: &Varying| {
-        tokens
-            .iter()
-            .filter(|t| consumer.file.text[t.range.clone()] == *input.variable)
-            .count()
-            > 1
-    };
+    let read = |input: &Varying| is_read(consumer, &[input.variable.as_str()], &input.range);
     consumer
         .declarations
         .varyings(Direction::In)
@@ -428,25 +431,20 @@ pub fn link_keys(stages: &mut [ParsedShader]) {
         let (before, after) = stages.split_at_mut(next);
         let upstream = &before[next - 1];
         let downstream = &mut after[0];
-        // Every output's key with its location; a nameless block's members take theirs
-        // from the block where they give none.
-        let loose = loose_outputs(upstream);
-        let outputs: Vec<(&str, Option<u32>)> = upstream
-            .declarations
-            .varyings(Direction::Out)
-            .map(|v| {
-                let location = loose
-                    .iter()
-                    .find(|(l, _)| std::ptr::eq(*l, v))
-                    .map_or(v.location, |(_, location)| *location);
-                (v.key.as_str(), location)
+        // Every output's key with the location it links by.
+        let declarations = &upstream.declarations;
+        let outputs: Vec<(&str, Option<u32>)> = (0..declarations.varyings.len())
+            .filter(|&i| declarations.varyings[i].direction == Direction::Out)
+            .map(|i| {
+                let key = declarations.varyings[i].key.as_str();
+                (key, linking_location(declarations, i))
             })
             .collect();
         // By name only where the member has no location: one with a location links by it.
         let nameless: HashMap<&str, &str> = loose_outputs(upstream)
             .into_iter()
             .filter(|(v, location)| v.block.is_some() && location.is_none())
-            .map(|(v, _)| (member_name(v), v.key.as_str()))
+            .map(|(v, _)| (v.member_name(), v.key.as_str()))
             .collect();
         let mut renamed = Vec::new();
         // A block found by its location links member by member, whatever its name.

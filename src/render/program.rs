@@ -152,8 +152,7 @@ fn member_of_named_block(
     let declarations = &previous.declarations;
     let (member, block) = declarations.varyings(Direction::Out).find_map(|v| {
         let block = &declarations.interface_blocks[v.block?];
-        let name = v.key.rsplit('.').next()?;
-        (name == input.key && block.instance.is_some()).then_some((v, block))
+        (v.member_name() == input.key && block.instance.is_some()).then_some((v, block))
     })?;
     let (from, to) = (previous.stage, reader.stage);
     let message = format!(
@@ -248,13 +247,13 @@ pub fn link(stages: &[&ParsedShader]) -> Result<Vec<LinkPlan>, FrontendError> {
                     .map(|v| (v.key.as_str(), v))
                     .collect();
                 for input in stage.declarations.varyings(Direction::In) {
-                    // Read nowhere but its declaration (comments do not count).
+                    // Read nowhere but its declaration.
                     let unused = input.block.is_none()
-                        && crate::frontend::lexer::tokens(&stage.file.text)
-                            .iter()
-                            .filter(|t| stage.file.text[t.range.clone()] == *input.variable)
-                            .count()
-                            == 1;
+                        && !crate::frontend::interfaces::is_read(
+                            stage,
+                            &[input.variable.as_str()],
+                            &input.range,
+                        );
                     if !outputs.contains_key(input.key.as_str()) && unused {
                         // GL links an input nothing reads, written or not.
                         plan.unlinked_inputs.insert(input.key.clone());
